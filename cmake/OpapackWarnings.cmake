@@ -1,0 +1,21 @@
+# Warnings apply to opapack's own targets only (never to dependants or third-party headers).
+function(opapack_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  if(OPAPACK_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# A library module: sources in src/<name>, public headers in src/<name>/include/opapack/<name>.
+function(opapack_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(opapack_${name} ${ARG_SOURCES})
+  add_library(opapack::${name} ALIAS opapack_${name})
+  target_include_directories(opapack_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(opapack_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  opapack_set_warnings(opapack_${name})
+endfunction()

@@ -1,0 +1,243 @@
+#include "opapack/catalog/catalog_io.hpp"
+
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "opapack/core/csv.hpp"
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/geometry/hull.hpp"
+#include "opapack/geometry/mesh_io.hpp"
+
+namespace opapack::catalog {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const char* const kFlagColumns[] = {"soft", "sharp", "fragile", "medicine", "edible", "household_chemical", "ignition", "flammable"};
+
+properties::Properties properties_from_row(const CsvRow& row) {
+  properties::Properties p;
+  for (const char* column : kFlagColumns) p.set(*properties::flag_from_name(column), row.boolean(column));
+  p.density_level = static_cast<int>(row.integer("density_level", 0, properties::kMaxDensityLevel));
+  p.outer_material = row.text_or("outer_material", "");
+  p.inner_material = row.text_or("inner_material", "");
+  properties::validate(p, row.where());
+  return p;
+}
+
+properties::Properties properties_from_json(const json& j, const std::string& source, const std::string& path) {
+  properties::Properties p;
+  for (const char* column : kFlagColumns) {
+    const json& value = json_member(j, column, source, path);
+    if (!value.is_boolean() && !(value.is_number_integer() && (value == 0 || value == 1))) {
+      throw_input(source, "field '" + path + "." + column + "' value " + value.dump() + " is not a boolean");
+    }
+    p.set(*properties::flag_from_name(column), value.is_boolean() ? value.get<bool>() : value.get<int>() == 1);
+  }
+  const json& level = json_member(j, "density_level", source, path);
+  if (!level.is_number_integer() || level.get<int>() < 0 || level.get<int>() > properties::kMaxDensityLevel) {
+    throw_input(source, "field '" + path + ".density_level' value " + level.dump() + " is not an integer in 0..5");
+  }
+  p.density_level = level.get<int>();
+  p.outer_material = j.value("outer_material", "");
+  p.inner_material = j.value("inner_material", "");
+  properties::validate(p, source + " (" + path + ")");
+  return p;
+}
+
+geometry::TriangleMesh load_convex_part(const fs::path& file) {
+  // Parts from files may be slightly non-convex (CoACD pieces): take each one's hull.
+  return geometry::convex_hull(geometry::load_mesh(file).vertices, file.string()).mesh;
+}
+
+std::string text_field(const json& j, const char* key, const std::string& source, const std::string& path) {
+  const json& value = json_member(j, key, source, path);
+  if (!value.is_string() || value.get<std::string>().empty()) {
+    throw_input(source, "field '" + path + "." + key + "' value " + value.dump() + " is not a non-empty string");
+  }
+  return value.get<std::string>();
+}
+
+void check_subset(const std::string& subset, const std::string& where) {
+  for (const char* known : kSubsets) {
+    if (subset == known) return;
+  }
+  throw_input(where, "unknown subset '" + subset + "' (use kitchen, hardware_stationery, daily_necessities or ycb)");
+}
+
+}  // namespace
+
+const std::vector<std::string>& property_columns() {
+  static const std::vector<std::string> columns = {"soft",   "sharp",  "fragile",  "density_level", "medicine",
+                                                   "edible", "household_chemical", "ignition", "flammable"};
+  return columns;
+}
+
+Catalog load_catalog_file(const fs::path& path) {
+  const std::string extension = path.extension().string();
+  if (extension == ".json") return load_catalog_json(path);
+  if (extension == ".csv") return load_catalog_csv(path);
+  throw_input(path.string(), "unknown catalog format '" + extension + "' (use .json or .csv)");
+}
+
+Catalog load_catalog_json(const fs::path& path) {
+  const std::string source = path.string();
+  const json root = read_json_file(path);
+  if (!root.is_object() || root.value("format", "") != "opapack-catalog") {
+    throw_input(source, "not an opapack catalog (field 'format' must be \"opapack-catalog\")");
+  }
+  const json& objects = json_member(root, "objects", source, "");
+  if (!objects.is_array()) throw_input(source, "field 'objects' is not a list");
+  const fs::path folder = path.parent_path();
+  Catalog catalog;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    const json& j = objects[i];
+    CatalogObject object;
+    object.id = text_field(j, "id", source, where);
+    object.name = text_field(j, "name", source, where);
+    object.category = text_field(j, "category", source, where);
+    object.subset = text_field(j, "subset", source, where);
+    check_subset(object.subset, source + " (" + where + ".subset)");
+    object.properties = properties_from_json(json_member(j, "properties", source, where), source, where + ".properties");
+    const fs::path mesh_file = folder / text_field(j, "mesh", source, where);
+    object.source = mesh_file.string();
+    object.mesh = geometry::load_mesh(mesh_file);
+    if (j.contains("parts")) {
+      if (!j["parts"].is_array()) throw_input(source, "field '" + where + ".parts' is not a list");
+      for (const auto& part : j["parts"]) {
+        if (!part.is_string()) throw_input(source, "field '" + where + ".parts' holds a non-string " + part.dump());
+        object.convex_parts.push_back(load_convex_part(folder / part.get<std::string>()));
+      }
+      object.decomposition = Decomposition::kProvided;
+      if (j.contains("decomposition")) {
+        const auto d = decomposition_from_string(j["decomposition"].get<std::string>());
+        if (!d) throw_input(source, "field '" + where + ".decomposition' value " + j["decomposition"].dump() + " is unknown");
+        object.decomposition = *d;
+      }
+    }
+    if (j.contains("mass_kg") && !j["mass_kg"].is_null()) {
+      if (!j["mass_kg"].is_number() || j["mass_kg"].get<double>() <= 0) {
+        throw_input(source, "field '" + where + ".mass_kg' value " + j["mass_kg"].dump() + " is not a positive number");
+      }
+      object.measured_mass_kg = j["mass_kg"].get<double>();
+    }
+    finalize_object(object);
+    catalog.add(std::move(object));
+  }
+  return catalog;
+}
+
+Catalog load_catalog_csv(const fs::path& path) { return import_folder(path.parent_path(), path); }
+
+Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_csv) {
+  const CsvTable table = CsvTable::read_file(properties_csv.string());
+  std::vector<std::string> required = {"id", "name", "category", "subset", "mesh"};
+  for (const auto& c : property_columns()) required.push_back(c);
+  table.require_columns(required);
+  Catalog catalog;
+  for (const CsvRow& row : table.rows()) {
+    CatalogObject object;
+    object.id = row.required("id");
+    object.name = row.required("name");
+    object.category = row.required("category");
+    object.subset = row.required("subset");
+    check_subset(object.subset, row.where() + ": column 'subset'");
+    object.properties = properties_from_row(row);
+    const fs::path mesh_file = mesh_folder / row.required("mesh");
+    object.source = mesh_file.string();
+    object.mesh = geometry::load_mesh(mesh_file);
+    if (row.has("parts")) {
+      std::istringstream parts(row.text("parts"));
+      for (std::string part; std::getline(parts, part, ';');) {
+        if (!part.empty()) object.convex_parts.push_back(load_convex_part(mesh_folder / part));
+      }
+      object.decomposition = Decomposition::kProvided;
+    }
+    if (row.has("mass_kg")) {
+      const double mass = row.number("mass_kg");
+      if (mass <= 0) throw_input(row.where(), "column 'mass_kg' value '" + row.text("mass_kg") + "' is not positive");
+      object.measured_mass_kg = mass;
+    }
+    finalize_object(object);
+    catalog.add(std::move(object));
+  }
+  return catalog;
+}
+
+void save_catalog_json(const Catalog& catalog, const fs::path& path) {
+  const fs::path folder = path.parent_path();
+  const std::string mesh_dir = path.stem().string() + "_meshes";
+  json objects = json::array();
+  for (const auto& o : catalog.objects()) {
+    const fs::path relative = fs::path(mesh_dir) / o.id;
+    geometry::save_obj(o.mesh, folder / relative / "mesh.obj");
+    json parts = json::array();
+    for (std::size_t k = 0; k < o.convex_parts.size(); ++k) {
+      const fs::path part = relative / ("part_" + std::to_string(k) + ".obj");
+      geometry::save_obj(o.convex_parts[k], folder / part);
+      parts.push_back(part.generic_string());
+    }
+    json props = {{"density_level", o.properties.density_level},
+                  {"outer_material", o.properties.outer_material},
+                  {"inner_material", o.properties.inner_material}};
+    for (auto flag : properties::kAllFlags) props[std::string(properties::flag_name(flag))] = o.properties.get(flag);
+    json entry = {{"id", o.id},           {"name", o.name},   {"category", o.category},
+                  {"subset", o.subset},   {"mesh", (relative / "mesh.obj").generic_string()},
+                  {"parts", parts},       {"decomposition", to_string(o.decomposition)},
+                  {"properties", props}};
+    if (o.measured_mass_kg) entry["mass_kg"] = *o.measured_mass_kg;
+    objects.push_back(entry);
+  }
+  write_json_file(path, {{"format", "opapack-catalog"}, {"version", 1}, {"objects", objects}});
+}
+
+fs::path default_ycb_properties() {
+  if (const char* dir = std::getenv("OPAPACK_DATA_DIR"); dir != nullptr && *dir != '\0') {
+    return fs::path(dir) / "ycb_properties.csv";
+  }
+  return fs::path(OPAPACK_SOURCE_DATA_DIR) / "ycb_properties.csv";
+}
+
+Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
+  if (!fs::is_directory(folder)) throw_input(folder.string(), "YCB folder does not exist");
+  const fs::path index_file = folder / "index.json";
+  const json index = read_json_file(index_file);
+  if (!index.is_array()) throw_input(index_file.string(), "expected a list of objects");
+  const CsvTable table = CsvTable::read_file(properties_csv.string());
+  std::vector<std::string> required = {"id", "name", "category"};
+  for (const auto& c : property_columns()) required.push_back(c);
+  table.require_columns(required);
+  std::map<std::string, const CsvRow*> labels;
+  for (const auto& row : table.rows()) labels[row.required("id")] = &row;
+
+  Catalog catalog;
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    const std::string where = "[" + std::to_string(i) + "]";
+    const std::string id = text_field(index[i], "name", index_file.string(), where);
+    const auto label = labels.find(id);
+    if (label == labels.end()) throw_input(properties_csv.string(), "no row for YCB object '" + id + "'");
+    const CsvRow& row = *label->second;
+    CatalogObject object;
+    object.id = "ycb_" + id;
+    object.name = row.required("name");
+    object.category = row.required("category");
+    object.subset = "ycb";
+    object.properties = properties_from_row(row);
+    const fs::path mesh_file = folder / id / "mesh.obj";
+    object.source = mesh_file.string();
+    object.mesh = geometry::load_mesh(mesh_file);
+    const int hulls = index[i].value("num_hulls", 0);
+    for (int k = 0; k < hulls; ++k) object.convex_parts.push_back(load_convex_part(folder / id / ("hull_" + std::to_string(k) + ".obj")));
+    object.decomposition = object.convex_parts.empty() ? Decomposition::kSingleHull : Decomposition::kProvided;
+    if (index[i].contains("mass_kg") && index[i]["mass_kg"].is_number()) object.measured_mass_kg = index[i]["mass_kg"].get<double>();
+    finalize_object(object);
+    catalog.add(std::move(object));
+  }
+  return catalog;
+}
+
+}  // namespace opapack::catalog

@@ -1,0 +1,64 @@
+#include "opapack/catalog/decomposition.hpp"
+
+#include <hacdHACD.h>
+
+#include <algorithm>
+
+#include "opapack/core/error.hpp"
+
+namespace opapack::catalog {
+
+DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::string& source, int max_parts) {
+  DecompositionResult result;
+  std::vector<HACD::Vec3<HACD::Real>> points;
+  std::vector<HACD::Vec3<long>> triangles;
+  points.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  for (const auto& f : mesh.faces) triangles.emplace_back(f[0], f[1], f[2]);
+  // HACD merges clusters until the concavity limit; if that leaves more than max_parts,
+  // a second pass merges down to exactly max_parts.
+  auto run = [&](std::size_t min_clusters, double concavity) {
+    HACD::HACD hacd;
+    hacd.SetPoints(points.data());
+    hacd.SetNPoints(points.size());
+    hacd.SetTriangles(triangles.data());
+    hacd.SetNTriangles(triangles.size());
+    hacd.SetCompacityWeight(0.1);
+    hacd.SetVolumeWeight(0.0);
+    hacd.SetNClusters(min_clusters);
+    hacd.SetNVerticesPerCH(64);
+    hacd.SetConcavity(concavity);
+    hacd.SetAddExtraDistPoints(false);
+    hacd.SetAddNeighboursDistPoints(false);
+    hacd.SetAddFacesPoints(false);
+    std::vector<geometry::TriangleMesh> parts;
+    if (!hacd.Compute()) return parts;
+    for (std::size_t c = 0; c < hacd.GetNClusters(); ++c) {
+      std::vector<HACD::Vec3<HACD::Real>> ch_points(hacd.GetNPointsCH(c));
+      std::vector<HACD::Vec3<long>> ch_triangles(hacd.GetNTrianglesCH(c));
+      if (!hacd.GetCH(c, ch_points.data(), ch_triangles.data())) continue;
+      std::vector<Eigen::Vector3d> cloud;
+      for (const auto& p : ch_points) cloud.emplace_back(p.X(), p.Y(), p.Z());
+      try {
+        parts.push_back(geometry::convex_hull(cloud, source).mesh);
+      } catch (const Error&) {
+        // A flat cluster carries no volume; the other parts still cover the object.
+      }
+    }
+    return parts;
+  };
+  const auto limit = static_cast<std::size_t>(max_parts);
+  result.parts = run(1, 0.01 * mesh.bounds().extents().maxCoeff());
+  if (result.parts.size() > limit) result.parts = run(limit, 1e30);
+  if (!result.parts.empty() && result.parts.size() <= limit) {
+    result.method = Decomposition::kHacd;
+    return result;
+  }
+  result.note = "HACD produced no usable parts";
+  result.parts.clear();
+  result.parts.push_back(geometry::convex_hull(mesh.vertices, source).mesh);
+  result.method = Decomposition::kSingleHull;
+  return result;
+}
+
+}  // namespace opapack::catalog

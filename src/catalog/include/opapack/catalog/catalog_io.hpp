@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// Catalog files a user can write by hand, and imports.
+///
+/// JSON (`*.json`):
+///   {"format": "opapack-catalog", "version": 1, "objects": [
+///     {"id": "mug_1", "name": "ceramic mug", "category": "mug", "subset": "kitchen",
+///      "mesh": "meshes/mug.obj", "parts": ["meshes/mug_0.obj"], "decomposition": "provided",
+///      "mass_kg": 0.3, "properties": {"soft": false, ..., "density_level": 4,
+///      "outer_material": "ceramic", "inner_material": "air"}}]}
+/// `parts`, `decomposition` and `mass_kg` are optional. Paths are relative to the file's folder.
+///
+/// CSV (`*.csv`), one object a row, meshes beside it:
+///   id,name,category,subset,mesh,soft,sharp,fragile,density_level,medicine,edible,
+///   household_chemical,ignition,flammable,outer_material,inner_material[,parts][,mass_kg]
+/// `parts` is a ';'-separated list of convex part files.
+
+#include <filesystem>
+#include <string>
+
+#include "opapack/catalog/catalog.hpp"
+
+namespace opapack::catalog {
+
+/// The property columns every property CSV must have.
+const std::vector<std::string>& property_columns();
+
+/// Loads a catalog file by extension (.json or .csv).
+/// @throws Error(kInput) naming the file, the row or JSON path, the field and the value at fault.
+Catalog load_catalog_file(const std::filesystem::path& path);
+Catalog load_catalog_json(const std::filesystem::path& path);
+Catalog load_catalog_csv(const std::filesystem::path& path);
+
+/// Writes a catalog as JSON. Each object's mesh and convex parts are written as OBJ files in
+/// `<folder of path>/<stem>_meshes/<id>/`, so the decomposition is computed once.
+/// @throws Error(kOutput).
+void save_catalog_json(const Catalog& catalog, const std::filesystem::path& path);
+
+/// Imports a folder of meshes with a property CSV (mesh paths relative to `mesh_folder`).
+/// Meshes without parts are decomposed.
+Catalog import_folder(const std::filesystem::path& mesh_folder, const std::filesystem::path& properties_csv);
+
+/// Imports the YCB scans: <folder>/index.json plus <id>/mesh.obj and <id>/hull_<k>.obj, with
+/// labels from `properties_csv` (columns id plus the property columns). Subset `ycb`.
+/// @throws Error(kInput) when the folder, index or a labelled object is missing.
+Catalog import_ycb(const std::filesystem::path& folder, const std::filesystem::path& properties_csv);
+
+/// The YCB property file kept in the project (data/ycb_properties.csv).
+std::filesystem::path default_ycb_properties();
+
+}  // namespace opapack::catalog

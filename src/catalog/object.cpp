@@ -1,0 +1,64 @@
+#include "opapack/catalog/object.hpp"
+
+#include "opapack/catalog/decomposition.hpp"
+#include "opapack/core/error.hpp"
+#include "opapack/geometry/validation.hpp"
+
+namespace opapack::catalog {
+
+const char* to_string(Decomposition d) {
+  switch (d) {
+    case Decomposition::kConstructed: return "constructed";
+    case Decomposition::kProvided: return "provided";
+    case Decomposition::kHacd: return "hacd";
+    case Decomposition::kSingleHull: return "single_hull";
+  }
+  return "unknown";
+}
+
+std::optional<Decomposition> decomposition_from_string(const std::string& s) {
+  for (auto d : {Decomposition::kConstructed, Decomposition::kProvided, Decomposition::kHacd, Decomposition::kSingleHull}) {
+    if (s == to_string(d)) return d;
+  }
+  return std::nullopt;
+}
+
+std::vector<const geometry::TriangleMesh*> CatalogObject::solid_surfaces() const {
+  std::vector<const geometry::TriangleMesh*> out;
+  if (watertight) {
+    out.push_back(&mesh);
+  } else {
+    for (const auto& part : convex_parts) out.push_back(&part);
+  }
+  return out;
+}
+
+std::vector<geometry::Orientation> CatalogObject::orientations(double cell_m) const {
+  return geometry::build_orientations(poses, solid_surfaces(), cell_m);
+}
+
+void finalize_object(CatalogObject& object) {
+  const std::string source = object.source.empty() ? object.id : object.source;
+  properties::validate(object.properties, source);
+  const geometry::MeshReport report = geometry::validate_mesh(object.mesh, source);
+  object.watertight = report.watertight();
+  object.warnings = report.warnings;
+  if (object.convex_parts.empty()) {
+    DecompositionResult parts = decompose(object.mesh, source);
+    object.convex_parts = std::move(parts.parts);
+    object.decomposition = parts.method;
+    if (!parts.note.empty()) object.warnings.push_back(source + ": " + parts.note + "; using the single convex hull");
+  }
+  object.hull = geometry::convex_hull(object.mesh.vertices, source);
+  if (object.watertight) {
+    object.mass = geometry::surface_mass_properties(object.mesh);
+  } else {
+    object.mass = geometry::voxelised_mass_properties(object.convex_parts);
+  }
+  if (!(object.mass.volume_m3 > 0)) throw_input(source, "object has no volume");
+  object.poses = geometry::stable_poses(object.hull, object.mass.center_of_mass_m);
+  if (object.poses.empty()) throw_input(source, "no planar-stable pose (centre of mass outside the convex hull)");
+  object.weight_kg = properties::weight_kg(object.mass.volume_m3, object.properties.density_level);
+}
+
+}  // namespace opapack::catalog

@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// Reading and writing mesh files. Coordinates are taken as metres, unchanged.
+
+#include <filesystem>
+
+#include "opapack/geometry/mesh.hpp"
+
+namespace opapack::geometry {
+
+/// Reads an OBJ, STL, PLY, glTF or GLB file (through assimp), triangulated, with all of its
+/// sub-meshes merged and coincident vertices welded. It does not validate: see validate_mesh().
+/// @throws Error(kInput) naming the file when it is missing, of an unknown format, unreadable,
+/// or holds no triangles.
+TriangleMesh load_mesh(const std::filesystem::path& path);
+
+/// Writes a Wavefront OBJ (v and f lines only), atomically. @throws Error(kOutput).
+void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path);
+/// The OBJ text save_obj() writes.
+std::string to_obj_text(const TriangleMesh& mesh);
+
+}  // namespace opapack::geometry

@@ -1,0 +1,81 @@
+#include "opapack/geometry/mesh_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <sstream>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/geometry/validation.hpp"
+
+namespace opapack::geometry {
+namespace {
+
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh& out) {
+  const aiMatrix4x4 transform = parent * node->mTransformation;
+  for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
+    const int base = static_cast<int>(out.vertices.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh->mVertices[v];
+      out.vertices.emplace_back(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines left after triangulation
+      out.faces.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
+                           base + static_cast<int>(face.mIndices[2])});
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, out);
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw_input(name, "mesh file does not exist");
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  static const char* const kFormats[] = {".obj", ".stl", ".ply", ".gltf", ".glb"};
+  if (std::find(std::begin(kFormats), std::end(kFormats), extension) == std::end(kFormats)) {
+    throw_input(name, "unsupported mesh format '" + extension + "' (use .obj, .stl, .ply, .gltf or .glb)");
+  }
+  Assimp::Importer importer;
+  // Keep NaN and degenerate input as it is, so validation can name it instead of assimp hiding it.
+  const aiScene* scene = importer.ReadFile(name, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    std::string reason = importer.GetErrorString();
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    throw_input(name, "cannot read mesh: " + (reason.empty() ? std::string("unknown assimp error") : reason));
+  }
+  TriangleMesh mesh;
+  collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
+  if (mesh.faces.empty()) throw_input(name, "mesh has no faces");
+  check_finite(mesh, name);  // welding needs finite coordinates
+  mesh.weld(1e-9);
+  return mesh;
+}
+
+std::string to_obj_text(const TriangleMesh& mesh) {
+  std::ostringstream out;
+  char line[128];
+  for (const auto& v : mesh.vertices) {
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", v.x(), v.y(), v.z());
+    out << line;
+  }
+  for (const auto& f : mesh.faces) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+  return out.str();
+}
+
+void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
+  write_text_file_atomic(path, to_obj_text(mesh));
+}
+
+}  // namespace opapack::geometry

@@ -1,0 +1,103 @@
+#include "opapack/packing/candidates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "opapack/packing/offsets.hpp"
+
+namespace opapack::packing {
+namespace {
+
+// Convex vertices of a closed polygon (integer points). Collinear vertices are not convex.
+void convex_vertices(const std::vector<cv::Point>& polygon, std::vector<cv::Point>& out) {
+  const std::size_t n = polygon.size();
+  if (n < 3) {
+    out.insert(out.end(), polygon.begin(), polygon.end());
+    return;
+  }
+  long twice_area = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const cv::Point& a = polygon[k];
+    const cv::Point& b = polygon[(k + 1) % n];
+    twice_area += static_cast<long>(a.x) * b.y - static_cast<long>(b.x) * a.y;
+  }
+  const long orientation = twice_area >= 0 ? 1 : -1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const cv::Point& prev = polygon[(k + n - 1) % n];
+    const cv::Point& cur = polygon[k];
+    const cv::Point& next = polygon[(k + 1) % n];
+    const long cross = static_cast<long>(cur.x - prev.x) * (next.y - cur.y) - static_cast<long>(cur.y - prev.y) * (next.x - cur.x);
+    if (cross * orientation > 0) out.push_back(cur);
+  }
+}
+
+}  // namespace
+
+void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                         std::vector<Placement>& out, const CandidateOptions& options) {
+  out.clear();
+  const int nx = state.nx(), ny = state.ny();
+  const double step = model.config().z_step();
+  std::vector<float> z(state.heightmap().size(), kInvalidZ);
+  std::vector<int> level(z.size());
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Point> simplified, vertices;
+  const ObjectModel& om = model.object(object);
+  for (std::size_t o = 0; o < om.orientations.size(); ++o) {
+    const auto& maps = om.orientations[o].maps;
+    const CellRect range = offset_range(nx, ny, maps);
+    if (range.empty()) continue;
+    evaluate_offsets(state.heightmap(), ny, model.config().height_m, maps, range, z.data(), nullptr);
+    // Quantise; a 1-cell zero border lets contours touching the grid edge close properly.
+    std::vector<int> levels;
+    for (int x = range.x0; x < range.x1; ++x) {
+      for (int y = range.y0; y < range.y1; ++y) {
+        const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
+        level[k] = z[k] == kInvalidZ ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
+        if (level[k] >= 0) levels.push_back(level[k]);
+      }
+    }
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    cv::Mat mask(range.x1 + 2, range.y1 + 2, CV_8UC1);
+    for (int lv : levels) {
+      mask.setTo(0);
+      for (int x = range.x0; x < range.x1; ++x) {
+        for (int y = range.y0; y < range.y1; ++y) {
+          if (level[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)] == lv) {
+            mask.at<unsigned char>(x + 1, y + 1) = 1;
+          }
+        }
+      }
+      contours.clear();
+      cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+      for (const auto& contour : contours) {
+        simplified.clear();
+        vertices.clear();
+        if (contour.size() >= 3) {
+          cv::approxPolyDP(contour, simplified, options.simplify_cells, true);
+        } else {
+          simplified = contour;
+        }
+        convex_vertices(simplified, vertices);
+        for (const cv::Point& p : vertices) {
+          // OpenCV points are (column, row) = (y + 1, x + 1) here.
+          const int x = p.y - 1, y = p.x - 1;
+          const float zc = z[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
+          out.push_back({object, static_cast<int>(o), x, y, zc});
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Placement& a, const Placement& b) {
+    if (a.z_m != b.z_m) return a.z_m < b.z_m;
+    if (a.orientation != b.orientation) return a.orientation < b.orientation;
+    return a.x != b.x ? a.x < b.x : a.y < b.y;
+  });
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  if (out.size() > options.max_candidates) out.resize(options.max_candidates);
+}
+
+}  // namespace opapack::packing

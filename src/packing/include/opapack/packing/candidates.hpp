@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Candidate placements after IR-BPP (Zhao et al. 2023), the action set of the learned policies.
+///
+/// For each orientation, the map of placement heights over all footprint offsets is cut into
+/// level sets (z quantised to the container's z step; offsets over the lid dropped); each level
+/// set's outer contours are traced (OpenCV), simplified (Douglas-Peucker, one cell), and their
+/// convex vertices become candidates at their exact placement height. All orientations are
+/// merged, duplicates removed, and at most `max_candidates` kept, lowest z first.
+
+#include <vector>
+
+#include "opapack/packing/state.hpp"
+
+namespace opapack::packing {
+
+
+struct CandidateOptions {
+  std::size_t max_candidates = 500;
+  double simplify_cells = 1.0;  ///< Douglas-Peucker tolerance, in cells
+};
+
+/// Appends the candidates of catalog object `object` in `state` to `out` (cleared first),
+/// sorted by (z, orientation, x, y).
+void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                         std::vector<Placement>& out, const CandidateOptions& options = {});
+
+}  // namespace opapack::packing

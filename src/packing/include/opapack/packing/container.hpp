@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// Container configuration. The container frame has its origin at the inner floor corner, x
+/// along the width, y along the length, z up; all sizes in metres.
+
+#include <cstddef>
+
+namespace opapack::packing {
+
+struct ContainerConfig {
+  double width_m = 0.32;   ///< inner size along x
+  double length_m = 0.32;  ///< inner size along y
+  double height_m = 0.30;  ///< inner height along z
+  double cell_m = 0.01;    ///< heightmap cell side
+  /// Height step of the candidate level sets; 0 means one cell side.
+  double z_step_m = 0.0;
+
+  /// Cells along x and y: the sizes rounded to whole cells.
+  int nx() const;
+  int ny() const;
+  std::size_t cells() const { return static_cast<std::size_t>(nx()) * static_cast<std::size_t>(ny()); }
+  double z_step() const { return z_step_m > 0 ? z_step_m : cell_m; }
+  double volume_m3() const { return width_m * length_m * height_m; }
+  /// @throws Error(kUsage) naming the field and value when a size is not positive and finite,
+  /// the cell is larger than the container, or the grid exceeds 1024 x 1024 cells.
+  void validate() const;
+};
+
+}  // namespace opapack::packing

@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// Packing metrics, per sequence (see docs/metrics.md for the definitions).
+///  - compactness: volume of the objects inside the container / container volume;
+///  - close pairs: objects whose convex parts come within d_close (default 1 cm) of each other;
+///  - avoidance: a sequence passes when no close pair is in an avoidance relation;
+///  - support graph and loads: B rests on A where B's bottom meets A's top in a grid cell; each
+///    object passes its weight plus its load to its supporters in proportion to contact cells;
+///  - pressure on fragile objects: mean load (kg) over the fragile objects packed.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "opapack/packing/runner.hpp"
+
+namespace opapack::packing {
+
+struct MetricsConfig {
+  double close_distance_m = 0.01;      ///< d_close
+  double contact_tolerance_m = 0.001;  ///< a bottom within this of a top is in contact
+};
+
+/// An object's bottom and top surfaces on the container grid, container frame, metres.
+struct GridFootprint {
+  int x = 0, y = 0, nx = 0, ny = 0;  ///< covered cells [x, x+nx) x [y, y+ny)
+  float z = 0;                       ///< offset added to the maps below
+  const geometry::HeightMaps* maps = nullptr;
+  float bottom(int i, int j) const { return z + maps->bottom[maps->index(i, j)]; }
+  float top(int i, int j) const { return z + maps->top[maps->index(i, j)]; }
+};
+
+/// One object's supporters with the share of its load each takes. -1 stands for the floor.
+struct Support {
+  std::vector<std::pair<int, double>> supporters;
+};
+
+struct SupportGraph {
+  std::vector<Support> support;  ///< per placed object
+  std::vector<double> load_kg;   ///< weight each object carries from the objects above it
+};
+
+/// Builds the support graph and the loads of `objects` (weights in kg, same order).
+SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std::vector<double>& weights_kg,
+                           double contact_tolerance_m);
+
+/// Indices of the objects that receive any part of object `b`'s weight, directly or through
+/// the objects below it (for the N_frag term of the reward).
+std::vector<int> load_receivers(const SupportGraph& graph, int b);
+
+struct ClosePair {
+  int a = 0, b = 0;            ///< indices into the placed objects
+  double distance_m = 0;
+  unsigned avoidance_mask = 0; ///< bit r set when avoidance rule r relates them
+};
+
+/// Pairs of placed objects (inside the container) within `close_distance_m`, by convex parts.
+std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                   double close_distance_m);
+
+struct SequenceMetrics {
+  double compactness = 0;
+  int objects_packed = 0;
+  int sequence_length = 0;
+  int close_pairs = 0;
+  int close_avoidance_pairs = 0;
+  bool avoidance_ok = true;
+  int fragile_packed = 0;
+  /// Mean load on fragile objects, kg; NaN when none was packed (left out of averages).
+  double pressure_fragile_kg = std::numeric_limits<double>::quiet_NaN();
+  double max_load_fragile_kg = 0;
+  double decision_ms = 0;  ///< mean wall time per decision
+  int decisions = 0;
+  int fallen = 0;
+  int moved = 0;
+};
+
+/// Grid footprints of the placed objects from their placements (no physics: final = planned).
+std::vector<GridFootprint> planned_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed);
+
+SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& episode, const MetricsConfig& config = {});
+
+}  // namespace opapack::packing

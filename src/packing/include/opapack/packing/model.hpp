@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// The constant packing model: the container and, for every object that can appear, its
+/// orientations with heightmaps at the container's cell size and its convex part shapes.
+/// Built once, then shared read-only by every episode and thread.
+
+#include <memory>
+#include <vector>
+
+#include "opapack/catalog/catalog.hpp"
+#include "opapack/geometry/distance.hpp"
+#include "opapack/packing/container.hpp"
+
+namespace opapack::packing {
+
+/// Upper bound on merged orientations per object: 4 poses x 8 yaws.
+inline constexpr int kMaxOrientations = 32;
+
+struct ObjectModel {
+  std::size_t catalog_index = 0;
+  const catalog::CatalogObject* object = nullptr;
+  std::vector<geometry::Orientation> orientations;  ///< maps at the container's cell size
+  std::vector<geometry::ConvexShape> part_shapes;   ///< convex parts, object frame, for distances
+  double volume_m3 = 0;
+  double weight_kg = 0;
+};
+
+class PackingModel {
+ public:
+  /// Builds the model for the objects at `catalog_indices` (all objects when empty), using
+  /// `workers` threads (0: one per core). Keeps a reference to `catalog`, which must outlive it.
+  /// @throws Error(kUsage) for an invalid container.
+  PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
+               const std::vector<std::size_t>& catalog_indices = {}, std::size_t workers = 0);
+
+  const ContainerConfig& config() const { return config_; }
+  const catalog::Catalog& catalog() const { return *catalog_; }
+  /// @throws Error(kInternal) for an index the model was not built for.
+  const ObjectModel& object(std::size_t catalog_index) const;
+  bool has(std::size_t catalog_index) const;
+  /// Catalog indices the model holds, in increasing order.
+  const std::vector<std::size_t>& indices() const { return indices_; }
+
+ private:
+  ContainerConfig config_;
+  const catalog::Catalog* catalog_;
+  std::vector<std::size_t> indices_;
+  std::vector<int> slot_;  ///< catalog index -> position in objects_, or -1
+  std::vector<ObjectModel> objects_;
+};
+
+}  // namespace opapack::packing

@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// The episode runner: it owns the loop, asks the policy for a decision, has the simulator
+/// execute it and refills the buffer, until no buffered object fits or all are placed.
+
+#include <vector>
+
+#include "opapack/packing/policy.hpp"
+#include "opapack/packing/simulator.hpp"
+
+namespace opapack::packing {
+
+struct EpisodeConfig {
+  std::size_t buffer_size = 10;  ///< k, objects visible at once
+};
+
+struct EpisodeResult {
+  PackingState final_state;
+  std::vector<Placement> placements;  ///< in placement order
+  std::vector<double> decision_ms;    ///< wall time of every decide() call, the last failed one included
+  int fallen = 0;
+  int moved = 0;
+  bool ended_by_no_fit = false;       ///< false when the sequence and buffer ran out
+};
+
+/// Runs one episode over `sequence`.
+/// @throws Error(kInternal) when the policy returns an invalid placement.
+EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
+                          Simulator& simulator, const EpisodeConfig& config = {});
+
+}  // namespace opapack::packing

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// The simulator interface the episode runner is handed. `none` (here) takes every planned pose
+/// as final; Bullet physics implements the same interface in the sim module.
+
+#include <string>
+
+#include "opapack/packing/state.hpp"
+
+namespace opapack::packing {
+
+struct StepOutcome {
+  int fallen = 0;  ///< objects that left the container during this step
+  int moved = 0;   ///< objects that ended more than 2 cm from where they were placed
+};
+
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+  virtual std::string name() const = 0;
+  virtual void reset(const PackingModel& model, const PackingState& state) = 0;
+  /// Executes a placement: records the object in `state` and updates its heightmap.
+  virtual StepOutcome place(const PackingModel& model, PackingState& state, const Placement& placement) = 0;
+};
+
+/// No physics: the planned pose is the final pose and the heightmap follows the object maps.
+class NoPhysics final : public Simulator {
+ public:
+  std::string name() const override { return "none"; }
+  void reset(const PackingModel&, const PackingState&) override {}
+  StepOutcome place(const PackingModel& model, PackingState& state, const Placement& placement) override {
+    state.apply(model, placement);
+    return {};
+  }
+};
+
+}  // namespace opapack::packing

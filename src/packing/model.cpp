@@ -1,0 +1,76 @@
+#include "opapack/packing/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/parallel.hpp"
+
+namespace opapack::packing {
+namespace {
+
+void check_size(const char* field, double value) {
+  if (!std::isfinite(value) || value <= 0) {
+    throw_usage("container " + std::string(field) + " " + std::to_string(value) + " m must be a positive number");
+  }
+}
+
+}  // namespace
+
+int ContainerConfig::nx() const { return static_cast<int>(std::lround(width_m / cell_m)); }
+int ContainerConfig::ny() const { return static_cast<int>(std::lround(length_m / cell_m)); }
+
+void ContainerConfig::validate() const {
+  check_size("width", width_m);
+  check_size("length", length_m);
+  check_size("height", height_m);
+  check_size("cell size", cell_m);
+  if (z_step_m < 0 || !std::isfinite(z_step_m)) throw_usage("container z step " + std::to_string(z_step_m) + " m must be >= 0");
+  if (nx() < 1 || ny() < 1) throw_usage("container cell size " + std::to_string(cell_m) + " m is larger than the container");
+  if (nx() > 1024 || ny() > 1024) {
+    throw_usage("container grid " + std::to_string(nx()) + " x " + std::to_string(ny()) + " cells exceeds 1024 x 1024");
+  }
+}
+
+PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
+                           const std::vector<std::size_t>& catalog_indices, std::size_t workers)
+    : config_(config), catalog_(&catalog), indices_(catalog_indices) {
+  config_.validate();
+  if (indices_.empty()) {
+    indices_.resize(catalog.size());
+    std::iota(indices_.begin(), indices_.end(), std::size_t{0});
+  }
+  std::sort(indices_.begin(), indices_.end());
+  indices_.erase(std::unique(indices_.begin(), indices_.end()), indices_.end());
+  slot_.assign(catalog.size(), -1);
+  objects_.resize(indices_.size());
+  for (std::size_t k = 0; k < indices_.size(); ++k) {
+    if (indices_[k] >= catalog.size()) throw_internal("PackingModel: catalog index out of range");
+    slot_[indices_[k]] = static_cast<int>(k);
+  }
+  parallel_for(indices_.size(), workers, [&](std::size_t k, std::size_t) {
+    ObjectModel& m = objects_[k];
+    m.catalog_index = indices_[k];
+    m.object = &catalog.objects()[indices_[k]];
+    m.orientations = m.object->orientations(config_.cell_m);
+    if (m.orientations.size() > static_cast<std::size_t>(kMaxOrientations)) m.orientations.resize(kMaxOrientations);
+    for (const auto& part : m.object->convex_parts) {
+      m.part_shapes.emplace_back(geometry::convex_hull(part.vertices, m.object->source));
+    }
+    m.volume_m3 = m.object->mass.volume_m3;
+    m.weight_kg = m.object->weight_kg;
+  });
+}
+
+bool PackingModel::has(std::size_t catalog_index) const {
+  return catalog_index < slot_.size() && slot_[catalog_index] >= 0;
+}
+
+const ObjectModel& PackingModel::object(std::size_t catalog_index) const {
+  if (!has(catalog_index)) throw_internal("PackingModel: object " + std::to_string(catalog_index) + " is not in the model");
+  return objects_[static_cast<std::size_t>(slot_[catalog_index])];
+}
+
+}  // namespace opapack::packing

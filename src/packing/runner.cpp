@@ -1,0 +1,39 @@
+#include "opapack/packing/runner.hpp"
+
+#include <chrono>
+
+#include "opapack/core/error.hpp"
+
+namespace opapack::packing {
+
+EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
+                          Simulator& simulator, const EpisodeConfig& config) {
+  EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, 0, 0, false};
+  PackingState& state = result.final_state;
+  policy.reset(model, state);
+  simulator.reset(model, state);
+  result.decision_ms.reserve(sequence.size() + 1);
+  result.placements.reserve(sequence.size());
+  while (!state.buffer().empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    const Decision decision = policy.decide(model, state);
+    result.decision_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    if (decision.status == DecisionStatus::kNoPlacement) {
+      result.ended_by_no_fit = true;
+      break;
+    }
+    if (decision.buffer_slot >= state.buffer().size() ||
+        state.buffer()[decision.buffer_slot].object != decision.placement.object ||
+        !state.is_valid(model, decision.placement)) {
+      throw_internal("policy '" + policy.name() + "' returned an invalid placement");
+    }
+    const StepOutcome outcome = simulator.place(model, state, decision.placement);
+    result.fallen += outcome.fallen;
+    result.moved += outcome.moved;
+    result.placements.push_back(decision.placement);
+    state.consume(decision.buffer_slot);
+  }
+  return result;
+}
+
+}  // namespace opapack::packing

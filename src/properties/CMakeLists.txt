@@ -1,0 +1,1 @@
+opapack_module(properties SOURCES properties.cpp PUBLIC_DEPS opapack::core)

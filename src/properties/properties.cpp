@@ -1,0 +1,119 @@
+#include "opapack/properties/properties.hpp"
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/units.hpp"
+
+namespace opapack::properties {
+
+std::string_view flag_name(Flag flag) {
+  switch (flag) {
+    case Flag::kSoft: return "soft";
+    case Flag::kSharp: return "sharp";
+    case Flag::kFragile: return "fragile";
+    case Flag::kMedicine: return "medicine";
+    case Flag::kEdible: return "edible";
+    case Flag::kHouseholdChemical: return "household_chemical";
+    case Flag::kIgnition: return "ignition";
+    case Flag::kFlammable: return "flammable";
+  }
+  return "?";
+}
+
+std::optional<Flag> flag_from_name(std::string_view name) {
+  for (Flag f : kAllFlags) {
+    if (flag_name(f) == name) return f;
+  }
+  return std::nullopt;
+}
+
+bool Properties::get(Flag flag) const {
+  switch (flag) {
+    case Flag::kSoft: return soft;
+    case Flag::kSharp: return sharp;
+    case Flag::kFragile: return fragile;
+    case Flag::kMedicine: return medicine;
+    case Flag::kEdible: return edible;
+    case Flag::kHouseholdChemical: return household_chemical;
+    case Flag::kIgnition: return ignition;
+    case Flag::kFlammable: return flammable;
+  }
+  return false;
+}
+
+void Properties::set(Flag flag, bool value) {
+  switch (flag) {
+    case Flag::kSoft: soft = value; break;
+    case Flag::kSharp: sharp = value; break;
+    case Flag::kFragile: fragile = value; break;
+    case Flag::kMedicine: medicine = value; break;
+    case Flag::kEdible: edible = value; break;
+    case Flag::kHouseholdChemical: household_chemical = value; break;
+    case Flag::kIgnition: ignition = value; break;
+    case Flag::kFlammable: flammable = value; break;
+  }
+}
+
+const std::vector<Material>& material_table() {
+  static const std::vector<Material> table = {
+      {"air", 0, 0.0, false},       {"bread", 1, 0.3, true},     {"biscuit", 1, 0.4, true},
+      {"wood", 1, 0.4, false},      {"cardboard", 1, 0.6, false}, {"wax", 2, 0.9, true},
+      {"water", 2, 1.0, false},     {"fruits", 2, 1.0, true},    {"synthetic", 2, 1.1, false},
+      {"paper", 2, 1.2, false},     {"plastic", 2, 1.4, false},  {"glass", 3, 2.5, true},
+      {"clay", 3, 3.1, true},       {"ceramic", 4, 4.2, true},   {"steel", 5, 7.8, false},
+  };
+  return table;
+}
+
+const Material* find_material(std::string_view name) {
+  if (name == "synthetic (nylon)" || name == "nylon") name = "synthetic";
+  if (name == "fruit") name = "fruits";
+  for (const auto& m : material_table()) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+double mean_density_kg_m3(int level) {
+  static constexpr double kMeans[] = {0.0, 0.425, 1.1, 2.8, 4.2, 7.8};  // g/cm^3, the guide's figures
+  if (level < 0 || level > kMaxDensityLevel) {
+    throw_input("", "density_level " + std::to_string(level) + " is outside 0..5");
+  }
+  return kMeans[level] * kGramPerCm3;
+}
+
+double weight_kg(double volume_m3, int density_level) { return volume_m3 * mean_density_kg_m3(density_level); }
+
+void validate(const Properties& p, const std::string& source) {
+  if (p.density_level < 0 || p.density_level > kMaxDensityLevel) {
+    throw_input(source, "density_level " + std::to_string(p.density_level) + " is outside 0..5");
+  }
+  for (const std::string* material : {&p.outer_material, &p.inner_material}) {
+    if (!material->empty() && find_material(*material) == nullptr) {
+      throw_input(source, "unknown material '" + *material + "' (see the material table)");
+    }
+  }
+}
+
+const std::array<AvoidanceRule, 4>& avoidance_rules() {
+  static constexpr std::array<AvoidanceRule, 4> rules = {{
+      {"sharp_soft", Flag::kSharp, Flag::kSoft},
+      {"medicine_edible", Flag::kMedicine, Flag::kEdible},
+      {"chemical_edible", Flag::kHouseholdChemical, Flag::kEdible},
+      {"ignition_flammable", Flag::kIgnition, Flag::kFlammable},
+  }};
+  return rules;
+}
+
+unsigned avoidance_mask(const Properties& a, const Properties& b) {
+  unsigned mask = 0;
+  const auto& rules = avoidance_rules();
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    const auto& rule = rules[r];
+    if ((a.get(rule.first) && b.get(rule.second)) || (a.get(rule.second) && b.get(rule.first))) mask |= 1u << r;
+  }
+  return mask;
+}
+
+bool must_avoid(const Properties& a, const Properties& b) { return avoidance_mask(a, b) != 0; }
+
+}  // namespace opapack::properties
