@@ -1,1 +1,1 @@
-# filled in below
+opapack_module(eval SOURCES evaluation.cpp PUBLIC_DEPS opapack::packing)

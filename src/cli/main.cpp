@@ -1,0 +1,370 @@
+// The opapack command. It uses the public API of the library modules only.
+//
+// Exit codes: 0 success, 1 internal error, 2 usage error (bad option, unknown method or
+// subset), 3 bad input file or value, 4 an output could not be written.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "opapack/catalog/catalog.hpp"
+#include "opapack/catalog/catalog_io.hpp"
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/core/rng.hpp"
+#include "opapack/core/version.hpp"
+#include "opapack/eval/evaluation.hpp"
+#include "opapack/geometry/mesh_io.hpp"
+#include "opapack/properties/properties.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace opapack;
+
+namespace {
+
+struct CommonOptions {
+  std::vector<std::string> catalogs;  // extra catalog files
+  std::vector<double> container_cm = {32, 32, 30};
+  double cell_cm = 1.0;
+  bool json_output = false;
+};
+
+void add_catalog_option(CLI::App& app, CommonOptions& common) {
+  app.add_option("--catalog", common.catalogs, "Extra catalog file (.json or .csv); repeatable");
+}
+
+void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run) {
+  add_catalog_option(app, common);
+  app.add_option("--subset", run.subset, "kitchen, hardware_stationery, daily_necessities, all, or ycb once imported")
+      ->capture_default_str();
+  app.add_option("--seed", run.seed, "Seed of the sequence generator")->capture_default_str();
+  app.add_option("--sequence-length", run.sequence_length, "Objects per sequence")->capture_default_str();
+  app.add_option("--buffer", run.episode.buffer_size, "Objects visible at once (k)")->capture_default_str();
+  app.add_option("--physics", run.physics, "Physics mode: none")->capture_default_str();
+  app.add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
+      ->delimiter(',')->expected(3)->capture_default_str();
+  app.add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
+  app.add_option("--close-cm", run.metrics.close_distance_m, "Close-pair distance d_close in cm")
+      ->transform([](std::string s) { return std::to_string(std::stod(s) / 100.0); }, "", "")
+      ->default_str("1");
+}
+
+void apply_container(const CommonOptions& common, eval::RunConfig& run) {
+  run.container.width_m = common.container_cm[0] / 100.0;
+  run.container.length_m = common.container_cm[1] / 100.0;
+  run.container.height_m = common.container_cm[2] / 100.0;
+  run.container.cell_m = common.cell_cm / 100.0;
+}
+
+catalog::Catalog load_catalog(const CommonOptions& common) {
+  std::vector<fs::path> extra(common.catalogs.begin(), common.catalogs.end());
+  return catalog::load_default_catalog(extra);
+}
+
+// Refuses to write over a file that was given as an input.
+void check_output(const std::string& out, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const auto& in : inputs) {
+    if (fs::exists(out, ec) && fs::equivalent(out, in, ec)) throw_usage("output " + out + " is also an input; refusing to overwrite it");
+  }
+}
+
+std::string format_number(double v, int decimals = 3) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+
+json object_summary(const catalog::CatalogObject& o) {
+  json props = {{"density_level", o.properties.density_level},
+                {"outer_material", o.properties.outer_material},
+                {"inner_material", o.properties.inner_material}};
+  for (auto flag : properties::kAllFlags) props[std::string(properties::flag_name(flag))] = o.properties.get(flag);
+  const auto extent = o.mesh.bounds().extents();
+  return {{"id", o.id},
+          {"name", o.name},
+          {"category", o.category},
+          {"subset", o.subset},
+          {"properties", props},
+          {"volume_m3", o.mass.volume_m3},
+          {"weight_kg", o.weight_kg},
+          {"extent_m", {extent.x(), extent.y(), extent.z()}}};
+}
+
+json object_detail(const catalog::CatalogObject& o) {
+  json j = object_summary(o);
+  json poses = json::array();
+  for (const auto& p : o.poses) poses.push_back({{"probability", p.probability}, {"hull_facet", p.facet}});
+  j["source"] = o.source;
+  j["triangles"] = o.mesh.faces.size();
+  j["watertight"] = o.watertight;
+  j["mass_method"] = geometry::to_string(o.mass.method);
+  j["center_of_mass_m"] = {o.mass.center_of_mass_m.x(), o.mass.center_of_mass_m.y(), o.mass.center_of_mass_m.z()};
+  j["convex_parts"] = o.convex_parts.size();
+  j["decomposition"] = catalog::to_string(o.decomposition);
+  j["stable_poses"] = poses;
+  j["warnings"] = o.warnings;
+  if (o.measured_mass_kg) j["measured_mass_kg"] = *o.measured_mass_kg;
+  return j;
+}
+
+int cmd_catalog_list(const CommonOptions& common, const std::string& subset) {
+  const auto cat = load_catalog(common);
+  json list = json::array();
+  std::vector<std::size_t> indices;
+  if (subset.empty()) {
+    for (std::size_t i = 0; i < cat.size(); ++i) indices.push_back(i);
+  } else {
+    indices = cat.subset_indices(subset);
+  }
+  if (common.json_output) {
+    for (auto i : indices) list.push_back(object_summary(cat.objects()[i]));
+    std::cout << list.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%-28s %-20s %-16s %10s %9s  %s\n", "id", "subset", "category", "volume_cm3", "weight_kg", "name");
+  for (auto i : indices) {
+    const auto& o = cat.objects()[i];
+    std::printf("%-28s %-20s %-16s %10.1f %9.3f  %s\n", o.id.c_str(), o.subset.c_str(), o.category.c_str(),
+                o.mass.volume_m3 * 1e6, o.weight_kg, o.name.c_str());
+  }
+  return 0;
+}
+
+int cmd_catalog_show(const CommonOptions& common, const std::string& id) {
+  const auto cat = load_catalog(common);
+  const json j = object_detail(cat.at(id));
+  if (common.json_output) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << j["id"].get<std::string>() << ": " << j["name"].get<std::string>() << "\n";
+  for (const auto& key : {"category", "subset", "source", "decomposition", "mass_method"}) {
+    std::cout << "  " << key << ": " << j[key].get<std::string>() << "\n";
+  }
+  std::cout << "  volume: " << format_number(j["volume_m3"].get<double>() * 1e6, 1) << " cm^3, weight: "
+            << format_number(j["weight_kg"].get<double>()) << " kg, watertight: " << (j["watertight"].get<bool>() ? "yes" : "no")
+            << ", convex parts: " << j["convex_parts"] << ", stable poses: " << j["stable_poses"].size() << "\n";
+  std::cout << "  properties:";
+  for (const auto& [key, value] : j["properties"].items()) std::cout << " " << key << "=" << (value.is_string() ? value.get<std::string>() : value.dump());
+  std::cout << "\n";
+  for (const auto& w : j["warnings"]) std::cout << "  warning: " << w.get<std::string>() << "\n";
+  return 0;
+}
+
+// Share of random sequences (100 objects, 200 draws) that hold at least one avoidance pair.
+double avoidance_sequence_share(const catalog::Catalog& cat, const std::vector<std::size_t>& pool) {
+  Rng rng(1);
+  int with_pair = 0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<std::size_t> sequence(100);
+    for (auto& s : sequence) s = pool[rng.uniform_index(pool.size())];
+    bool found = false;
+    for (std::size_t a = 0; a < sequence.size() && !found; ++a) {
+      for (std::size_t b = a + 1; b < sequence.size() && !found; ++b) {
+        found = properties::must_avoid(cat.objects()[sequence[a]].properties, cat.objects()[sequence[b]].properties);
+      }
+    }
+    with_pair += found ? 1 : 0;
+  }
+  return static_cast<double>(with_pair) / trials;
+}
+
+int cmd_catalog_stats(const CommonOptions& common) {
+  const auto cat = load_catalog(common);
+  json subsets = json::object();
+  std::map<std::string, std::size_t> categories;
+  for (const auto& o : cat.objects()) ++categories[o.category];
+  for (const auto& [name, count] : cat.subset_counts()) {
+    const auto pool = cat.subset_indices(name);
+    json rates = json::object();
+    for (auto flag : properties::kAllFlags) {
+      std::size_t n = 0;
+      for (auto i : pool) n += cat.objects()[i].properties.get(flag) ? 1u : 0u;
+      rates[std::string(properties::flag_name(flag))] = static_cast<double>(n) / static_cast<double>(pool.size());
+    }
+    double vmin = 1e9, vmax = 0, wmin = 1e9, wmax = 0;
+    for (auto i : pool) {
+      vmin = std::min(vmin, cat.objects()[i].mass.volume_m3), vmax = std::max(vmax, cat.objects()[i].mass.volume_m3);
+      wmin = std::min(wmin, cat.objects()[i].weight_kg), wmax = std::max(wmax, cat.objects()[i].weight_kg);
+    }
+    std::set<std::string> subset_categories;
+    for (auto i : pool) subset_categories.insert(cat.objects()[i].category);
+    subsets[name] = {{"objects", count},
+                     {"categories", subset_categories.size()},
+                     {"property_rates", rates},
+                     {"volume_m3", {{"min", vmin}, {"max", vmax}}},
+                     {"weight_kg", {{"min", wmin}, {"max", wmax}}},
+                     {"sequences_with_avoidance_pair", avoidance_sequence_share(cat, pool)}};
+  }
+  const json stats = {{"objects", cat.size()}, {"subsets", subsets}, {"categories", categories}};
+  if (common.json_output) {
+    std::cout << stats.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%zu objects, %zu categories\n", cat.size(), categories.size());
+  std::printf("%-20s %8s %10s %8s %8s %8s %10s %12s\n", "subset", "objects", "categories", "fragile", "sharp", "soft",
+              "weight_kg", "avoid_pairs");
+  for (const auto& [name, s] : subsets.items()) {
+    std::printf("%-20s %8zu %10zu %7.0f%% %7.0f%% %7.0f%% %4.2f-%-5.2f %11.0f%%\n", name.c_str(), s["objects"].get<std::size_t>(),
+                s["categories"].get<std::size_t>(), 100 * s["property_rates"]["fragile"].get<double>(),
+                100 * s["property_rates"]["sharp"].get<double>(), 100 * s["property_rates"]["soft"].get<double>(),
+                s["weight_kg"]["min"].get<double>(), s["weight_kg"]["max"].get<double>(),
+                100 * s["sequences_with_avoidance_pair"].get<double>());
+  }
+  return 0;
+}
+
+int cmd_catalog_import(const std::string& ycb, const std::string& dir, std::string properties_csv, std::string out, bool force) {
+  if (ycb.empty() == dir.empty()) throw_usage("give exactly one of --ycb DIR or --dir DIR (with --properties CSV)");
+  catalog::Catalog imported;
+  std::vector<std::string> inputs;
+  if (!ycb.empty()) {
+    if (properties_csv.empty()) properties_csv = catalog::default_ycb_properties().string();
+    imported = catalog::import_ycb(ycb, properties_csv);
+    if (out.empty()) out = (catalog::data_home() / "catalogs" / "ycb.json").string();
+  } else {
+    if (properties_csv.empty()) throw_usage("--dir needs --properties CSV");
+    imported = catalog::import_folder(dir, properties_csv);
+    if (out.empty()) out = (catalog::data_home() / "catalogs" / "imported.json").string();
+  }
+  inputs.push_back(properties_csv);
+  check_output(out, inputs);
+  if (fs::exists(out) && !force) {
+    // Re-importing into the data home replaces opapack's own earlier import; elsewhere, ask.
+    const bool own = fs::path(out).parent_path() == catalog::data_home() / "catalogs";
+    if (!own) throw_usage("output " + out + " exists; pass --force to replace it");
+  }
+  catalog::save_catalog_json(imported, out);
+  std::size_t warnings = 0;
+  for (const auto& o : imported.objects()) warnings += o.warnings.size();
+  
+  std::printf("imported %zu objects into %s (%zu warnings; see 'opapack catalog show ID')\n", imported.size(), out.c_str(), warnings);
+  return 0;
+}
+
+int cmd_catalog_export(const CommonOptions& common, const std::string& id, const std::string& out) {
+  const auto cat = load_catalog(common);
+  geometry::save_obj(cat.at(id).mesh, out);
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const std::string& out) {
+  apply_container(common, run);
+  check_output(out, common.catalogs);
+  const auto cat = load_catalog(common);
+  const auto result = eval::run_pack(cat, run, method);
+  if (!out.empty()) write_json_file(out, eval::pack_json(cat, result));
+  const auto& m = result.metrics;
+  std::printf("%s on %s (seed %llu): packed %d of %d, compactness %.3f, avoidance %s (%d close pairs), "
+              "pressure on fragile %s kg, %.3f ms per decision\n",
+              method.c_str(), run.subset.c_str(), static_cast<unsigned long long>(run.seed), m.objects_packed,
+              m.sequence_length, m.compactness, m.avoidance_ok ? "ok" : "violated", m.close_avoidance_pairs,
+              std::isnan(m.pressure_fragile_kg) ? "n/a" : format_number(m.pressure_fragile_kg, 2).c_str(), m.decision_ms);
+  if (!out.empty()) std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+int cmd_eval(const CommonOptions& common, eval::EvalConfig config, const std::string& methods, const std::string& out) {
+  apply_container(common, config.run);
+  check_output(out, common.catalogs);
+  config.methods.clear();
+  std::stringstream list(methods);
+  for (std::string m; std::getline(list, m, ',');) {
+    if (!m.empty()) config.methods.push_back(m);
+  }
+  const auto cat = load_catalog(common);
+  const auto report = eval::run_evaluation(cat, config);
+  std::printf("%zu sequences of %zu objects from '%s', seed %llu, physics %s, %.1f s\n", config.sequences,
+              config.run.sequence_length, config.run.subset.c_str(), static_cast<unsigned long long>(config.run.seed),
+              config.run.physics.c_str(), report.wall_s);
+  std::fputs(eval::format_table(report).c_str(), stdout);
+  if (!out.empty()) {
+    write_json_file(out, eval::report_json(report));
+    std::printf("wrote %s\n", out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"opapack: object-property-aware robotic bin packing"};
+  app.set_version_flag("--version", std::string(version()) + " (" + git_commit() + ")");
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 success, 1 internal error, 2 usage error, 3 bad input, 4 output not written.");
+  CommonOptions common;
+
+  eval::RunConfig pack_run;
+  std::string pack_method = "hm", pack_out;
+  auto* pack = app.add_subcommand("pack", "Pack one sequence with one method and write the placements");
+  add_run_options(*pack, common, pack_run);
+  pack->add_option("--method", pack_method, "firstfit, dbl, minz or hm")->capture_default_str();
+  pack->add_option("--out", pack_out, "Result JSON file");
+
+  eval::EvalConfig eval_config;
+  std::string eval_methods = "firstfit,dbl,minz,hm", eval_out;
+  auto* evaluate = app.add_subcommand("eval", "Evaluate methods on the same seeded sequences");
+  add_run_options(*evaluate, common, eval_config.run);
+  evaluate->add_option("--methods", eval_methods, "Comma-separated methods")->capture_default_str();
+  evaluate->add_option("--sequences", eval_config.sequences, "Number of sequences")->capture_default_str();
+  evaluate->add_option("--workers", eval_config.workers, "Threads (0: one per core)")->capture_default_str();
+  evaluate->add_option("--out", eval_out, "Report JSON file");
+
+  auto* cat = app.add_subcommand("catalog", "List, inspect, import and export catalog objects");
+  cat->require_subcommand(1);
+  std::string list_subset, show_id, export_id, export_out, export_format = "obj";
+  auto* list = cat->add_subcommand("list", "List objects");
+  add_catalog_option(*list, common);
+  list->add_option("--subset", list_subset, "Only this subset");
+  list->add_flag("--json", common.json_output, "JSON output");
+  auto* show = cat->add_subcommand("show", "Show one object's properties and geometry");
+  add_catalog_option(*show, common);
+  show->add_option("id", show_id, "Object id")->required();
+  show->add_flag("--json", common.json_output, "JSON output");
+  auto* stats = cat->add_subcommand("stats", "Counts, property rates and ranges per subset");
+  add_catalog_option(*stats, common);
+  stats->add_flag("--json", common.json_output, "JSON output");
+  std::string import_ycb, import_dir, import_properties, import_out;
+  bool import_force = false;
+  auto* import = cat->add_subcommand("import", "Import a folder of meshes with a property CSV, or the YCB scans");
+  import->add_option("--ycb", import_ycb, "YCB folder (index.json and <id>/mesh.obj, hull_<k>.obj)");
+  import->add_option("--dir", import_dir, "Folder of mesh files (paths in the CSV are relative to it)");
+  import->add_option("--properties", import_properties, "Property CSV (default for --ycb: the project's data/ycb_properties.csv)");
+  import->add_option("--out", import_out, "Catalog JSON to write (default: <data home>/catalogs/<name>.json)");
+  import->add_flag("--force", import_force, "Replace an existing output file");
+  auto* exporter = cat->add_subcommand("export", "Write an object's mesh");
+  add_catalog_option(*exporter, common);
+  exporter->add_option("--id", export_id, "Object id")->required();
+  exporter->add_option("--format", export_format, "obj")->check(CLI::IsMember({"obj"}))->capture_default_str();
+  exporter->add_option("--out", export_out, "Output file")->required();
+
+  try {
+    app.parse(argc, argv);
+    if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
+    if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
+    if (*list) return cmd_catalog_list(common, list_subset);
+    if (*show) return cmd_catalog_show(common, show_id);
+    if (*stats) return cmd_catalog_stats(common);
+    if (*import) return cmd_catalog_import(import_ycb, import_dir, import_properties, import_out, import_force);
+    if (*exporter) return cmd_catalog_export(common, export_id, export_out);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : exit_code(ErrorKind::kUsage);  // CLI11 prints the message
+  } catch (const Error& e) {
+    std::fprintf(stderr, "opapack: error: %s\n", e.what());
+    return exit_code(e.kind());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "opapack: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,268 @@
+#include "opapack/eval/evaluation.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/parallel.hpp"
+#include "opapack/core/progress.hpp"
+#include "opapack/core/rng.hpp"
+#include "opapack/core/version.hpp"
+
+namespace opapack::eval {
+using nlohmann::json;
+
+std::vector<std::string> available_methods() { return packing::heuristic_names(); }
+
+std::unique_ptr<packing::Policy> make_policy(const std::string& method) { return packing::make_heuristic(method); }
+
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics) {
+  if (physics == "none") return std::make_unique<packing::NoPhysics>();
+  throw_usage("unknown physics mode '" + physics + "' (known: none)");
+}
+
+void RunConfig::validate() const {
+  container.validate();
+  if (sequence_length == 0 || sequence_length > 100000) {
+    throw_usage("sequence length " + std::to_string(sequence_length) + " must be in 1..100000");
+  }
+  if (episode.buffer_size == 0 || episode.buffer_size > 100) {
+    throw_usage("buffer size " + std::to_string(episode.buffer_size) + " must be in 1..100");
+  }
+  if (!(metrics.close_distance_m >= 0) || !std::isfinite(metrics.close_distance_m)) {
+    throw_usage("close distance " + std::to_string(metrics.close_distance_m) + " m must be >= 0");
+  }
+  make_simulator(physics);
+}
+
+std::uint64_t sequence_seed(std::uint64_t seed, std::size_t index) { return Rng::derive_seed(seed, index); }
+
+std::vector<std::size_t> make_run_sequence(const catalog::Catalog& catalog, const RunConfig& config, std::size_t index) {
+  Rng rng(sequence_seed(config.seed, index));
+  return packing::make_sequence(catalog.subset_indices(config.subset), config.sequence_length, rng);
+}
+
+namespace {
+
+// Objects of the subset that fit the empty container in some orientation; an error when none
+// does, since every sequence would end before it starts.
+void check_objects_fit(const packing::PackingModel& model, const std::string& subset) {
+  const auto& c = model.config();
+  for (std::size_t index : model.indices()) {
+    for (const auto& o : model.object(index).orientations) {
+      if (o.maps.nx <= c.nx() && o.maps.ny <= c.ny() && static_cast<double>(o.maps.height_m) <= c.height_m + 1e-5) return;
+    }
+  }
+  char size[96];
+  std::snprintf(size, sizeof size, "%.1f x %.1f x %.1f cm", c.width_m * 100, c.length_m * 100, c.height_m * 100);
+  throw_usage(std::string("container ") + size + " is too small for every object of subset '" + subset + "'");
+}
+
+MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMetrics> rows) {
+  MethodSummary s;
+  s.name = name;
+  double pressure = 0, decision_total = 0;
+  long decisions = 0;
+  std::size_t ok = 0;
+  for (const auto& m : rows) {
+    s.compactness += m.compactness;
+    s.objects_packed += m.objects_packed;
+    s.close_avoidance_pairs += m.close_avoidance_pairs;
+    ok += m.avoidance_ok ? 1 : 0;
+    if (!std::isnan(m.pressure_fragile_kg)) {
+      pressure += m.pressure_fragile_kg;
+      ++s.sequences_with_fragile;
+    }
+    decision_total += m.decision_ms * m.decisions;
+    decisions += m.decisions;
+  }
+  const auto n = static_cast<double>(std::max<std::size_t>(rows.size(), 1));
+  s.compactness /= n;
+  s.objects_packed /= n;
+  s.close_avoidance_pairs /= n;
+  s.avoidance_accuracy = static_cast<double>(ok) / n;
+  s.pressure_fragile_kg = s.sequences_with_fragile > 0 ? pressure / static_cast<double>(s.sequences_with_fragile) : 0.0;
+  s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
+  s.per_sequence = std::move(rows);
+  return s;
+}
+
+json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+json run_config_json(const RunConfig& c) {
+  return {{"subset", c.subset},
+          {"sequence_length", c.sequence_length},
+          {"seed", c.seed},
+          {"physics", c.physics},
+          {"buffer_size", c.episode.buffer_size},
+          {"close_distance_m", c.metrics.close_distance_m},
+          {"contact_tolerance_m", c.metrics.contact_tolerance_m},
+          {"container", {{"width_m", c.container.width_m}, {"length_m", c.container.length_m},
+                         {"height_m", c.container.height_m}, {"cell_m", c.container.cell_m},
+                         {"z_step_m", c.container.z_step()}}}};
+}
+
+}  // namespace
+
+json machine_json() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  return {{"host", host}, {"cores", std::thread::hardware_concurrency()}, {"compiler", "g++ " __VERSION__}};
+}
+
+EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config) {
+  config.run.validate();
+  if (config.methods.empty()) throw_usage("no methods given");
+  if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
+  for (const auto& m : config.methods) make_policy(m);  // reject unknown names before any work
+  const auto start = std::chrono::steady_clock::now();
+  const auto model = std::make_shared<packing::PackingModel>(catalog, config.run.container,
+                                                             catalog.subset_indices(config.run.subset), config.workers);
+  check_objects_fit(*model, config.run.subset);
+
+  EvalReport report;
+  report.config = config;
+  for (std::size_t i = 0; i < config.sequences; ++i) report.sequence_seeds.push_back(sequence_seed(config.run.seed, i));
+  const std::size_t workers = std::min(resolve_workers(config.workers), config.sequences);
+  // One policy and simulator per worker and method: they keep scratch between episodes.
+  std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
+  std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
+  for (std::size_t w = 0; w < workers; ++w) {
+    for (const auto& m : config.methods) policies[w].push_back(make_policy(m));
+    simulators[w] = make_simulator(config.run.physics);
+  }
+  std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
+                                                          std::vector<packing::SequenceMetrics>(config.sequences));
+  ProgressBar bar(config.sequences * config.methods.size(), "eval sequences x methods",
+                  config.progress && ProgressBar::stderr_is_terminal());
+  parallel_for(config.sequences, workers, [&](std::size_t i, std::size_t w) {
+    const auto sequence = make_run_sequence(catalog, config.run, i);
+    for (std::size_t m = 0; m < config.methods.size(); ++m) {
+      const auto episode = packing::run_episode(*model, sequence, *policies[w][m], *simulators[w], config.run.episode);
+      rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
+      bar.tick();
+    }
+  });
+  bar.finish();
+  for (std::size_t m = 0; m < config.methods.size(); ++m) report.methods.push_back(summarise(config.methods[m], std::move(rows[m])));
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+json metrics_json(const packing::SequenceMetrics& m) {
+  return {{"compactness", m.compactness},
+          {"objects_packed", m.objects_packed},
+          {"sequence_length", m.sequence_length},
+          {"close_pairs", m.close_pairs},
+          {"close_avoidance_pairs", m.close_avoidance_pairs},
+          {"avoidance_ok", m.avoidance_ok},
+          {"fragile_packed", m.fragile_packed},
+          {"pressure_fragile_kg", nan_to_null(m.pressure_fragile_kg)},
+          {"max_load_fragile_kg", m.max_load_fragile_kg},
+          {"decision_ms", m.decision_ms},
+          {"decisions", m.decisions},
+          {"fallen", m.fallen},
+          {"moved", m.moved}};
+}
+
+json report_json(const EvalReport& report) {
+  json methods = json::object();
+  for (const auto& s : report.methods) {
+    json rows = json::array();
+    for (std::size_t i = 0; i < s.per_sequence.size(); ++i) {
+      json row = metrics_json(s.per_sequence[i]);
+      row["index"] = i;
+      rows.push_back(row);
+    }
+    methods[s.name] = {{"compactness", s.compactness},
+                       {"avoidance_accuracy", s.avoidance_accuracy},
+                       {"pressure_fragile_kg", s.pressure_fragile_kg},
+                       {"objects_packed", s.objects_packed},
+                       {"decision_ms", s.decision_ms},
+                       {"close_avoidance_pairs", s.close_avoidance_pairs},
+                       {"sequences_with_fragile", s.sequences_with_fragile},
+                       {"sequences", rows}};
+  }
+  json seeds = json::array();
+  for (std::size_t i = 0; i < report.sequence_seeds.size(); ++i) seeds.push_back({{"index", i}, {"seed", report.sequence_seeds[i]}});
+  return {{"format", "opapack-eval-report"},
+          {"version", 1},
+          {"opapack_version", version()},
+          {"commit", git_commit()},
+          {"seed", report.config.run.seed},
+          {"sequences", report.config.sequences},
+          {"methods_order", report.config.methods},
+          {"config", run_config_json(report.config.run)},
+          {"machine", machine_json()},
+          {"units", {{"pressure_fragile_kg", "kg"}, {"decision_ms", "ms"}, {"compactness", "fraction of container volume"}}},
+          {"sequence_seeds", seeds},
+          {"methods", methods}};
+}
+
+std::string format_table(const EvalReport& report) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s %12s %12s %16s %10s %14s\n", "method", "compactness", "avoid. acc.",
+                "press. frag (kg)", "packed", "decision (ms)");
+  out += line;
+  for (const auto& s : report.methods) {
+    std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f\n", s.name.c_str(), s.compactness,
+                  100 * s.avoidance_accuracy, s.pressure_fragile_kg, s.objects_packed, s.decision_ms);
+    out += line;
+  }
+  return out;
+}
+
+PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
+  config.validate();
+  auto policy = make_policy(method);
+  auto simulator = make_simulator(config.physics);
+  auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset));
+  check_objects_fit(*model, config.subset);
+  auto sequence = make_run_sequence(catalog, config, 0);
+  auto episode = packing::run_episode(*model, sequence, *policy, *simulator, config.episode);
+  const auto metrics = packing::compute_metrics(*model, episode, config.metrics);
+  return PackResult{config, method, std::move(model), std::move(sequence), std::move(episode), metrics};
+}
+
+json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
+  json placements = json::array();
+  const double cell = result.config.container.cell_m;
+  for (const auto& placed : result.episode.final_state.placed()) {
+    const auto& p = placed.placement;
+    const auto& object = catalog.objects()[p.object];
+    const auto& orientation = result.model->object(p.object).orientations[static_cast<std::size_t>(p.orientation)];
+    const Eigen::Quaterniond q(placed.pose.linear());
+    const Eigen::Vector3d t = placed.pose.translation();
+    placements.push_back({{"object", object.id},
+                          {"name", object.name},
+                          {"orientation", p.orientation},
+                          {"stable_pose", orientation.pose},
+                          {"yaw_deg", orientation.yaw * 45},
+                          {"cell", {p.x, p.y}},
+                          {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
+                          {"z_m", static_cast<double>(p.z_m)},
+                          {"pose", {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}}});
+  }
+  json sequence = json::array();
+  for (std::size_t index : result.sequence) sequence.push_back(catalog.objects()[index].id);
+  json out = {{"format", "opapack-pack-result"},
+              {"version", 1},
+              {"opapack_version", version()},
+              {"commit", git_commit()},
+              {"method", result.method},
+              {"seed", result.config.seed},
+              {"config", run_config_json(result.config)},
+              {"sequence", sequence},
+              {"placements", placements},
+              {"ended_by_no_fit", result.episode.ended_by_no_fit},
+              {"metrics", metrics_json(result.metrics)}};
+  return out;
+}
+
+}  // namespace opapack::eval

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// Evaluation: several methods on the same seeded sequences, in parallel, with a JSON report
+/// and a printed table. Also the single-sequence `pack` run and its result file.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "opapack/catalog/catalog.hpp"
+#include "opapack/packing/metrics.hpp"
+
+namespace opapack::eval {
+
+/// Method names this build can run, in the order of the method table.
+std::vector<std::string> available_methods();
+/// A fresh policy for a method name. @throws Error(kUsage) naming the method and the known ones.
+std::unique_ptr<packing::Policy> make_policy(const std::string& method);
+/// Physics modes this build has ("none"). @throws Error(kUsage) for any other name.
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics);
+
+struct RunConfig {
+  std::string subset = "all";
+  std::size_t sequence_length = 100;
+  std::uint64_t seed = 0;
+  std::string physics = "none";
+  packing::ContainerConfig container;
+  packing::EpisodeConfig episode;
+  packing::MetricsConfig metrics;
+  /// @throws Error(kUsage) naming the field and value when out of range.
+  void validate() const;
+};
+
+struct EvalConfig {
+  RunConfig run;
+  std::vector<std::string> methods = {"firstfit", "dbl", "minz", "hm"};
+  std::size_t sequences = 200;
+  std::size_t workers = 0;    ///< 0: one per core
+  bool progress = true;       ///< a progress bar on stderr when it is a terminal
+};
+
+struct MethodSummary {
+  std::string name;
+  double compactness = 0;
+  double avoidance_accuracy = 0;   ///< share of sequences with no close avoidance pair
+  double pressure_fragile_kg = 0;  ///< mean over sequences that packed a fragile object
+  double objects_packed = 0;
+  double decision_ms = 0;          ///< mean over all decisions
+  double close_avoidance_pairs = 0;
+  std::size_t sequences_with_fragile = 0;
+  std::vector<packing::SequenceMetrics> per_sequence;
+};
+
+struct EvalReport {
+  EvalConfig config;
+  std::vector<std::uint64_t> sequence_seeds;
+  std::vector<MethodSummary> methods;
+  double wall_s = 0;
+};
+
+/// The seed of sequence `index` of a run seeded with `seed`: sequences do not depend on the
+/// number of workers or on which methods run.
+std::uint64_t sequence_seed(std::uint64_t seed, std::size_t index);
+/// The object sequence for a run's sequence `index` (catalog indices).
+std::vector<std::size_t> make_run_sequence(const catalog::Catalog& catalog, const RunConfig& config, std::size_t index);
+
+/// Runs every method on `sequences` sequences. @throws Error(kUsage) for a bad config or method.
+EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config);
+/// The report as JSON: methods.<name>.{compactness, avoidance_accuracy, pressure_fragile_kg,
+/// objects_packed, decision_ms, ..., sequences: [...]}, config, seed, commit, host.
+nlohmann::json report_json(const EvalReport& report);
+/// A fixed-width table of the method summaries.
+std::string format_table(const EvalReport& report);
+
+struct PackResult {
+  RunConfig config;
+  std::string method;
+  std::shared_ptr<const packing::PackingModel> model;
+  std::vector<std::size_t> sequence;
+  packing::EpisodeResult episode;
+  packing::SequenceMetrics metrics;
+};
+/// Packs sequence 0 of `config` with one method.
+PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method);
+/// Every placement (object id, orientation, cells, metres, pose) and the metrics.
+nlohmann::json pack_json(const catalog::Catalog& catalog, const PackResult& result);
+
+/// The metrics of one sequence as JSON (NaN pressure written as null).
+nlohmann::json metrics_json(const packing::SequenceMetrics& m);
+/// Host name, core count, compiler: recorded in reports and benchmarks.
+nlohmann::json machine_json();
+
+}  // namespace opapack::eval
