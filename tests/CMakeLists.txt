@@ -1,1 +1,35 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
 
+add_library(opapack_test_support STATIC support/test_support.cpp)
+target_include_directories(opapack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(opapack_test_support PUBLIC opapack::catalog GTest::gtest)
+opapack_set_warnings(opapack_test_support)
+
+set(OPAPACK_YCB_DIR "${PROJECT_SOURCE_DIR}/../shared/datasets/ycb" CACHE PATH "YCB meshes for the tests that need them")
+target_compile_definitions(opapack_test_support PRIVATE OPAPACK_BINARY="$<TARGET_FILE:opapack>" OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}")
+
+# One test program per module, tests/<module>/*.cpp.
+function(opapack_test module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  set(name test_${module})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} opapack_test_support GTest::gtest_main rapidcheck_gtest rapidcheck)
+  target_compile_definitions(${name} PRIVATE
+    OPAPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}"
+    OPAPACK_BINARY="$<TARGET_FILE:opapack>")
+  opapack_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+opapack_test(core LIBS opapack::core)
+opapack_test(geometry LIBS opapack::geometry)
+opapack_test(properties LIBS opapack::properties)
+opapack_test(catalog LIBS opapack::catalog)
+opapack_test(packing LIBS opapack::packing)
+opapack_test(eval LIBS opapack::eval)
+opapack_test(cli LIBS opapack::eval)
+add_dependencies(test_cli opapack)

@@ -8,6 +8,10 @@
 
 namespace opapack::catalog {
 
+namespace {
+constexpr double kScale = 1000.0;
+}  // namespace
+
 DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::string& source, int max_parts) {
   DecompositionResult result;
   std::vector<HACD::Vec3<HACD::Real>> points;
@@ -23,14 +27,16 @@ DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::str
     hacd.SetNPoints(points.size());
     hacd.SetTriangles(triangles.data());
     hacd.SetNTriangles(triangles.size());
+    hacd.SetScaleFactor(kScale);
     hacd.SetCompacityWeight(0.1);
     hacd.SetVolumeWeight(0.0);
     hacd.SetNClusters(min_clusters);
     hacd.SetNVerticesPerCH(64);
     hacd.SetConcavity(concavity);
-    hacd.SetAddExtraDistPoints(false);
+    // Face sample points let HACD see concavity on coarse meshes, whose vertices alone miss it.
+    hacd.SetAddExtraDistPoints(true);
     hacd.SetAddNeighboursDistPoints(false);
-    hacd.SetAddFacesPoints(false);
+    hacd.SetAddFacesPoints(true);
     std::vector<geometry::TriangleMesh> parts;
     if (!hacd.Compute()) return parts;
     for (std::size_t c = 0; c < hacd.GetNClusters(); ++c) {
@@ -48,7 +54,8 @@ DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::str
     return parts;
   };
   const auto limit = static_cast<std::size_t>(max_parts);
-  result.parts = run(1, 0.01 * mesh.bounds().extents().maxCoeff());
+  // HACD normalises the mesh to kScale units; the concavity limit is 2% of the object's size.
+  result.parts = run(1, 0.02 * kScale);
   if (result.parts.size() > limit) result.parts = run(limit, 1e30);
   if (!result.parts.empty() && result.parts.size() <= limit) {
     result.method = Decomposition::kHacd;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 namespace opapack::geometry {
@@ -68,7 +69,7 @@ double min_area_rectangle_angle(const std::vector<Eigen::Vector2d>& points) {
 }
 
 std::vector<StablePose> stable_poses(const ConvexHull& hull, const Eigen::Vector3d& center_of_mass, int max_poses,
-                                     double margin_fraction) {
+                                     double margin_fraction, double merge_angle_rad) {
   const double margin = margin_fraction * hull.mesh.bounds().extents().maxCoeff();
   std::vector<StablePose> poses;
   for (std::size_t f = 0; f < hull.facets.size(); ++f) {
@@ -99,6 +100,34 @@ std::vector<StablePose> stable_poses(const ConvexHull& hull, const Eigen::Vector
     pose.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * rest;
     poses.push_back(pose);
   }
+  // Stable facets whose normals are within merge_angle of each other (the strips of a
+  // faceted cylinder, the facets of a scan's flat side) are one resting pose: single linkage,
+  // represented by the cluster's most probable facet, with the cluster's summed probability.
+  std::vector<int> cluster(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) cluster[i] = static_cast<int>(i);
+  std::function<int(int)> root = [&](int i) { return cluster[static_cast<std::size_t>(i)] == i ? i : cluster[static_cast<std::size_t>(i)] = root(cluster[static_cast<std::size_t>(i)]); };
+  const double cos_merge = std::cos(merge_angle_rad);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    for (std::size_t j = i + 1; j < poses.size(); ++j) {
+      const Eigen::Vector3d& ni = hull.facets[static_cast<std::size_t>(poses[i].facet)].normal;
+      const Eigen::Vector3d& nj = hull.facets[static_cast<std::size_t>(poses[j].facet)].normal;
+      if (ni.dot(nj) >= cos_merge) cluster[static_cast<std::size_t>(root(static_cast<int>(i)))] = root(static_cast<int>(j));
+    }
+  }
+  std::vector<StablePose> merged;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (root(static_cast<int>(i)) != static_cast<int>(i)) continue;
+    StablePose best = poses[i];
+    double total = 0;
+    for (std::size_t j = 0; j < poses.size(); ++j) {
+      if (root(static_cast<int>(j)) != static_cast<int>(i)) continue;
+      total += poses[j].probability;
+      if (poses[j].probability > best.probability) best = poses[j];
+    }
+    best.probability = total;
+    merged.push_back(best);
+  }
+  poses = std::move(merged);
   std::stable_sort(poses.begin(), poses.end(),
                    [](const StablePose& a, const StablePose& b) { return a.probability > b.probability; });
   if (poses.size() > static_cast<std::size_t>(max_poses)) poses.resize(static_cast<std::size_t>(max_poses));

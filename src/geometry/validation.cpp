@@ -22,8 +22,8 @@ void check_finite(const TriangleMesh& mesh, const std::string& source) {
     const auto& v = mesh.vertices[i];
     for (int axis = 0; axis < 3; ++axis) {
       if (!std::isfinite(v[axis])) {
-        char buffer[64];
-        std::snprintf(buffer, sizeof buffer, "%g", v[axis]);
+        char buffer[128];
+        std::snprintf(buffer, sizeof buffer, "%g, %g, %g", v.x(), v.y(), v.z());
         throw_input(source, "vertex " + std::to_string(i) + " has a non-finite coordinate (" + buffer + ")");
       }
     }

@@ -40,7 +40,7 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
   out.clear();
   const int nx = state.nx(), ny = state.ny();
   const double step = model.config().z_step();
-  std::vector<float> z(state.heightmap().size(), kInvalidZ);
+  std::vector<float> z(state.heightmap().size(), 0.0f);
   std::vector<int> level(z.size());
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Point> simplified, vertices;
@@ -49,13 +49,14 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
     const auto& maps = om.orientations[o].maps;
     const CellRect range = offset_range(nx, ny, maps);
     if (range.empty()) continue;
-    evaluate_offsets(state.heightmap(), ny, model.config().height_m, maps, range, z.data(), nullptr);
+    evaluate_offsets(state.heightmap(), ny, om.footprints[o], range, z.data(), nullptr);
+    const float limit = z_limit(model.config().height_m, maps);
     // Quantise; a 1-cell zero border lets contours touching the grid edge close properly.
     std::vector<int> levels;
     for (int x = range.x0; x < range.x1; ++x) {
       for (int y = range.y0; y < range.y1; ++y) {
         const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
-        level[k] = z[k] == kInvalidZ ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
+        level[k] = z[k] > limit ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
         if (level[k] >= 0) levels.push_back(level[k]);
       }
     }

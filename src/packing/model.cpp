@@ -28,7 +28,9 @@ void ContainerConfig::validate() const {
   check_size("height", height_m);
   check_size("cell size", cell_m);
   if (z_step_m < 0 || !std::isfinite(z_step_m)) throw_usage("container z step " + std::to_string(z_step_m) + " m must be >= 0");
-  if (nx() < 1 || ny() < 1) throw_usage("container cell size " + std::to_string(cell_m) + " m is larger than the container");
+  if (cell_m > width_m || cell_m > length_m) {
+    throw_usage("container cell size " + std::to_string(cell_m) + " m is larger than the container");
+  }
   if (nx() > 1024 || ny() > 1024) {
     throw_usage("container grid " + std::to_string(nx()) + " x " + std::to_string(ny()) + " cells exceeds 1024 x 1024");
   }
@@ -56,6 +58,17 @@ PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfi
     m.object = &catalog.objects()[indices_[k]];
     m.orientations = m.object->orientations(config_.cell_m);
     if (m.orientations.size() > static_cast<std::size_t>(kMaxOrientations)) m.orientations.resize(kMaxOrientations);
+    for (const auto& o : m.orientations) {
+      FootprintCells f;
+      for (int i = 0; i < o.maps.nx; ++i) {
+        for (int j = 0; j < o.maps.ny; ++j) {
+          if (!o.maps.covers(i, j)) continue;
+          f.cells.push_back({i, j, o.maps.bottom[o.maps.index(i, j)], o.maps.top[o.maps.index(i, j)]});
+          f.sum_top += f.cells.back().top;
+        }
+      }
+      m.footprints.push_back(std::move(f));
+    }
     for (const auto& part : m.object->convex_parts) {
       m.part_shapes.emplace_back(geometry::convex_hull(part.vertices, m.object->source));
     }

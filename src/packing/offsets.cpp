@@ -8,42 +8,48 @@ CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps) {
   return {0, 0, std::max(0, nx - maps.nx + 1), std::max(0, ny - maps.ny + 1)};
 }
 
-CellRect affected_offsets(int nx, int ny, const geometry::HeightMaps& maps, const CellRect& changed) {
-  const CellRect all = offset_range(nx, ny, maps);
-  return {std::max(all.x0, changed.x0 - maps.nx + 1), std::max(all.y0, changed.y0 - maps.ny + 1),
-          std::min(all.x1, changed.x1), std::min(all.y1, changed.y1)};
+float z_limit(double lid_m, const geometry::HeightMaps& maps) {
+  return static_cast<float>(lid_m + 1e-5) - maps.height_m;
 }
 
-void evaluate_offsets(const std::vector<float>& hc, int ny, double lid_m, const geometry::HeightMaps& maps,
-                      const CellRect& offsets, float* z, float* increase) {
-  // Compare in float against the lid less the object's height, with 10 um of slack for rounding.
-  const float limit = static_cast<float>(lid_m + 1e-5) - maps.height_m;
-  const int fx = maps.nx, fy = maps.ny;
-  const float* bottom = maps.bottom.data();
-  const float* top = maps.top.data();
+void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+                      float* z, float* covered_sum) {
+  const int y0 = offsets.y0, count = offsets.y1 - offsets.y0;
+  if (offsets.empty()) return;
   for (int x = offsets.x0; x < offsets.x1; ++x) {
-    for (int y = offsets.y0; y < offsets.y1; ++y) {
-      const float* base = hc.data() + static_cast<std::ptrdiff_t>(x) * ny + y;
-      float height = 0.0f;
-      for (int i = 0; i < fx; ++i) {
-        const float* row = base + static_cast<std::ptrdiff_t>(i) * ny;
-        const float* b = bottom + static_cast<std::ptrdiff_t>(i) * fy;
-        for (int j = 0; j < fy; ++j) height = std::max(height, row[j] - b[j]);
+    float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny + y0;
+    std::fill(zrow, zrow + count, 0.0f);
+    float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny + y0 : nullptr;
+    if (srow) std::fill(srow, srow + count, 0.0f);
+    for (const FootprintCell& c : footprint.cells) {
+      const float* src = hc.data() + static_cast<std::ptrdiff_t>(x + c.i) * ny + y0 + c.j;
+      const float b = c.bottom;
+      for (int k = 0; k < count; ++k) zrow[k] = std::max(zrow[k], src[k] - b);
+      if (srow) {
+        for (int k = 0; k < count; ++k) srow[k] += src[k];
       }
-      const std::ptrdiff_t out = static_cast<std::ptrdiff_t>(x) * ny + y;
-      if (height > limit) {
-        z[out] = kInvalidZ;
-        continue;
-      }
-      z[out] = height;
-      if (increase != nullptr) {
-        float sum = 0.0f;
-        for (int i = 0; i < fx; ++i) {
-          const float* row = base + static_cast<std::ptrdiff_t>(i) * ny;
-          const float* t = top + static_cast<std::ptrdiff_t>(i) * fy;
-          for (int j = 0; j < fy; ++j) sum += std::max(0.0f, height + t[j] - row[j]);
-        }
-        increase[out] = sum;
+    }
+  }
+}
+
+void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
+                    const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum) {
+  for (const FootprintCell& c : footprint.cells) {
+    // Offsets whose covered cell (i, j) falls inside the changed rectangle.
+    const int x0 = std::max(offsets.x0, changed.x0 - c.i), x1 = std::min(offsets.x1, changed.x1 - c.i);
+    const int y0 = std::max(offsets.y0, changed.y0 - c.j), y1 = std::min(offsets.y1, changed.y1 - c.j);
+    if (x0 >= x1 || y0 >= y1) continue;
+    const int count = y1 - y0;
+    const float b = c.bottom;
+    for (int x = x0; x < x1; ++x) {
+      const std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(x + c.i) * ny + y0 + c.j;
+      const float* src = hc.data() + cell;
+      float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny + y0;
+      for (int k = 0; k < count; ++k) zrow[k] = std::max(zrow[k], src[k] - b);
+      if (covered_sum) {
+        const float* old = old_hc.data() + cell;
+        float* srow = covered_sum + static_cast<std::ptrdiff_t>(x) * ny + y0;
+        for (int k = 0; k < count; ++k) srow[k] += src[k] - old[k];
       }
     }
   }

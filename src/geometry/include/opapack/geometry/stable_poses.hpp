@@ -21,10 +21,13 @@ struct StablePose {
 
 /// At most `max_poses` stable poses, most probable first. A facet counts as stable when the
 /// projected centre of mass lies inside it by more than `margin_fraction` of the hull's
-/// largest extent (the "strictly inside" of the definition, robust to rounding).
+/// largest extent (the "strictly inside" of the definition, robust to rounding). Stable
+/// facets whose normals chain within `merge_angle_rad` (default 25 degrees) are one pose: the
+/// strips of a faceted cylinder's side are one "lying" pose, not 24.
 /// Returns an empty list only for a centre of mass outside the hull.
 std::vector<StablePose> stable_poses(const ConvexHull& hull, const Eigen::Vector3d& center_of_mass,
-                                     int max_poses = 4, double margin_fraction = 1e-3);
+                                     int max_poses = 4, double margin_fraction = 1e-3,
+                                     double merge_angle_rad = 25.0 * 3.14159265358979323846 / 180.0);
 
 /// Angle (radians) that turns the minimum-area bounding rectangle of 2-D points to the axes.
 double min_area_rectangle_angle(const std::vector<Eigen::Vector2d>& points);

@@ -31,7 +31,8 @@ struct MeshReport {
   std::vector<std::string> warnings;   ///< one line each, naming the source
 };
 
-/// @throws Error(kInput) "<source>: vertex <i> has a non-finite coordinate (<value>)".
+/// @throws Error(kInput) "<source>: vertex <i> has a non-finite coordinate (<x>, <y>, <z>)".
+/// Loaders may renumber vertices, so the coordinates are what locates it in the file.
 void check_finite(const TriangleMesh& mesh, const std::string& source);
 
 /// Validates a mesh read from `source`.

@@ -16,10 +16,24 @@ namespace opapack::packing {
 /// Upper bound on merged orientations per object: 4 poses x 8 yaws.
 inline constexpr int kMaxOrientations = 32;
 
+/// A covered cell of an orientation's footprint, for loops that skip empty cells.
+struct FootprintCell {
+  int i = 0, j = 0;   ///< cell within the footprint
+  float bottom = 0;   ///< metres above the object's lowest point
+  float top = 0;
+};
+
+/// An orientation's covered cells, row by row (increasing i, then j).
+struct FootprintCells {
+  std::vector<FootprintCell> cells;
+  float sum_top = 0;  ///< sum of top over the covered cells, metres
+};
+
 struct ObjectModel {
   std::size_t catalog_index = 0;
   const catalog::CatalogObject* object = nullptr;
   std::vector<geometry::Orientation> orientations;  ///< maps at the container's cell size
+  std::vector<FootprintCells> footprints;           ///< per orientation
   std::vector<geometry::ConvexShape> part_shapes;   ///< convex parts, object frame, for distances
   double volume_m3 = 0;
   double weight_kg = 0;

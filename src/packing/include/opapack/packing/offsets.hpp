@@ -1,29 +1,38 @@
 #pragma once
 /// @file
-/// Placement height and heightmap increase over a range of footprint offsets of one
-/// orientation: the inner loop shared by the heuristics and the candidate generator.
-/// Output arrays are nx x ny (container grid), value for offset (x, y) at x * ny + y.
+/// Placement height and covered-height sums over the footprint offsets of one orientation: the
+/// inner loops shared by the heuristics and the candidate generator. Output arrays are
+/// nx x ny (the container grid); the value for offset (x, y) is at x * ny + y.
+///
+/// The loops run over the footprint's covered cells outside and the offsets' y inside, so the
+/// inner loop is an element-wise max/add over contiguous floats that the compiler vectorises.
 
 #include <limits>
 #include <vector>
 
-#include "opapack/geometry/raster.hpp"
+#include "opapack/packing/model.hpp"
 #include "opapack/packing/state.hpp"
 
 namespace opapack::packing {
 
-/// Marks an offset whose placement would rise above the lid.
-inline constexpr float kInvalidZ = std::numeric_limits<float>::infinity();
-
 /// All offsets that keep the footprint inside the grid (empty when it does not fit at all).
 CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps);
-/// Offsets whose footprint overlaps the cells `changed`, within offset_range().
-CellRect affected_offsets(int nx, int ny, const geometry::HeightMaps& maps, const CellRect& changed);
 
-/// Fills z[x * ny + y] for offsets in `offsets` with the placement height, or kInvalidZ when
-/// z + height exceeds `lid_m`. When `increase` is not null it also gets the hm score: the sum
-/// over footprint cells of max(0, z + top - hc), metres. Allocates nothing.
-void evaluate_offsets(const std::vector<float>& hc, int ny, double lid_m, const geometry::HeightMaps& maps,
-                      const CellRect& offsets, float* z, float* increase);
+/// The highest placement height z that keeps an orientation under the lid (z + height <= lid),
+/// with 10 um of slack for float rounding.
+float z_limit(double lid_m, const geometry::HeightMaps& maps);
+
+/// Fills z[x * ny + y] with the raw placement height max(hc - bottom) for every offset in
+/// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells. The
+/// hm increase of a placement is then cells * z + sum_top - covered_sum (every covered cell
+/// ends at z + top >= hc). Allocates nothing.
+void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+                      float* z, float* covered_sum);
+
+/// Brings z and covered_sum up to date after the heightmap rose from `old_hc` to `hc` inside
+/// `changed` only (every cell of hc >= old_hc there). Work is |changed| x covered cells rather
+/// than offsets x covered cells. Allocates nothing.
+void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
+                    const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum);
 
 }  // namespace opapack::packing

@@ -1,0 +1,187 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "opapack/catalog/catalog.hpp"
+#include "opapack/catalog/catalog_io.hpp"
+#include "opapack/catalog/decomposition.hpp"
+#include "opapack/core/error.hpp"
+#include "opapack/geometry/mesh_io.hpp"
+#include "opapack/geometry/validation.hpp"
+#include "test_support.hpp"
+
+namespace opapack::catalog {
+namespace {
+
+using geometry::TriangleMesh;
+
+// An L-shaped prism (3 x 3 cm outline, 1 cm thick arms, 2 cm tall) as one closed surface.
+TriangleMesh l_prism() {
+  const double outline[6][2] = {{0, 0}, {0.03, 0}, {0.03, 0.01}, {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
+  TriangleMesh mesh;
+  for (double z : {0.0, 0.02}) {
+    for (const auto& p : outline) mesh.vertices.emplace_back(p[0], p[1], z);
+  }
+  const int cap[4][3] = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}};
+  for (const auto& t : cap) {
+    mesh.faces.push_back({t[0], t[2], t[1]});          // bottom faces down
+    mesh.faces.push_back({t[0] + 6, t[1] + 6, t[2] + 6});  // top faces up
+  }
+  for (int k = 0; k < 6; ++k) {
+    const int a = k, b = (k + 1) % 6;
+    mesh.faces.push_back({a, b, b + 6});
+    mesh.faces.push_back({a, b + 6, a + 6});
+  }
+  return mesh;
+}
+
+TEST(Builtin, EveryObjectIsValidWithExactParts) {
+  const Catalog catalog = builtin_catalog();
+  EXPECT_GE(catalog.size(), 36u);
+  std::set<std::string> ids;
+  for (const auto& o : catalog.objects()) {
+    EXPECT_TRUE(ids.insert(o.id).second) << o.id;
+    EXPECT_TRUE(o.watertight) << o.id;
+    EXPECT_TRUE(o.warnings.empty()) << o.id;
+    EXPECT_EQ(o.decomposition, Decomposition::kConstructed);
+    double parts = 0;
+    for (const auto& p : o.convex_parts) parts += geometry::surface_mass_properties(p).volume_m3;
+    EXPECT_NEAR(parts, o.mass.volume_m3, 1e-9 + 1e-6 * o.mass.volume_m3) << o.id << ": parts overlap or miss";
+    EXPECT_FALSE(o.poses.empty()) << o.id;
+    EXPECT_NEAR(o.weight_kg, o.mass.volume_m3 * properties::mean_density_kg_m3(o.properties.density_level), 1e-12);
+    EXPECT_FALSE(o.orientations(0.01).empty()) << o.id;
+  }
+  for (const char* subset : {"kitchen", "hardware_stationery", "daily_necessities"}) {
+    EXPECT_GE(catalog.subset_indices(subset).size(), 12u) << subset;
+  }
+  EXPECT_EQ(catalog.subset_indices("all").size(), catalog.size());
+  EXPECT_THROW(catalog.subset_indices("garden"), Error);
+}
+
+TEST(Builtin, IsDeterministic) {
+  const Catalog a = builtin_catalog(), b = builtin_catalog();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.objects()[i].mesh.vertices, b.objects()[i].mesh.vertices);
+    EXPECT_EQ(a.objects()[i].mass.volume_m3, b.objects()[i].mass.volume_m3);
+  }
+}
+
+TEST(Decomposition, HacdSplitsAnLShape) {
+  const TriangleMesh l = l_prism();
+  ASSERT_TRUE(geometry::validate_mesh(l, "l").watertight());
+  const DecompositionResult result = decompose(l, "l.obj");
+  EXPECT_EQ(result.method, Decomposition::kHacd);
+  EXPECT_GE(result.parts.size(), 2u);
+  // The parts cover the L and stay close to it (5 cm x 2 cm... = 10 cm^3 solid).
+  const auto voxel = geometry::voxelised_mass_properties(result.parts, 64);
+  EXPECT_GT(voxel.volume_m3, 0.95 * 10e-6);
+  EXPECT_LT(voxel.volume_m3, 1.3 * 10e-6);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kHeader = "id,name,category,subset,mesh,soft,sharp,fragile,density_level,medicine,edible,household_chemical,ignition,flammable,outer_material,inner_material\n";
+
+TEST(CatalogFiles, CsvImportDecomposesAndValidates) {
+  test::TempDir dir;
+  geometry::save_obj(l_prism(), dir / "meshes" / "bracket.obj");
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), dir / "meshes" / "box.obj");
+  test::write_file(dir / "props.csv", std::string(kHeader) +
+                                          "bracket,steel bracket,bracket,hardware_stationery,meshes/bracket.obj,0,1,0,5,0,0,0,0,0,steel,steel\n"
+                                          "box,box of tea,box,kitchen,meshes/box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  const Catalog catalog = import_folder(dir.path(), dir / "props.csv");
+  ASSERT_EQ(catalog.size(), 2u);
+  EXPECT_EQ(catalog.at("bracket").decomposition, Decomposition::kHacd);
+  EXPECT_TRUE(catalog.at("bracket").properties.sharp);
+  EXPECT_NEAR(catalog.at("box").mass.volume_m3, 6e-5, 1e-10);  // OBJ text through assimp floats
+
+  // Save and load back as JSON: same objects, parts now provided.
+  save_catalog_json(catalog, dir / "out" / "mine.json");
+  const Catalog again = load_catalog_file(dir / "out" / "mine.json");
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_EQ(again.at("bracket").convex_parts.size(), catalog.at("bracket").convex_parts.size());
+  EXPECT_EQ(again.at("bracket").decomposition, Decomposition::kHacd);
+  EXPECT_NEAR(again.at("box").mass.volume_m3, 6e-5, 1e-9);
+  EXPECT_EQ(again.at("box").properties, catalog.at("box").properties);
+}
+
+TEST(CatalogFiles, BadRowsGetErrorsNamingLineFieldAndValue) {
+  test::TempDir dir;
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), dir / "box.obj");
+  const std::string good = "box,box,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n";
+  test::write_file(dir / "missing.csv", "id,name,mesh\nbox,box,box.obj\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "missing.csv"); }).find("missing.csv: missing column(s) 'category', 'subset', 'soft'"),
+            std::string::npos);
+  test::write_file(dir / "level.csv", std::string(kHeader) + good + "b2,box,box,kitchen,box.obj,0,0,0,8,0,1,0,0,0,cardboard,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "level.csv"); }).find("level.csv:3: column 'density_level' value '8' is outside [0, 5]"),
+            std::string::npos);
+  test::write_file(dir / "subset.csv", std::string(kHeader) + "b,box,box,garden,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "subset.csv"); }).find("subset.csv:2: column 'subset': unknown subset 'garden'"),
+            std::string::npos);
+  test::write_file(dir / "mesh.csv", std::string(kHeader) + "b,box,box,kitchen,nothere.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "mesh.csv"); }).find("nothere.obj: mesh file does not exist"), std::string::npos);
+  test::write_file(dir / "material.csv", std::string(kHeader) + "b,box,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,kryptonite,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "material.csv"); }).find("material.csv:2: unknown material 'kryptonite'"),
+            std::string::npos);
+  test::write_file(dir / "twice.csv", std::string(kHeader) + good + good);
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "twice.csv"); }).find("object id 'box' appears twice"), std::string::npos);
+}
+
+TEST(CatalogFiles, JsonErrorsNameThePath) {
+  test::TempDir dir;
+  test::write_file(dir / "a.json", R"({"format": "opapack-catalog", "objects": [{"id": "x", "name": "x", "category": "c", "subset": "kitchen", "mesh": "m.obj"}]})");
+  EXPECT_NE(error_of([&] { load_catalog_file(dir / "a.json"); }).find("a.json: missing field 'objects[0].properties'"), std::string::npos);
+  test::write_file(dir / "b.json", R"({"objects": []})");
+  EXPECT_NE(error_of([&] { load_catalog_file(dir / "b.json"); }).find("b.json: not an opapack catalog"), std::string::npos);
+  test::write_file(dir / "c.yaml", "x");
+  EXPECT_NE(error_of([&] { load_catalog_file(dir / "c.yaml"); }).find("unknown catalog format '.yaml'"), std::string::npos);
+}
+
+TEST(CatalogFiles, OpenScanFallsBackToVoxelisedParts) {
+  test::TempDir dir;
+  TriangleMesh open = test::box_mesh({0.05, 0.05, 0.05});
+  open.faces.pop_back();
+  open.faces.pop_back();  // a missing square: an open scan
+  geometry::save_obj(open, dir / "scan.obj");
+  test::write_file(dir / "p.csv", std::string(kHeader) + "scan,scanned box,box,kitchen,scan.obj,0,0,0,2,0,0,0,0,0,plastic,air\n");
+  const Catalog catalog = import_folder(dir.path(), dir / "p.csv");
+  const CatalogObject& o = catalog.at("scan");
+  EXPECT_FALSE(o.watertight);
+  EXPECT_EQ(o.mass.method, geometry::MassMethod::kVoxelisedParts);
+  EXPECT_NEAR(o.mass.volume_m3, 1.25e-4, 0.05 * 1.25e-4);
+  ASSERT_FALSE(o.warnings.empty());
+  EXPECT_NE(o.warnings[0].find("mesh is open"), std::string::npos);
+}
+
+TEST(Ycb, ImportsAllScansWithProvidedParts) {
+  const auto dir = test::ycb_dir();
+  if (dir.empty()) GTEST_SKIP() << "YCB meshes not found (set OPAPACK_YCB_DIR)";
+  const Catalog catalog = import_ycb(dir, default_ycb_properties());
+  ASSERT_EQ(catalog.size(), 78u);
+  int with_mass = 0;
+  for (const auto& o : catalog.objects()) {
+    EXPECT_EQ(o.subset, "ycb");
+    EXPECT_EQ(o.decomposition, Decomposition::kProvided) << o.id;
+    EXPECT_GE(o.convex_parts.size(), 1u);
+    EXPECT_FALSE(o.poses.empty()) << o.id;
+    EXPECT_GT(o.mass.volume_m3, 0) << o.id;
+    with_mass += o.measured_mass_kg ? 1 : 0;
+  }
+  EXPECT_GT(with_mass, 60);
+  // A soup can: about 6.7 cm across and 10 cm tall.
+  const auto extent = catalog.at("ycb_005_tomato_soup_can").mesh.bounds().extents();
+  EXPECT_NEAR(extent.z(), 0.101, 0.005);
+  EXPECT_TRUE(catalog.at("ycb_005_tomato_soup_can").properties.edible);
+  EXPECT_TRUE(catalog.at("ycb_048_hammer").properties.sharp);
+}
+
+}  // namespace
+}  // namespace opapack::catalog

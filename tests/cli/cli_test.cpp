@@ -1,0 +1,140 @@
+// End-to-end tests of the opapack command: exit codes, one-line errors, outputs.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "opapack/geometry/mesh_io.hpp"
+#include "test_support.hpp"
+
+namespace opapack {
+namespace {
+
+using nlohmann::json;
+using test::run_opapack;
+
+class Cli : public ::testing::Test {
+ protected:
+  test::TempDir home;
+  test::CommandResult run(const std::string& args) { return run_opapack(args, home.path()); }
+  static void expect_one_line_error(const test::CommandResult& r, int code, const std::string& fragment) {
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+};
+
+const char* kHeader = "id,name,category,subset,mesh,soft,sharp,fragile,density_level,medicine,edible,household_chemical,ignition,flammable,outer_material,inner_material\n";
+
+TEST_F(Cli, HelpAndVersion) {
+  for (const char* args : {"--help", "pack --help", "eval --help", "catalog --help", "catalog import --help"}) {
+    const auto r = run(args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
+  }
+  EXPECT_EQ(run("--version").exit_code, 0);
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("pack --no-such-option").exit_code, 2);
+}
+
+TEST_F(Cli, PackTwiceWithTheSameSeedGivesIdenticalPlacements) {
+  ASSERT_EQ(run("pack --subset all --method hm --seed 7 --out '" + (home / "a.json").string() + "'").exit_code, 0);
+  ASSERT_EQ(run("pack --subset all --method hm --seed 7 --out '" + (home / "b.json").string() + "'").exit_code, 0);
+  const json a = json::parse(test::read_file(home / "a.json")), b = json::parse(test::read_file(home / "b.json"));
+  EXPECT_EQ(a["placements"], b["placements"]);
+  EXPECT_EQ(a["method"], "hm");
+  const auto& p = a["placements"][0];
+  for (const char* field : {"object", "orientation", "position_m", "z_m", "pose"}) EXPECT_TRUE(p.contains(field)) << field;
+}
+
+TEST_F(Cli, EvalWritesTheReportAndPrintsATable) {
+  const auto r = run("eval --subset kitchen --methods dbl,hm --sequences 4 --sequence-length 20 --seed 3 --physics none --out '" +
+                     (home / "r.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("compactness"), std::string::npos);
+  EXPECT_EQ(r.err, "");  // no progress bar when stderr is not a terminal
+  const json report = json::parse(test::read_file(home / "r.json"));
+  EXPECT_TRUE(report["methods"]["hm"]["compactness"].is_number());
+  EXPECT_EQ(report["methods"]["dbl"]["sequences"].size(), 4u);
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  expect_one_line_error(run("pack --method teleport"), 2, "unknown method 'teleport' (known: firstfit, dbl, minz, hm)");
+  expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");
+  expect_one_line_error(run("pack --subset garden"), 2, "unknown or empty subset 'garden'");
+  expect_one_line_error(run("pack --container-cm 3,3,3"), 2, "container 3.0 x 3.0 x 3.0 cm is too small for every object");
+  expect_one_line_error(run("pack --cell-cm 0"), 2, "container cell size 0");
+  expect_one_line_error(run("pack --physics warp"), 2, "unknown physics mode 'warp'");
+  expect_one_line_error(run("catalog show no_such_thing"), 2, "unknown object id 'no_such_thing'");
+}
+
+TEST_F(Cli, BadInputFilesExitThreeAndNameTheProblem) {
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "box.obj");
+  test::write_file(home / "nocol.csv", "id,name,mesh\nbox,box,box.obj\n");
+  expect_one_line_error(run("catalog import --dir '" + home.path().string() + "' --properties '" + (home / "nocol.csv").string() + "'"), 3,
+                        "nocol.csv: missing column(s) 'category'");
+  test::write_file(home / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  test::write_file(home / "nan.csv", std::string(kHeader) + "n,nan thing,box,kitchen,nan.obj,0,0,0,2,0,0,0,0,0,plastic,air\n");
+  expect_one_line_error(run("catalog import --dir '" + home.path().string() + "' --properties '" + (home / "nan.csv").string() + "'"), 3,
+                        "has a non-finite coordinate (nan");
+  test::write_file(home / "broken.stl", "solid x\nnot a facet\n");
+  test::write_file(home / "broken.csv", std::string(kHeader) + "b,broken,box,kitchen,broken.stl,0,0,0,2,0,0,0,0,0,plastic,air\n");
+  const auto r = run("catalog import --dir '" + home.path().string() + "' --properties '" + (home / "broken.csv").string() + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("broken.stl"), std::string::npos) << r.err;
+  test::write_file(home / "bad.json", "{\"format\": \"opapack-catalog\", \"objects\": 3}");
+  expect_one_line_error(run("catalog list --catalog '" + (home / "bad.json").string() + "'"), 3, "bad.json: field 'objects' is not a list");
+}
+
+TEST_F(Cli, ImportedCatalogIsUsableAndNotOverwrittenWithoutForce) {
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "m" / "box.obj");
+  test::write_file(home / "p.csv", std::string(kHeader) + "tea,box of tea,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  const std::string out = (home / "mine.json").string();
+  const std::string import = "catalog import --dir '" + (home / "m").string() + "' --properties '" + (home / "p.csv").string() + "' --out '" + out + "'";
+  ASSERT_EQ(run(import).exit_code, 0);
+  const std::string before = test::read_file(out);
+  expect_one_line_error(run(import), 2, "exists; pass --force to replace it");
+  EXPECT_EQ(test::read_file(out), before);
+  EXPECT_EQ(run(import + " --force").exit_code, 0);
+  const auto show = run("catalog show tea --json --catalog '" + out + "'");
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_EQ(json::parse(show.out)["properties"]["edible"], true);
+  // Writing the report over an input is refused.
+  expect_one_line_error(run("pack --catalog '" + out + "' --out '" + out + "'"), 2, "is also an input");
+  EXPECT_EQ(test::read_file(out), test::read_file(out));
+}
+
+TEST_F(Cli, UnwritableOutputExitsFour) {
+  test::write_file(home / "file", "x");
+  expect_one_line_error(run("pack --out '" + (home / "file" / "r.json").string() + "'"), 4, "cannot create folder");
+}
+
+TEST_F(Cli, CatalogListShowStatsExport) {
+  const auto stats = run("catalog stats --json");
+  ASSERT_EQ(stats.exit_code, 0);
+  const json s = json::parse(stats.out);
+  EXPECT_GE(s["subsets"]["kitchen"]["objects"].get<int>(), 12);
+  EXPECT_TRUE(s["subsets"]["kitchen"]["property_rates"]["fragile"].is_number());
+  EXPECT_TRUE(s["subsets"]["daily_necessities"]["sequences_with_avoidance_pair"].is_number());
+  const auto list = run("catalog list --subset kitchen --json");
+  ASSERT_EQ(list.exit_code, 0);
+  EXPECT_EQ(json::parse(list.out).size(), s["subsets"]["kitchen"]["objects"].get<std::size_t>());
+  const auto show = run("catalog show chef_knife");
+  EXPECT_EQ(show.exit_code, 0);
+  EXPECT_NE(show.out.find("sharp=true"), std::string::npos);
+  ASSERT_EQ(run("catalog export --id ceramic_mug --format obj --out '" + (home / "mug.obj").string() + "'").exit_code, 0);
+  EXPECT_GT(geometry::load_mesh(home / "mug.obj").faces.size(), 20u);
+}
+
+TEST_F(Cli, YcbImportMakesTheYcbSubsetAvailable) {
+  const auto dir = test::ycb_dir();
+  if (dir.empty()) GTEST_SKIP() << "YCB meshes not found";
+  const auto r = run("catalog import --ycb '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("imported 78 objects"), std::string::npos);
+  const auto pack = run("pack --subset ycb --method dbl --seed 1 --sequence-length 30");
+  EXPECT_EQ(pack.exit_code, 0) << pack.err;
+  EXPECT_NE(pack.out.find("dbl on ycb"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace opapack

@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/eval/evaluation.hpp"
+#include "test_support.hpp"
+
+namespace opapack::eval {
+namespace {
+
+using nlohmann::json;
+
+const catalog::Catalog& builtin() {
+  static const catalog::Catalog catalog = catalog::builtin_catalog();
+  return catalog;
+}
+
+EvalConfig small_config() {
+  EvalConfig c;
+  c.run.subset = "kitchen";
+  c.run.sequence_length = 20;
+  c.run.seed = 7;
+  c.methods = {"dbl", "hm"};
+  c.sequences = 3;
+  c.workers = 1;
+  c.progress = false;
+  return c;
+}
+
+// Drops what depends on the machine, the build or the clock.
+json stable_part(json report) {
+  for (const char* key : {"commit", "opapack_version", "machine"}) report.erase(key);
+  for (auto& [name, method] : report["methods"].items()) {
+    method.erase("decision_ms");
+    for (auto& row : method["sequences"]) row.erase("decision_ms");
+  }
+  return report;
+}
+
+void expect_same_json(const json& a, const json& b, const std::string& path) {
+  if (a.is_number() && b.is_number()) {
+    EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-6 * (1 + std::abs(a.get<double>()))) << path;
+    return;
+  }
+  ASSERT_EQ(a.type(), b.type()) << path;
+  if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << path << ": " << a.dump().substr(0, 200);
+    for (const auto& [key, value] : a.items()) {
+      ASSERT_TRUE(b.contains(key)) << path << "." << key;
+      expect_same_json(value, b[key], path + "." + key);
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_json(a[i], b[i], path + "[" + std::to_string(i) + "]");
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+TEST(Report, MatchesTheGoldenFile) {
+  const json report = stable_part(report_json(run_evaluation(builtin(), small_config())));
+  const std::string golden = std::string(OPAPACK_TEST_DATA) + "/golden/eval_report.json";
+  if (std::getenv("OPAPACK_UPDATE_GOLDEN") != nullptr) write_json_file(golden, report);
+  expect_same_json(report, read_json_file(golden), "report");
+}
+
+TEST(Report, HasTheFieldsBenchmarksRead) {
+  const json report = report_json(run_evaluation(builtin(), small_config()));
+  for (const char* method : {"dbl", "hm"}) {
+    const json& m = report["methods"][method];
+    for (const char* field : {"compactness", "avoidance_accuracy", "pressure_fragile_kg", "objects_packed", "decision_ms"}) {
+      EXPECT_TRUE(m[field].is_number()) << method << "." << field;
+    }
+    EXPECT_EQ(m["sequences"].size(), 3u);
+  }
+  EXPECT_EQ(report["seed"], 7);
+  EXPECT_TRUE(report["commit"].is_string());
+  EXPECT_EQ(report["config"]["container"]["width_m"], 0.32);
+}
+
+TEST(Evaluation, ResultsDoNotDependOnTheWorkerCount) {
+  EvalConfig one = small_config(), two = small_config();
+  two.workers = 2;
+  expect_same_json(stable_part(report_json(run_evaluation(builtin(), one))),
+                   stable_part(report_json(run_evaluation(builtin(), two))), "report");
+}
+
+TEST(Pack, SameSeedSamePlacements) {
+  RunConfig config;
+  config.subset = "all";
+  config.seed = 7;
+  const json a = pack_json(builtin(), run_pack(builtin(), config, "hm"));
+  const json b = pack_json(builtin(), run_pack(builtin(), config, "hm"));
+  EXPECT_EQ(a["placements"], b["placements"]);
+  EXPECT_GT(a["placements"].size(), 10u);
+  config.seed = 8;
+  const json c = pack_json(builtin(), run_pack(builtin(), config, "hm"));
+  EXPECT_NE(a["sequence"], c["sequence"]);
+}
+
+TEST(Evaluation, RejectsBadConfigurations) {
+  EvalConfig c = small_config();
+  c.methods = {"hm", "magic"};
+  EXPECT_THROW(run_evaluation(builtin(), c), Error);
+  c = small_config();
+  c.run.container.width_m = 0.02;
+  c.run.container.length_m = 0.02;
+  c.run.container.height_m = 0.02;
+  try {
+    run_evaluation(builtin(), c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is too small for every object of subset 'kitchen'"), std::string::npos) << e.what();
+  }
+  c = small_config();
+  c.run.physics = "mujoco";
+  EXPECT_THROW(run_evaluation(builtin(), c), Error);
+}
+
+}  // namespace
+}  // namespace opapack::eval

@@ -1,0 +1,431 @@
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <set>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/rng.hpp"
+#include "opapack/geometry/sampling.hpp"
+#include "opapack/packing/candidates.hpp"
+#include "opapack/packing/metrics.hpp"
+#include "opapack/packing/offsets.hpp"
+#include "opapack/packing/runner.hpp"
+#include "test_support.hpp"
+
+namespace opapack::packing {
+namespace {
+
+using Eigen::Vector3d;
+
+const catalog::Catalog& builtin() {
+  static const catalog::Catalog catalog = catalog::builtin_catalog();
+  return catalog;
+}
+
+const PackingModel& builtin_model() {
+  static const PackingModel model(builtin(), ContainerConfig{});
+  return model;
+}
+
+catalog::Catalog boxes(const std::vector<Vector3d>& sizes) {
+  catalog::Catalog c;
+  for (std::size_t i = 0; i < sizes.size(); ++i) c.add(test::box_object("box" + std::to_string(i), sizes[i]));
+  return c;
+}
+
+// The orientation of a box object that keeps it axis-aligned with the given footprint.
+int find_orientation(const PackingModel& model, std::size_t object, int nx, int ny, double height) {
+  const auto& os = model.object(object).orientations;
+  for (std::size_t o = 0; o < os.size(); ++o) {
+    if (os[o].maps.nx == nx && os[o].maps.ny == ny && std::abs(static_cast<double>(os[o].maps.height_m) - height) < 1e-5) return static_cast<int>(o);
+  }
+  return -1;
+}
+
+TEST(Placement, BoxOnBox) {
+  const auto catalog = boxes({{0.04, 0.04, 0.02}});
+  ContainerConfig config{0.10, 0.10, 0.10, 0.01};
+  const PackingModel model(catalog, config);
+  PackingState state(model, {0, 0, 0});
+  const int o = find_orientation(model, 0, 4, 4, 0.02);
+  ASSERT_GE(o, 0);
+  const auto& maps = model.object(0).orientations[static_cast<std::size_t>(o)].maps;
+  EXPECT_FLOAT_EQ(placement_height(state.heightmap(), state.ny(), maps, 0, 0), 0.0f);
+  state.apply(model, {0, o, 0, 0, 0.0f});
+  EXPECT_NEAR(placement_height(state.heightmap(), state.ny(), maps, 0, 0), 0.02, 1e-6);
+  EXPECT_NEAR(placement_height(state.heightmap(), state.ny(), maps, 2, 2), 0.02, 1e-6);  // overlaps a corner
+  EXPECT_FLOAT_EQ(placement_height(state.heightmap(), state.ny(), maps, 4, 0), 0.0f);   // beside it
+  const float z = placement_height(state.heightmap(), state.ny(), maps, 0, 0);
+  EXPECT_TRUE(state.is_valid(model, {0, o, 0, 0, z}));
+  EXPECT_FALSE(state.is_valid(model, {0, o, 7, 0, 0.0f}));  // sticks out of the 10-cell grid
+  state.apply(model, {0, o, 0, 0, z});
+  // The pose puts the second box's lowest point at 2 cm, over the first one.
+  const auto bounds = catalog.objects()[0].mesh.transformed(state.placed()[1].pose).bounds();
+  EXPECT_NEAR(bounds.min.z(), 0.02, 1e-6);
+  EXPECT_NEAR(bounds.min.x(), 0.0, 1e-9);
+  EXPECT_NEAR(bounds.max.y(), 0.04, 1e-9);
+  // Five high reaches 10 cm: a sixth would exceed the lid.
+  for (int k = 0; k < 3; ++k) state.apply(model, {0, o, 0, 0, placement_height(state.heightmap(), state.ny(), maps, 0, 0)});
+  EXPECT_NEAR(state.heightmap()[0], 0.10, 1e-5);
+  const float z6 = placement_height(state.heightmap(), state.ny(), maps, 0, 0);
+  EXPECT_FALSE(state.is_valid(model, {0, o, 0, 0, z6}));
+}
+
+// Random heightmaps: the offset loops equal the placement-height formula and a brute-force sum.
+RC_GTEST_PROP(Offsets, MatchBruteForce, (std::uint64_t seed)) {
+  Rng rng(seed);
+  const PackingModel& model = builtin_model();
+  const int nx = model.config().nx(), ny = model.config().ny();
+  std::vector<float> hc(model.config().cells());
+  for (auto& h : hc) h = static_cast<float>(rng.uniform(0, 0.2));
+  const std::size_t object = rng.uniform_index(model.indices().size());
+  const ObjectModel& om = model.object(object);
+  const std::size_t o = rng.uniform_index(om.orientations.size());
+  const auto& maps = om.orientations[o].maps;
+  const CellRect range = offset_range(nx, ny, maps);
+  RC_PRE(!range.empty());
+  std::vector<float> z(hc.size()), sum(hc.size());
+  evaluate_offsets(hc, ny, om.footprints[o], range, z.data(), sum.data());
+  for (int x = range.x0; x < range.x1; ++x) {
+    for (int y = range.y0; y < range.y1; ++y) {
+      const std::size_t k = static_cast<std::size_t>(x * ny + y);
+      RC_ASSERT(z[k] == placement_height(hc, ny, maps, x, y));
+      double increase = 0;
+      for (int i = 0; i < maps.nx; ++i) {
+        for (int j = 0; j < maps.ny; ++j) {
+          if (!maps.covers(i, j)) continue;
+          const float cell = hc[static_cast<std::size_t>((x + i) * ny + y + j)];
+          increase += static_cast<double>(std::max(0.0f, z[k] + maps.top[maps.index(i, j)] - cell));
+        }
+      }
+      const double fast = static_cast<double>(om.footprints[o].cells.size()) * static_cast<double>(z[k]) +
+                          static_cast<double>(om.footprints[o].sum_top) - static_cast<double>(sum[k]);
+      if (std::abs(fast - increase) >= 1e-4 + 1e-5 * increase) {  // float sums over hundreds of cells
+        RC_FAIL("object " + om.object->id + " orientation " + std::to_string(o) + " at " + std::to_string(x) + "," + std::to_string(y) +
+                ": fast " + std::to_string(fast) + " brute " + std::to_string(increase));
+      }
+    }
+  }
+  // An incremental update after a rise inside a rectangle equals a fresh evaluation.
+  std::vector<float> risen = hc;
+  const CellRect changed{static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(nx))), static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(ny))), 0, 0};
+  CellRect rect{changed.x0, changed.y0, std::min(nx, changed.x0 + 1 + static_cast<int>(rng.uniform_index(10))),
+                std::min(ny, changed.y0 + 1 + static_cast<int>(rng.uniform_index(10)))};
+  for (int x = rect.x0; x < rect.x1; ++x) {
+    for (int y = rect.y0; y < rect.y1; ++y) risen[static_cast<std::size_t>(x * ny + y)] += static_cast<float>(rng.uniform(0, 0.05));
+  }
+  std::vector<float> z2(hc.size()), sum2(hc.size());
+  evaluate_offsets(risen, ny, om.footprints[o], range, z2.data(), sum2.data());
+  update_offsets(risen, hc, ny, om.footprints[o], range, rect, z.data(), sum.data());
+  for (int x = range.x0; x < range.x1; ++x) {
+    for (int y = range.y0; y < range.y1; ++y) {
+      const std::size_t k = static_cast<std::size_t>(x * ny + y);
+      RC_ASSERT(z[k] == z2[k]);
+      RC_ASSERT(std::abs(sum[k] - sum2[k]) < 1e-4f);
+    }
+  }
+}
+
+// A brute-force reference for the heuristics: every object, orientation and offset.
+struct Reference {
+  bool found = false;
+  std::size_t slot = 0;
+  Placement placement;
+  double score = 0;
+};
+
+double hm_increase(const PackingState& state, const geometry::HeightMaps& maps, int x, int y, float z) {
+  double sum = 0;
+  for (int i = 0; i < maps.nx; ++i) {
+    for (int j = 0; j < maps.ny; ++j) {
+      if (!maps.covers(i, j)) continue;
+      sum += static_cast<double>(
+          std::max(0.0f, z + maps.top[maps.index(i, j)] - state.heightmap()[static_cast<std::size_t>((x + i) * state.ny() + y + j)]));
+    }
+  }
+  return sum;
+}
+
+Reference reference_decision(const PackingModel& model, const PackingState& state, const std::string& rule) {
+  Reference best;
+  std::tuple<double, double, double> best_key{};
+  for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
+    const std::size_t object = state.buffer()[slot].object;
+    const auto& os = model.object(object).orientations;
+    for (std::size_t o = 0; o < os.size(); ++o) {
+      const auto& maps = os[o].maps;
+      for (int x = 0; x + maps.nx <= state.nx(); ++x) {
+        for (int y = 0; y + maps.ny <= state.ny(); ++y) {
+          const float z = placement_height(state.heightmap(), state.ny(), maps, x, y);
+          const Placement p{object, static_cast<int>(o), x, y, z};
+          if (!state.is_valid(model, p)) continue;
+          std::tuple<double, double, double> key{};
+          if (rule == "dbl") key = {z, x, y};
+          if (rule == "minz") key = {z, 0, 0};
+          if (rule == "hm") key = {hm_increase(state, maps, x, y, z), 0, 0};
+          if (best.found && !(key < best_key)) continue;
+          best = {true, slot, p, std::get<0>(key)};
+          best_key = key;
+          if (rule == "firstfit") return best;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+class HeuristicReference : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HeuristicReference, DecisionsMatchBruteForceEveryStep) {
+  const std::string rule = GetParam();
+  const PackingModel& model = builtin_model();
+  for (std::uint64_t seed : {1u, 2u}) {
+    Rng rng(seed);
+    PackingState state(model, make_sequence(model.indices(), 40, rng));
+    auto policy = make_heuristic(rule);
+    policy->reset(model, state);
+    NoPhysics physics;
+    int steps = 0;
+    while (!state.buffer().empty()) {
+      const Decision d = policy->decide(model, state);
+      const Reference ref = reference_decision(model, state, rule);
+      ASSERT_EQ(d.status == DecisionStatus::kPlace, ref.found) << rule << " step " << steps;
+      if (!ref.found) break;
+      if (rule == "hm") {
+        // Float sums may order near-ties differently: the choice must be as good as the best.
+        const auto& maps = model.object(d.placement.object).orientations[static_cast<std::size_t>(d.placement.orientation)].maps;
+        EXPECT_LE(hm_increase(state, maps, d.placement.x, d.placement.y, d.placement.z_m), ref.score + 1e-4) << "step " << steps;
+      } else {
+        EXPECT_EQ(d.buffer_slot, ref.slot) << rule << " step " << steps;
+        EXPECT_EQ(d.placement, ref.placement) << rule << " step " << steps;
+      }
+      ASSERT_TRUE(state.is_valid(model, d.placement));
+      physics.place(model, state, d.placement);
+      state.consume(d.buffer_slot);
+      ++steps;
+    }
+    EXPECT_GT(steps, 5);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, HeuristicReference, ::testing::Values("firstfit", "dbl", "minz", "hm"));
+
+TEST(Heuristics, UnknownMethodIsAUsageError) {
+  try {
+    make_heuristic("greedy");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_STREQ(e.what(), "unknown method 'greedy' (known: firstfit, dbl, minz, hm)");
+  }
+}
+
+TEST(Candidates, EmptyContainerGivesTheFourCornersOfABox) {
+  const auto catalog = boxes({{0.05, 0.03, 0.02}});
+  const PackingModel model(catalog, ContainerConfig{0.20, 0.20, 0.20, 0.01});
+  PackingState state(model, {0});
+  std::vector<Placement> candidates;
+  generate_candidates(model, state, 0, candidates);
+  std::set<std::tuple<int, int, int>> got;
+  for (const auto& c : candidates) got.insert({c.orientation, c.x, c.y});
+  std::set<std::tuple<int, int, int>> expected;
+  for (std::size_t o = 0; o < model.object(0).orientations.size(); ++o) {
+    const auto& maps = model.object(0).orientations[o].maps;
+    const int ox = 20 - maps.nx, oy = 20 - maps.ny;
+    for (int x : {0, ox}) {
+      for (int y : {0, oy}) expected.insert({static_cast<int>(o), x, y});
+    }
+  }
+  EXPECT_EQ(got, expected);
+  for (const auto& c : candidates) EXPECT_EQ(c.z_m, 0.0f);
+}
+
+TEST(Candidates, AfterAPlacementTheNookIsACandidate) {
+  const auto catalog = boxes({{0.05, 0.03, 0.02}});
+  const PackingModel model(catalog, ContainerConfig{0.20, 0.20, 0.20, 0.01});
+  PackingState state(model, {0, 0});
+  const int o = find_orientation(model, 0, 5, 3, 0.02);
+  ASSERT_GE(o, 0);
+  state.apply(model, {0, o, 0, 0, 0.0f});
+  std::vector<Placement> candidates;
+  generate_candidates(model, state, 0, candidates);
+  auto has = [&](int x, int y, float z) {
+    for (const auto& c : candidates) {
+      if (c.orientation == o && c.x == x && c.y == y && std::abs(c.z_m - z) < 1e-6f) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has(5, 0, 0.0f));   // right beside the first box, on the floor
+  EXPECT_TRUE(has(0, 3, 0.0f));   // in front of it
+  EXPECT_TRUE(has(0, 0, 0.02f));  // on top of it
+}
+
+// On random states: every candidate is a valid placement at its exact height, on the boundary
+// of its level set, sorted by height, at most 500.
+RC_GTEST_PROP(Candidates, AreValidBoundaryPointsOfTheirLevelSets, (std::uint64_t seed)) {
+  const PackingModel& model = builtin_model();
+  Rng rng(seed);
+  PackingState state(model, make_sequence(model.indices(), 30, rng));
+  auto policy = make_heuristic("dbl");
+  policy->reset(model, state);
+  const int steps = static_cast<int>(rng.uniform_index(12));
+  for (int s = 0; s < steps; ++s) {
+    const Decision d = policy->decide(model, state);
+    if (d.status != DecisionStatus::kPlace) break;
+    state.apply(model, d.placement);
+    state.consume(d.buffer_slot);
+  }
+  RC_PRE(!state.buffer().empty());
+  const std::size_t object = state.buffer()[0].object;
+  std::vector<Placement> candidates;
+  generate_candidates(model, state, object, candidates);
+  RC_ASSERT(candidates.size() <= 500u);
+  const double step = model.config().z_step();
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Placement& c = candidates[k];
+    RC_ASSERT(state.is_valid(model, c));
+    const auto& cmaps = model.object(object).orientations[static_cast<std::size_t>(c.orientation)].maps;
+    RC_ASSERT(c.z_m == placement_height(state.heightmap(), state.ny(), cmaps, c.x, c.y));
+    if (k > 0) RC_ASSERT(candidates[k - 1].z_m <= c.z_m);
+    const auto& maps = model.object(object).orientations[static_cast<std::size_t>(c.orientation)].maps;
+    const auto level = [&](int x, int y) {
+      if (x < 0 || y < 0 || x + maps.nx > state.nx() || y + maps.ny > state.ny()) return -1;
+      const float z = placement_height(state.heightmap(), state.ny(), maps, x, y);
+      if (!state.is_valid(model, {object, c.orientation, x, y, z})) return -1;
+      return static_cast<int>(std::floor(static_cast<double>(z) / step + 1e-6));
+    };
+    const int own = level(c.x, c.y);
+    const bool boundary = level(c.x - 1, c.y) != own || level(c.x + 1, c.y) != own || level(c.x, c.y - 1) != own ||
+                          level(c.x, c.y + 1) != own;
+    RC_ASSERT(boundary);
+  }
+}
+
+TEST(Runner, EndsWhenNothingFitsAndRecordsEveryDecision) {
+  const auto catalog = boxes({{0.05, 0.05, 0.05}});
+  const PackingModel model(catalog, ContainerConfig{0.10, 0.10, 0.10, 0.01});
+  auto policy = make_heuristic("dbl");
+  NoPhysics physics;
+  const auto result = run_episode(model, std::vector<std::size_t>(20, 0), *policy, physics);
+  EXPECT_EQ(result.placements.size(), 8u);  // 2 x 2 x 2 cubes of 5 cm fill the 10 cm box
+  EXPECT_TRUE(result.ended_by_no_fit);
+  EXPECT_EQ(result.decision_ms.size(), 9u);
+  const auto m = compute_metrics(model, result);
+  EXPECT_NEAR(m.compactness, 1.0, 1e-9);
+  EXPECT_EQ(m.objects_packed, 8);
+}
+
+TEST(Metrics, LoadsSplitByContactArea) {
+  // Two 2 x 4 cm blocks on the floor side by side, a 4 x 4 cm plank across both, and a small
+  // cube on the plank above the first block only.
+  properties::Properties fragile;
+  fragile.fragile = true;
+  catalog::Catalog c;
+  c.add(test::box_object("block", {0.02, 0.04, 0.03}, fragile));
+  c.add(test::box_object("plank", {0.04, 0.04, 0.01}));
+  c.add(test::box_object("cube", {0.02, 0.02, 0.02}));
+  const PackingModel model(c, ContainerConfig{0.10, 0.10, 0.10, 0.01});
+  PackingState state(model, {});
+  const int ob = find_orientation(model, 0, 2, 4, 0.03), op = find_orientation(model, 1, 4, 4, 0.01), oc = 0;
+  ASSERT_GE(ob, 0);
+  ASSERT_GE(op, 0);
+  state.apply(model, {0, ob, 0, 0, 0.0f});
+  state.apply(model, {0, ob, 2, 0, 0.0f});
+  state.apply(model, {1, op, 0, 0, placement_height(state.heightmap(), state.ny(), model.object(1).orientations[static_cast<std::size_t>(op)].maps, 0, 0)});
+  state.apply(model, {2, oc, 0, 0, placement_height(state.heightmap(), state.ny(), model.object(2).orientations[0].maps, 0, 0)});
+  std::vector<double> weights;
+  for (const auto& p : state.placed()) weights.push_back(model.object(p.placement.object).weight_kg);
+  const SupportGraph g = support_graph(planned_footprints(model, state.placed()), weights, 0.001);
+  const double plank = weights[2], cube = weights[3];
+  EXPECT_NEAR(g.load_kg[3], 0.0, 1e-12);
+  EXPECT_NEAR(g.load_kg[2], cube, 1e-12);
+  EXPECT_NEAR(g.load_kg[0], (plank + cube) / 2, 1e-12);
+  EXPECT_NEAR(g.load_kg[1], (plank + cube) / 2, 1e-12);
+  EXPECT_EQ(load_receivers(g, 3), (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(load_receivers(g, 0).empty());
+  ASSERT_EQ(g.support[0].supporters.size(), 1u);
+  EXPECT_EQ(g.support[0].supporters[0].first, -1);  // the floor
+}
+
+TEST(Metrics, ClosePairsUseTheRealSurfaces) {
+  properties::Properties sharp, soft;
+  sharp.sharp = true;
+  soft.soft = true;
+  catalog::Catalog c;
+  c.add(test::box_object("knife", {0.02, 0.02, 0.02}, sharp));
+  c.add(test::box_object("bread", {0.02, 0.02, 0.02}, soft));
+  const PackingModel model(c, ContainerConfig{0.20, 0.20, 0.10, 0.01});
+  for (int gap : {0, 1, 2}) {
+    PackingState state(model, {});
+    state.apply(model, {0, 0, 0, 0, 0.0f});
+    state.apply(model, {1, 0, 2 + gap, 0, 0.0f});
+    const auto pairs = close_pairs(model, state.placed(), 0.01);
+    if (gap <= 1) {
+      ASSERT_EQ(pairs.size(), 1u) << gap;
+      EXPECT_NEAR(pairs[0].distance_m, gap * 0.01, 1e-6);
+      EXPECT_EQ(pairs[0].avoidance_mask, 1u);
+    } else {
+      EXPECT_TRUE(pairs.empty()) << gap;
+    }
+  }
+}
+
+// On real packings, the close-pair test agrees with brute force over dense surface samples
+// wherever the sampled distance is clearly on one side of d_close.
+TEST(Metrics, ClosePairsMatchBruteForceSamples) {
+  const PackingModel& model = builtin_model();
+  Rng rng(5);
+  auto policy = make_heuristic("minz");
+  NoPhysics physics;
+  const auto episode = run_episode(model, make_sequence(model.indices(), 30, rng), *policy, physics);
+  const auto& placed = episode.final_state.placed();
+  const auto fast = close_pairs(model, placed, 0.01);
+  std::set<std::pair<int, int>> close;
+  for (const auto& p : fast) close.insert({p.a, p.b});
+  std::vector<std::vector<Vector3d>> samples;
+  for (const auto& p : placed) {
+    const auto& object = *model.object(p.placement.object).object;
+    std::vector<const geometry::TriangleMesh*> parts;
+    for (const auto& part : object.convex_parts) parts.push_back(&part);
+    auto points = geometry::sample_surface(parts, 1500, rng);
+    for (auto& q : points) q = p.pose * q;
+    samples.push_back(std::move(points));
+  }
+  int checked = 0;
+  for (std::size_t a = 0; a < placed.size(); ++a) {
+    for (std::size_t b = a + 1; b < placed.size(); ++b) {
+      double d2 = std::numeric_limits<double>::infinity();
+      for (const auto& p : samples[a]) {
+        for (const auto& q : samples[b]) d2 = std::min(d2, (p - q).squaredNorm());
+      }
+      const double d = std::sqrt(d2);
+      const bool is_close = close.count({static_cast<int>(a), static_cast<int>(b)}) != 0;
+      if (d < 0.01 - 1e-9) {
+        EXPECT_TRUE(is_close) << a << "," << b << " sampled " << d;  // samples lie on the surfaces
+        ++checked;
+      } else if (d > 0.018) {
+        EXPECT_FALSE(is_close) << a << "," << b << " sampled " << d;  // 8 mm sampling slack
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Container, ValidationNamesTheValue) {
+  ContainerConfig c;
+  c.width_m = -0.3;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("container width -0.3"), std::string::npos) << e.what();
+  }
+  c = ContainerConfig{};
+  c.cell_m = 0.5;
+  EXPECT_THROW(c.validate(), Error);
+}
+
+}  // namespace
+}  // namespace opapack::packing

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include "opapack/core/error.hpp"
+#include "opapack/properties/properties.hpp"
+
+namespace opapack::properties {
+namespace {
+
+Properties with(std::initializer_list<Flag> flags) {
+  Properties p;
+  for (Flag f : flags) p.set(f, true);
+  return p;
+}
+
+TEST(Properties, MeanDensitiesPerLevel) {
+  const double expected[] = {0, 425, 1100, 2800, 4200, 7800};
+  for (int level = 0; level <= 5; ++level) EXPECT_DOUBLE_EQ(mean_density_kg_m3(level), expected[level]);
+  EXPECT_THROW(mean_density_kg_m3(6), Error);
+  EXPECT_THROW(mean_density_kg_m3(-1), Error);
+  // A 1 L steel object weighs 7.8 kg; a 1 L liquid jug 1.1 kg.
+  EXPECT_NEAR(weight_kg(0.001, 5), 7.8, 1e-12);
+  EXPECT_NEAR(weight_kg(0.001, 2), 1.1, 1e-12);
+}
+
+TEST(Properties, MaterialTableMatchesTheGuide) {
+  EXPECT_EQ(material_table().size(), 15u);
+  EXPECT_EQ(find_material("glass")->density_level, 3);
+  EXPECT_TRUE(find_material("glass")->fragile);
+  EXPECT_FALSE(find_material("steel")->fragile);
+  EXPECT_EQ(find_material("synthetic (nylon)"), find_material("nylon"));
+  EXPECT_EQ(find_material("unobtainium"), nullptr);
+  // Each level's mean density is the mean of its materials' densities.
+  for (int level = 0; level <= 5; ++level) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& m : material_table()) {
+      if (m.density_level == level) sum += m.density_g_cm3, ++n;
+    }
+    EXPECT_NEAR(sum / n * 1000, mean_density_kg_m3(level), 1e-9) << level;
+  }
+}
+
+TEST(Properties, FourAvoidanceRulesSymmetric) {
+  const Properties knife = with({Flag::kSharp}), bread = with({Flag::kSoft, Flag::kFragile, Flag::kEdible});
+  const Properties pills = with({Flag::kMedicine}), bleach = with({Flag::kHouseholdChemical});
+  const Properties lighter = with({Flag::kIgnition}), spray = with({Flag::kFlammable});
+  const Properties candle = with({Flag::kIgnition, Flag::kFlammable, Flag::kSoft});
+  EXPECT_EQ(avoidance_mask(knife, bread), 1u);
+  EXPECT_EQ(avoidance_mask(bread, knife), 1u);
+  EXPECT_EQ(avoidance_mask(pills, bread), 2u);
+  EXPECT_EQ(avoidance_mask(bleach, bread), 4u);
+  EXPECT_EQ(avoidance_mask(lighter, spray), 8u);
+  EXPECT_TRUE(must_avoid(candle, candle));  // two distinct candles
+  EXPECT_TRUE(must_avoid(knife, candle));   // a candle is soft
+  EXPECT_FALSE(must_avoid(knife, pills));
+  EXPECT_FALSE(must_avoid(bleach, pills));
+  EXPECT_EQ(avoidance_rules().size(), 4u);
+}
+
+TEST(Properties, ValidationNamesTheValue) {
+  Properties p;
+  p.density_level = 9;
+  try {
+    validate(p, "labels.csv:4");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "labels.csv:4: density_level 9 is outside 0..5");
+  }
+  p.density_level = 2;
+  p.outer_material = "adamantium";
+  EXPECT_THROW(validate(p, "x"), Error);
+}
+
+TEST(Properties, FlagNamesRoundTrip) {
+  for (Flag f : kAllFlags) EXPECT_EQ(flag_from_name(flag_name(f)), f);
+  EXPECT_FALSE(flag_from_name("spiky").has_value());
+}
+
+}  // namespace
+}  // namespace opapack::properties
