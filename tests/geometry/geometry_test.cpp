@@ -100,7 +100,7 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-TEST(MeshIo, ReadsObjStlPlyAndGltf) {
+TEST(MeshIo, ReadsObjStlPlyGltfAndGlb) {
   test::TempDir dir;
   const float p[4][3] = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {0, 0, 0.1f}};
   const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
@@ -130,11 +130,22 @@ TEST(MeshIo, ReadsObjStlPlyAndGltf) {
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":24}],
     "accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[0.1,0.1,0.1]},
                  {"bufferView":1,"componentType":5123,"count":12,"type":"SCALAR"}]})";
+  // The same scene as binary glTF: a 12-byte header, a JSON chunk and a BIN chunk.
+  std::string glb_json = gltf;
+  glb_json.replace(glb_json.find("\"uri\""), std::string("\"uri\":\"data:application/octet-stream;base64,").size() + base64(buffer).size() + 1, "\"x\":0");
+  while (glb_json.size() % 4 != 0) glb_json += ' ';
+  std::string bin = buffer;
+  while (bin.size() % 4 != 0) bin += '\0';
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string glb = "glTF" + u32(2) + u32(static_cast<std::uint32_t>(12 + 8 + glb_json.size() + 8 + bin.size())) +
+                          u32(static_cast<std::uint32_t>(glb_json.size())) + "JSON" + glb_json +
+                          u32(static_cast<std::uint32_t>(bin.size())) + std::string("BIN\0", 4) + bin;
+  test::write_file(dir / "t.glb", glb);
   test::write_file(dir / "t.obj", obj);
   test::write_file(dir / "t.stl", stl);
   test::write_file(dir / "t.ply", ply);
   test::write_file(dir / "t.gltf", gltf);
-  for (const char* name : {"t.obj", "t.stl", "t.ply", "t.gltf"}) {
+  for (const char* name : {"t.obj", "t.stl", "t.ply", "t.gltf", "t.glb"}) {
     const TriangleMesh mesh = load_mesh(dir / name);
     EXPECT_EQ(mesh.vertices.size(), 4u) << name;
     EXPECT_EQ(mesh.faces.size(), 4u) << name;
