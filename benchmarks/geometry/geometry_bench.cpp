@@ -19,7 +19,7 @@ const catalog::Catalog& builtin() {
 
 // One orientation's bottom and top maps at 1 cm, for a small builtin object (the mug, 2 parts).
 void BM_RasterizeBuiltinMug(benchmark::State& state) {
-  const auto& mug = builtin().at("ceramic_mug");
+  const auto& mug = builtin().at("mug_01");
   const auto orientations = mug.orientations(0.01);
   const auto moved = mug.mesh.transformed(orientations[0].transform());
   for (auto _ : state) benchmark::DoNotOptimize(geometry::rasterize({&moved}, 0.01));
@@ -46,7 +46,7 @@ BENCHMARK(BM_RasterizeYcbScan)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond)
 
 // Every orientation (stable poses x 8 yaws, merged) with maps, for one builtin object.
 void BM_BuildOrientationsBuiltin(benchmark::State& state) {
-  const auto& bottle = builtin().at("olive_oil");
+  const auto& bottle = builtin().at("olive_oil_01");
   for (auto _ : state) benchmark::DoNotOptimize(bottle.orientations(0.01));
 }
 BENCHMARK(BM_BuildOrientationsBuiltin)->Unit(benchmark::kMillisecond);

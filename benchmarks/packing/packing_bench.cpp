@@ -45,7 +45,7 @@ PackingState partly_filled(const PackingModel& model, int steps, std::uint64_t s
 void BM_PlacementHeightMap(benchmark::State& state) {
   const PackingModel& model = builtin_model();
   const PackingState filled = partly_filled(model, 10, bench::kSeed);
-  const auto object = static_cast<std::size_t>(builtin().find("cereal_box") - builtin().objects().data());
+  const auto object = static_cast<std::size_t>(builtin().find("cereal_box_01") - builtin().objects().data());
   const ObjectModel& om = model.object(object);
   const auto& maps = om.orientations[0].maps;
   std::vector<float> z(filled.heightmap().size()), sum(z.size());

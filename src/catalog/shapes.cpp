@@ -50,6 +50,7 @@ std::vector<TriangleMesh> lathe(const std::vector<std::pair<double, double>>& pr
   for (std::size_t k = 0; k + 1 < profile.size(); ++k) {
     const auto [r0, z0] = profile[k];
     const auto [r1, z1] = profile[k + 1];
+    if (z1 - z0 <= 1e-9) continue;  // a step in radius: the neighbouring frusta already bound it
     pieces.push_back(frustum(r0, r1, z1 - z0, z0, segments));
   }
   return pieces;

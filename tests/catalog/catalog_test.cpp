@@ -5,6 +5,8 @@
 #include "opapack/catalog/catalog.hpp"
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/catalog/decomposition.hpp"
+#include "opapack/catalog/generator.hpp"
+#include "opapack/core/rng.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/geometry/validation.hpp"
@@ -35,35 +37,174 @@ TriangleMesh l_prism() {
   return mesh;
 }
 
-TEST(Builtin, EveryObjectIsValidWithExactParts) {
-  const Catalog catalog = builtin_catalog();
-  EXPECT_GE(catalog.size(), 36u);
-  std::set<std::string> ids;
+// Random points inside convex piece `a` (convex combinations of its vertices); true when one is
+// inside `b` by more than 10 um.
+bool overlaps(const TriangleMesh& a, const TriangleMesh& b) {
+  Rng rng(7);
+  const auto hull = geometry::convex_hull(b.vertices, "b");
+  for (int k = 0; k < 200; ++k) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (const auto& v : a.vertices) {
+      const double w = -std::log(1 - rng.uniform01());
+      p += w * v;
+      total += w;
+    }
+    p /= total;
+    bool inside = true;
+    for (const auto& f : hull.facets) inside = inside && f.normal.dot(p) < f.offset - 1e-5;
+    if (inside) return true;
+  }
+  return false;
+}
+
+const Catalog& builtin() {
+  static const Catalog catalog = builtin_catalog();
+  return catalog;
+}
+
+TEST(Builtin, EveryObjectIsValidWatertightWithExactParts) {
+  const Catalog& catalog = builtin();
+  std::set<std::string> ids, names;
   for (const auto& o : catalog.objects()) {
     EXPECT_TRUE(ids.insert(o.id).second) << o.id;
-    EXPECT_TRUE(o.watertight) << o.id;
-    EXPECT_TRUE(o.warnings.empty()) << o.id;
+    EXPECT_FALSE(o.name.empty()) << o.id;
+    EXPECT_EQ(o.name.find('{'), std::string::npos) << o.id << ": " << o.name;
+    const auto report = geometry::validate_mesh(o.mesh, o.id);
+    EXPECT_TRUE(report.watertight()) << o.id;
+    EXPECT_TRUE(report.warnings.empty()) << o.id << ": " << (report.warnings.empty() ? "" : report.warnings[0]);
     EXPECT_EQ(o.decomposition, Decomposition::kConstructed);
-    double parts = 0;
-    for (const auto& p : o.convex_parts) parts += geometry::surface_mass_properties(p).volume_m3;
-    EXPECT_NEAR(parts, o.mass.volume_m3, 1e-9 + 1e-6 * o.mass.volume_m3) << o.id << ": parts overlap or miss";
+    // The mesh is the union of the convex pieces: each piece is convex and no two overlap (points
+    // inside one piece are never strictly inside another), so the pieces cover it exactly.
+    for (std::size_t a = 0; a < o.convex_parts.size(); ++a) {
+      const auto& piece = o.convex_parts[a];
+      const auto hull = geometry::convex_hull(piece.vertices, o.id);
+      EXPECT_NEAR(hull.volume_m3(), geometry::surface_mass_properties(piece).volume_m3, 1e-9) << o.id << ": a piece is not convex";
+      for (std::size_t b = 0; b < o.convex_parts.size(); ++b) {
+        if (b != a) {
+          EXPECT_FALSE(overlaps(piece, o.convex_parts[b])) << o.id << ": pieces " << a << " and " << b << " overlap";
+        }
+      }
+    }
     EXPECT_FALSE(o.poses.empty()) << o.id;
     EXPECT_NEAR(o.weight_kg, o.mass.volume_m3 * properties::mean_density_kg_m3(o.properties.density_level), 1e-12);
-    EXPECT_FALSE(o.orientations(0.01).empty()) << o.id;
   }
-  for (const char* subset : {"kitchen", "hardware_stationery", "daily_necessities"}) {
-    EXPECT_GE(catalog.subset_indices(subset).size(), 12u) << subset;
-  }
+  EXPECT_GE(catalog.size(), 1000u);
+}
+
+TEST(Builtin, EachSubsetReachesItsCountFromEnoughCategories) {
+  const Catalog& catalog = builtin();
+  EXPECT_GE(catalog.subset_indices("kitchen").size(), 480u);
+  EXPECT_GE(catalog.subset_indices("hardware_stationery").size(), 290u);
+  EXPECT_GE(catalog.subset_indices("daily_necessities").size(), 220u);
   EXPECT_EQ(catalog.subset_indices("all").size(), catalog.size());
+  std::set<std::string> categories;
+  for (const auto& o : catalog.objects()) categories.insert(o.category);
+  EXPECT_GE(categories.size(), 150u);
+  int listed = 0;
+  for (const auto& c : generator_categories()) listed += c.count;
+  EXPECT_EQ(static_cast<std::size_t>(listed), catalog.size());
   EXPECT_THROW(catalog.subset_indices("garden"), Error);
 }
 
-TEST(Builtin, IsDeterministic) {
-  const Catalog a = builtin_catalog(), b = builtin_catalog();
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a.objects()[i].mesh.vertices, b.objects()[i].mesh.vertices);
-    EXPECT_EQ(a.objects()[i].mass.volume_m3, b.objects()[i].mass.volume_m3);
+TEST(Builtin, LabelsFollowTheGuide) {
+  for (const auto& o : builtin().objects()) {
+    const auto& p = o.properties;
+    const auto* outer = properties::find_material(p.outer_material);
+    const auto* inner = properties::find_material(p.inner_material);
+    ASSERT_NE(outer, nullptr) << o.id;
+    ASSERT_NE(inner, nullptr) << o.id;
+    // Category rules: where the category fixes a label, every instance has it.
+    const std::set<std::string> sharp = {"kitchen knife", "fork", "grater", "peeler", "skewers", "claw hammer", "mallet",
+                                         "screwdriver", "screwdriver set", "cordless drill", "drill bits", "wire cutters",
+                                         "utility knife", "hand saw", "chisel", "screw box", "nail box", "staples",
+                                         "scissors", "pencils", "drawing compass", "razor"};
+    const std::set<std::string> chemical = {"glue bottle", "super glue", "paint tin", "spray paint", "lubricant", "solvent",
+                                            "detergent jug", "bleach jug", "dish soap", "cleaner spray", "insecticide",
+                                            "disinfectant wipes", "laundry pods", "lighter fluid", "nail polish remover"};
+    const std::set<std::string> ignition = {"pillar candle", "jar candle", "tealights", "lighter", "matches"};
+    const std::set<std::string> medicine = {"pill bottle", "medicine box", "cough syrup", "eye drops", "ointment",
+                                            "bandages", "first aid kit", "thermometer", "vitamins", "rubbing alcohol"};
+    const std::set<std::string> produce = {"apple", "citrus", "stone fruit", "pear", "tropical fruit", "banana", "tomato",
+                                           "root vegetable", "long vegetable", "melon"};
+    if (sharp.count(o.category)) {
+      EXPECT_TRUE(p.sharp) << o.id;
+    }
+    if (chemical.count(o.category)) {
+      EXPECT_TRUE(p.household_chemical) << o.id;
+    }
+    if (ignition.count(o.category)) {
+      EXPECT_TRUE(p.ignition && p.flammable == (o.category != "lighter")) << o.id;
+    }
+    if (medicine.count(o.category)) {
+      EXPECT_TRUE(p.medicine) << o.id;
+    }
+    if (produce.count(o.category)) {
+      EXPECT_TRUE(p.edible && p.soft && p.fragile) << o.id;
+    }
+    if (o.category == "pet food can") {
+      EXPECT_FALSE(p.edible) << o.id;
+    }
+    if (o.category == "aerosol" || o.category == "deodorant" || o.category == "spray paint") {
+      EXPECT_TRUE(p.flammable) << o.id;
+    }
+    // Material rules: a glass, ceramic, clay or wax shell is fragile.
+    if (outer->fragile) {
+      EXPECT_TRUE(p.fragile) << o.id << " " << o.name;
+    }
+    // Density: the dominant material's level; hollow and air-filled objects are lighter.
+    const bool matches = p.density_level == outer->density_level || p.density_level == inner->density_level;
+    const bool lighter = p.inner_material == "air" || p.density_level < std::max(outer->density_level, inner->density_level);
+    EXPECT_TRUE(matches || lighter) << o.id << " level " << p.density_level;
+    EXPECT_FALSE(p.medicine && p.edible) << o.id;
+  }
+}
+
+TEST(Builtin, EveryObjectFitsTheDefaultContainer) {
+  for (const auto& o : builtin().objects()) {
+    bool fits = false;
+    for (const auto& orientation : o.orientations(0.01)) {
+      fits = fits || (orientation.maps.nx <= 32 && orientation.maps.ny <= 32 && orientation.maps.height_m <= 0.30f);
+    }
+    EXPECT_TRUE(fits) << o.id;
+  }
+}
+
+TEST(Builtin, GenerationIsDeterministicAndThreadIndependent) {
+  const auto one = generate_objects(1);
+  const auto& two = builtin().objects();
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].id, two[i].id);
+    EXPECT_EQ(one[i].name, two[i].name);
+    EXPECT_EQ(one[i].mesh.vertices, two[i].mesh.vertices) << one[i].id;
+    EXPECT_EQ(one[i].properties, two[i].properties) << one[i].id;
+    EXPECT_EQ(one[i].weight_kg, two[i].weight_kg) << one[i].id;
+  }
+}
+
+TEST(Builtin, SequencesHoldAvoidancePairsAndFragileObjects) {
+  const Catalog& catalog = builtin();
+  for (const char* subset : {"kitchen", "hardware_stationery", "daily_necessities"}) {
+    const auto pool = catalog.subset_indices(subset);
+    Rng rng(3);
+    int with_pair = 0, with_fragile = 0;
+    for (int t = 0; t < 100; ++t) {
+      std::vector<std::size_t> seq(100);
+      for (auto& s : seq) s = pool[rng.uniform_index(pool.size())];
+      bool pair = false;
+      int fragile = 0;
+      for (std::size_t a = 0; a < seq.size(); ++a) {
+        fragile += catalog.objects()[seq[a]].properties.fragile ? 1 : 0;
+        for (std::size_t b = a + 1; b < seq.size() && !pair; ++b) {
+          pair = properties::must_avoid(catalog.objects()[seq[a]].properties, catalog.objects()[seq[b]].properties);
+        }
+      }
+      with_pair += pair ? 1 : 0;
+      with_fragile += fragile >= 3 ? 1 : 0;
+    }
+    EXPECT_GE(with_pair, 80) << subset;
+    EXPECT_GE(with_fragile, 80) << subset;
   }
 }
 

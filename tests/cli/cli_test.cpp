@@ -118,10 +118,10 @@ TEST_F(Cli, CatalogListShowStatsExport) {
   const auto list = run("catalog list --subset kitchen --json");
   ASSERT_EQ(list.exit_code, 0);
   EXPECT_EQ(json::parse(list.out).size(), s["subsets"]["kitchen"]["objects"].get<std::size_t>());
-  const auto show = run("catalog show chef_knife");
+  const auto show = run("catalog show kitchen_knife_01");
   EXPECT_EQ(show.exit_code, 0);
   EXPECT_NE(show.out.find("sharp=true"), std::string::npos);
-  ASSERT_EQ(run("catalog export --id ceramic_mug --format obj --out '" + (home / "mug.obj").string() + "'").exit_code, 0);
+  ASSERT_EQ(run("catalog export --id mug_01 --format obj --out '" + (home / "mug.obj").string() + "'").exit_code, 0);
   EXPECT_GT(geometry::load_mesh(home / "mug.obj").faces.size(), 20u);
 }
 

@@ -36,7 +36,7 @@ class Catalog {
   std::map<std::string, std::size_t> by_id_;
 };
 
-/// The small built-in set of parametric objects (about a dozen per subset), exact convex parts.
+/// The built-in generated catalog (see generator.hpp): over 1,000 objects, exact convex parts.
 Catalog builtin_catalog();
 
 /// Where imported catalogs live: $OPAPACK_HOME, else $XDG_DATA_HOME/opapack, else

@@ -22,7 +22,8 @@ TriangleMesh cylinder(double radius, double height, double z0 = 0, int segments 
 TriangleMesh ellipsoid(double rx, double ry, double rz, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(),
                        int rings = 8, int segments = 16);
 /// A lathe solid from a profile of (radius, z) pairs with increasing z: one frustum per profile
-/// segment, so the pieces stack without overlapping.
+/// segment of positive height, so the pieces stack without overlapping; equal z values make a
+/// step in radius.
 std::vector<TriangleMesh> lathe(const std::vector<std::pair<double, double>>& profile, int segments = 24);
 
 }  // namespace opapack::catalog::shapes
