@@ -216,6 +216,11 @@ const std::vector<Category>& categories() {
       {"salt_shaker", K, 6, "edible", {{"glass salt shaker", "glass", "water", 'o', ""}, {"plastic pepper grinder", "plastic", "biscuit", 'o', ""}, {"wooden pepper mill", "wood", "biscuit", 'o', ""}}, cyl_of(2, 2.8, 8, 16)},
       {"foil_roll", K, 6, "", {{"roll of aluminium foil", "cardboard", "steel", 'i', "", 2}, {"roll of cling film", "cardboard", "plastic", 'i', ""}, {"roll of baking paper", "cardboard", "paper", 'i', ""}}, box_of(28, 30, 4, 5, 4, 5)},
       {"paper_towels", K, 5, "soft", {{"roll of paper towels", "paper", "air", 'o', "", 1}}, cyl_of(5.5, 6.5, 20, 28)},
+      // Kitchen orders also hold cleaning products, matches and a few remedies.
+      {"oven_cleaner", K, 5, "household_chemical", {{"spray can of oven cleaner", "steel", "water", 'i', ""}, {"bottle of descaler", "plastic", "water", 'i', ""}}, bottle_of(3.2, 4, 14, 19)},
+      {"kitchen_matches", K, 5, "ignition flammable", {{"box of kitchen matches", "cardboard", "wood", 'i', ""}}, box_of(10, 12, 5, 6.5, 2, 3)},
+      {"gas_lighter", K, 5, "ignition", {{"gas stove lighter", "plastic", "steel", 'o', ""}, {"long-reach candle lighter", "plastic", "steel", 'o', ""}}, tool_of(10, 14, 2.2, 1.5, 8, 12, 1.0, 1.0)},
+      {"antacid", K, 5, "medicine", {{"roll of antacid tablets", "paper", "plastic", 'o', ""}, {"box of throat lozenges", "cardboard", "plastic", 'o', ""}}, box_of(6, 9, 2, 3, 2, 3)},
       // ---------------------------------------------------------------- hardware: tools
       {"claw_hammer", H, 9, "sharp", {{"claw hammer", "steel", "wood", 'o', ""}, {"ball-peen hammer", "steel", "wood", 'o', ""}, {"steel framing hammer", "steel", "steel", 'o', ""}}, tool_of(22, 29, 2.8, 2.2, 2.8, 3.5, 10, 2.8)},
       {"mallet", H, 6, "sharp", {{"rubber mallet", "synthetic", "wood", 'o', ""}, {"wooden mallet", "wood", "wood", 'o', ""}}, [](Draw& d, Rng&) { return f::tool(d(20, 26), 2.6 * cm, 2.6 * cm, d(5, 7), d(8, 11), d(5, 7)); }},
@@ -274,6 +279,11 @@ const std::vector<Category>& categories() {
       {"drawing_compass", H, 5, "sharp", {{"drawing compass in a case", "plastic", "steel", 'i', ""}, {"geometry set", "plastic", "steel", 'i', ""}}, box_of(12, 18, 5, 9, 1.5, 2.5)},
       {"hole_punch", H, 5, "", {{"two-hole punch", "steel", "steel", 'o', "", 3}, {"tape dispenser", "plastic", "steel", 'i', ""}}, box_of(10, 14, 5, 7, 5, 8)},
       {"usb_drive", H, 5, "fragile", {{"boxed USB drive", "plastic", "plastic", 'o', ""}, {"boxed computer mouse", "cardboard", "plastic", 'i', ""}}, box_of(8, 13, 6, 10, 3, 5)},
+      // Hardware orders also hold rags, a first aid kit, a torch lighter and checkout snacks.
+      {"cleaning_cloths", H, 5, "soft", {{"pack of microfibre cloths", "synthetic", "air", 'o', "", 1}, {"bag of cotton rags", "synthetic", "air", 'o', "", 1}}, box_of(15, 22, 12, 16, 3, 6)},
+      {"workshop_first_aid", H, 5, "medicine", {{"workshop first aid kit", "plastic", "synthetic", 'o', ""}, {"eye wash bottle", "plastic", "water", 'i', ""}}, box_of(14, 20, 9, 13, 4, 7)},
+      {"blowtorch", H, 5, "ignition flammable", {{"butane blowtorch", "steel", "water", 'i', ""}, {"soldering torch", "steel", "water", 'i', ""}}, bottle_of(2.8, 3.4, 13, 18)},
+      {"mints", H, 5, "edible", {{"tin of mints", "steel", "biscuit", 'i', ""}, {"pack of chewing gum", "paper", "biscuit", 'i', ""}}, box_of(6, 9, 4, 6, 1.5, 2.5)},
       // ---------------------------------------------------------------- daily: cleaning
       {"detergent_jug", D, 8, "household_chemical", {{"{vol} jug of laundry detergent", "plastic", "water", 'i', ""}, {"{vol} jug of fabric softener", "plastic", "water", 'i', ""}}, [](Draw& d, Rng&) { return f::jug(d(11, 15), d(7, 10), d(18, 24)); }},
       {"bleach_jug", D, 8, "household_chemical", {{"{vol} bottle of bleach", "plastic", "water", 'i', ""}, {"{vol} bottle of drain cleaner", "plastic", "water", 'i', ""}, {"{vol} bottle of toilet cleaner", "plastic", "water", 'i', ""}}, [](Draw& d, Rng&) { return f::jug(d(9, 12), d(6, 8), d(16, 23)); }},
@@ -329,6 +339,11 @@ const std::vector<Category>& categories() {
       {"board_game", D, 5, "", {{"boxed board game", "cardboard", "paper", 'o', ""}, {"jigsaw puzzle", "cardboard", "paper", 'o', ""}}, box_of(22, 29, 16, 26, 4, 7)},
       {"batteries", D, 6, "", {{"pack of AA batteries", "steel", "steel", 'o', "", 3}, {"pack of AAA batteries", "steel", "steel", 'o', "", 3}, {"pack of button cells", "plastic", "steel", 'i', "", 3}}, box_of(4, 10, 1.5, 3, 8, 12)},
       {"phone_charger", D, 5, "fragile", {{"boxed phone charger", "cardboard", "plastic", 'i', ""}, {"boxed earphones", "cardboard", "plastic", 'i', ""}}, box_of(8, 13, 6, 10, 3, 6)},
+      // Daily-necessities orders also hold snacks, drinks and small sharp tools.
+      {"snack_bar", D, 6, "edible", {{"box of cereal bars", "cardboard", "biscuit", 'i', "fragile"}, {"bag of dried fruit", "plastic", "fruits", 'i', ""}}, box_of(12, 18, 5, 8, 3, 6)},
+      {"bottled_drink", D, 6, "edible", {{"{vol} bottle of water", "plastic", "water", 'i', ""}, {"{vol} bottle of iced tea", "plastic", "water", 'i', ""}}, bottle_of(3, 4, 14, 20)},
+      {"sewing_kit", D, 5, "sharp", {{"sewing kit", "plastic", "steel", 'o', ""}, {"box of safety pins", "cardboard", "steel", 'i', "", 3}}, box_of(9, 14, 6, 9, 2, 3)},
+      {"nail_clippers", D, 5, "sharp", {{"nail clippers", "steel", "steel", 'o', ""}, {"pair of tweezers", "steel", "steel", 'o', ""}, {"manicure set", "synthetic", "steel", 'o', "", 2}}, box_of(6, 11, 2, 5, 1, 2)},
   };
   return table;
 }

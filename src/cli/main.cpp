@@ -2,6 +2,7 @@
 //
 // Exit codes: 0 success, 1 internal error, 2 usage error (bad option, unknown method or
 // subset), 3 bad input file or value, 4 an output could not be written.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -56,6 +57,7 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
 }
 
 void apply_container(const CommonOptions& common, eval::RunConfig& run) {
+  run.cache_dir = catalog::data_home() / "cache";
   run.container.width_m = common.container_cm[0] / 100.0;
   run.container.length_m = common.container_cm[1] / 100.0;
   run.container.height_m = common.container_cm[2] / 100.0;
@@ -158,23 +160,42 @@ int cmd_catalog_show(const CommonOptions& common, const std::string& id) {
   return 0;
 }
 
-// Share of random sequences (100 objects, 200 draws) that hold at least one avoidance pair.
-double avoidance_sequence_share(const catalog::Catalog& cat, const std::vector<std::size_t>& pool) {
+// What random 100-object sequences of a subset hold (200 seeded draws): the share with at
+// least one avoidance pair, the share with at least 3 fragile objects, and the mean number of
+// fragile objects.
+struct SequenceMix {
+  double with_avoidance_pair = 0;
+  std::array<double, 4> with_rule{};  ///< per avoidance rule
+  double with_3_fragile = 0;
+  double fragile_mean = 0;
+};
+
+SequenceMix sequence_mix(const catalog::Catalog& cat, const std::vector<std::size_t>& pool) {
   Rng rng(1);
-  int with_pair = 0;
+  SequenceMix mix;
   const int trials = 200;
   for (int t = 0; t < trials; ++t) {
     std::vector<std::size_t> sequence(100);
     for (auto& s : sequence) s = pool[rng.uniform_index(pool.size())];
-    bool found = false;
-    for (std::size_t a = 0; a < sequence.size() && !found; ++a) {
-      for (std::size_t b = a + 1; b < sequence.size() && !found; ++b) {
-        found = properties::must_avoid(cat.objects()[sequence[a]].properties, cat.objects()[sequence[b]].properties);
+    unsigned rules = 0;
+    int fragile = 0;
+    for (std::size_t a = 0; a < sequence.size(); ++a) {
+      fragile += cat.objects()[sequence[a]].properties.fragile ? 1 : 0;
+      for (std::size_t b = a + 1; b < sequence.size() && rules != 15u; ++b) {
+        rules |= properties::avoidance_mask(cat.objects()[sequence[a]].properties, cat.objects()[sequence[b]].properties);
       }
     }
-    with_pair += found ? 1 : 0;
+    mix.with_avoidance_pair += rules != 0 ? 1 : 0;
+    for (std::size_t r = 0; r < 4; ++r) mix.with_rule[r] += (rules >> r) & 1u;
+    mix.with_3_fragile += fragile >= 3 ? 1 : 0;
+    mix.fragile_mean += fragile;
   }
-  return static_cast<double>(with_pair) / trials;
+  // Counts to shares once, so the shares print exactly (0.985, not 0.98500000000000076).
+  mix.with_avoidance_pair /= trials;
+  for (auto& r : mix.with_rule) r /= trials;
+  mix.with_3_fragile /= trials;
+  mix.fragile_mean /= trials;
+  return mix;
 }
 
 int cmd_catalog_stats(const CommonOptions& common) {
@@ -197,12 +218,18 @@ int cmd_catalog_stats(const CommonOptions& common) {
     }
     std::set<std::string> subset_categories;
     for (auto i : pool) subset_categories.insert(cat.objects()[i].category);
+    const SequenceMix mix = sequence_mix(cat, pool);
+    json by_rule = json::object();
+    for (std::size_t r = 0; r < 4; ++r) by_rule[std::string(properties::avoidance_rules()[r].name)] = mix.with_rule[r];
     subsets[name] = {{"objects", count},
                      {"categories", subset_categories.size()},
                      {"property_rates", rates},
                      {"volume_m3", {{"min", vmin}, {"max", vmax}}},
                      {"weight_kg", {{"min", wmin}, {"max", wmax}}},
-                     {"sequences_with_avoidance_pair", avoidance_sequence_share(cat, pool)}};
+                     {"sequences_with_avoidance_pair", mix.with_avoidance_pair},
+                     {"sequences_with_pair_by_rule", by_rule},
+                     {"sequences_with_3_fragile", mix.with_3_fragile},
+                     {"fragile_per_sequence", mix.fragile_mean}};
   }
   const json stats = {{"objects", cat.size()}, {"subsets", subsets}, {"categories", categories}};
   if (common.json_output) {
@@ -210,14 +237,17 @@ int cmd_catalog_stats(const CommonOptions& common) {
     return 0;
   }
   std::printf("%zu objects, %zu categories\n", cat.size(), categories.size());
-  std::printf("%-20s %8s %10s %8s %8s %8s %10s %12s\n", "subset", "objects", "categories", "fragile", "sharp", "soft",
-              "weight_kg", "avoid_pairs");
+  std::printf("%-20s %7s %5s", "subset", "objects", "cats");
+  for (auto flag : properties::kAllFlags) std::printf(" %6.6s", std::string(properties::flag_name(flag)).c_str());
+  std::printf(" %11s %9s %11s %10s\n", "weight_kg", "volume_L", "seq_avoid", "seq_frag3");
   for (const auto& [name, s] : subsets.items()) {
-    std::printf("%-20s %8zu %10zu %7.0f%% %7.0f%% %7.0f%% %4.2f-%-5.2f %11.0f%%\n", name.c_str(), s["objects"].get<std::size_t>(),
-                s["categories"].get<std::size_t>(), 100 * s["property_rates"]["fragile"].get<double>(),
-                100 * s["property_rates"]["sharp"].get<double>(), 100 * s["property_rates"]["soft"].get<double>(),
-                s["weight_kg"]["min"].get<double>(), s["weight_kg"]["max"].get<double>(),
-                100 * s["sequences_with_avoidance_pair"].get<double>());
+    std::printf("%-20s %7zu %5zu", name.c_str(), s["objects"].get<std::size_t>(), s["categories"].get<std::size_t>());
+    for (auto flag : properties::kAllFlags) {
+      std::printf(" %5.0f%%", 100 * s["property_rates"][std::string(properties::flag_name(flag))].get<double>());
+    }
+    std::printf(" %5.2f-%-5.2f %4.2f-%-4.1f %10.0f%% %9.0f%%\n", s["weight_kg"]["min"].get<double>(), s["weight_kg"]["max"].get<double>(),
+                1000 * s["volume_m3"]["min"].get<double>(), 1000 * s["volume_m3"]["max"].get<double>(),
+                100 * s["sequences_with_avoidance_pair"].get<double>(), 100 * s["sequences_with_3_fragile"].get<double>());
   }
   return 0;
 }
@@ -250,9 +280,13 @@ int cmd_catalog_import(const std::string& ycb, const std::string& dir, std::stri
   return 0;
 }
 
-int cmd_catalog_export(const CommonOptions& common, const std::string& id, const std::string& out) {
+int cmd_catalog_export(const CommonOptions& common, const std::string& id, const std::string& format, const std::string& out) {
   const auto cat = load_catalog(common);
-  geometry::save_obj(cat.at(id).mesh, out);
+  if (format == "glb") {
+    geometry::save_glb(cat.at(id).mesh, out, id);
+  } else {
+    geometry::save_obj(cat.at(id).mesh, out);
+  }
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }
@@ -344,7 +378,7 @@ int main(int argc, char** argv) {
   auto* exporter = cat->add_subcommand("export", "Write an object's mesh");
   add_catalog_option(*exporter, common);
   exporter->add_option("--id", export_id, "Object id")->required();
-  exporter->add_option("--format", export_format, "obj")->check(CLI::IsMember({"obj"}))->capture_default_str();
+  exporter->add_option("--format", export_format, "obj or glb")->check(CLI::IsMember({"obj", "glb"}))->capture_default_str();
   exporter->add_option("--out", export_out, "Output file")->required();
 
   try {
@@ -355,7 +389,7 @@ int main(int argc, char** argv) {
     if (*show) return cmd_catalog_show(common, show_id);
     if (*stats) return cmd_catalog_stats(common);
     if (*import) return cmd_catalog_import(import_ycb, import_dir, import_properties, import_out, import_force);
-    if (*exporter) return cmd_catalog_export(common, export_id, export_out);
+    if (*exporter) return cmd_catalog_export(common, export_id, export_format, export_out);
     return 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);

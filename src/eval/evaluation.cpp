@@ -121,8 +121,8 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
   for (const auto& m : config.methods) make_policy(m);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
-  const auto model = std::make_shared<packing::PackingModel>(catalog, config.run.container,
-                                                             catalog.subset_indices(config.run.subset), config.workers);
+  const auto model = std::make_shared<packing::PackingModel>(
+      catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir);
   check_objects_fit(*model, config.run.subset);
 
   EvalReport report;
@@ -222,7 +222,8 @@ PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, co
   config.validate();
   auto policy = make_policy(method);
   auto simulator = make_simulator(config.physics);
-  auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset));
+  auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
+                                                       config.cache_dir);
   check_objects_fit(*model, config.subset);
   auto sequence = make_run_sequence(catalog, config, 0);
   auto episode = packing::run_episode(*model, sequence, *policy, *simulator, config.episode);

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <string>
 
+#include "opapack/catalog/orientation_cache.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/parallel.hpp"
 
@@ -37,7 +38,8 @@ void ContainerConfig::validate() const {
 }
 
 PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
-                           const std::vector<std::size_t>& catalog_indices, std::size_t workers)
+                           const std::vector<std::size_t>& catalog_indices, std::size_t workers,
+                           const std::filesystem::path& cache_dir)
     : config_(config), catalog_(&catalog), indices_(catalog_indices) {
   config_.validate();
   if (indices_.empty()) {
@@ -52,11 +54,12 @@ PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfi
     if (indices_[k] >= catalog.size()) throw_internal("PackingModel: catalog index out of range");
     slot_[indices_[k]] = static_cast<int>(k);
   }
+  auto orientations = catalog::orientations_for(catalog, indices_, config_.cell_m, workers, cache_dir);
   parallel_for(indices_.size(), workers, [&](std::size_t k, std::size_t) {
     ObjectModel& m = objects_[k];
     m.catalog_index = indices_[k];
     m.object = &catalog.objects()[indices_[k]];
-    m.orientations = m.object->orientations(config_.cell_m);
+    m.orientations = std::move(orientations[k]);
     if (m.orientations.size() > static_cast<std::size_t>(kMaxOrientations)) m.orientations.resize(kMaxOrientations);
     for (const auto& o : m.orientations) {
       FootprintCells f;

@@ -6,6 +6,7 @@
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/catalog/decomposition.hpp"
 #include "opapack/catalog/generator.hpp"
+#include "opapack/catalog/orientation_cache.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/geometry/mesh_io.hpp"
@@ -118,13 +119,13 @@ TEST(Builtin, LabelsFollowTheGuide) {
     const std::set<std::string> sharp = {"kitchen knife", "fork", "grater", "peeler", "skewers", "claw hammer", "mallet",
                                          "screwdriver", "screwdriver set", "cordless drill", "drill bits", "wire cutters",
                                          "utility knife", "hand saw", "chisel", "screw box", "nail box", "staples",
-                                         "scissors", "pencils", "drawing compass", "razor"};
+                                         "scissors", "pencils", "drawing compass", "razor", "sewing kit", "nail clippers"};
     const std::set<std::string> chemical = {"glue bottle", "super glue", "paint tin", "spray paint", "lubricant", "solvent",
                                             "detergent jug", "bleach jug", "dish soap", "cleaner spray", "insecticide",
-                                            "disinfectant wipes", "laundry pods", "lighter fluid", "nail polish remover"};
-    const std::set<std::string> ignition = {"pillar candle", "jar candle", "tealights", "lighter", "matches"};
+                                            "disinfectant wipes", "laundry pods", "lighter fluid", "nail polish remover", "oven cleaner"};
+    const std::set<std::string> ignition = {"pillar candle", "jar candle", "tealights", "lighter", "matches", "kitchen matches", "blowtorch"};
     const std::set<std::string> medicine = {"pill bottle", "medicine box", "cough syrup", "eye drops", "ointment",
-                                            "bandages", "first aid kit", "thermometer", "vitamins", "rubbing alcohol"};
+                                            "bandages", "first aid kit", "thermometer", "vitamins", "rubbing alcohol", "antacid", "workshop first aid"};
     const std::set<std::string> produce = {"apple", "citrus", "stone fruit", "pear", "tropical fruit", "banana", "tomato",
                                            "root vegetable", "long vegetable", "melon"};
     if (sharp.count(o.category)) {
@@ -135,6 +136,9 @@ TEST(Builtin, LabelsFollowTheGuide) {
     }
     if (ignition.count(o.category)) {
       EXPECT_TRUE(p.ignition && p.flammable == (o.category != "lighter")) << o.id;
+    }
+    if (o.category == "gas lighter") {
+      EXPECT_TRUE(p.ignition) << o.id;
     }
     if (medicine.count(o.category)) {
       EXPECT_TRUE(p.medicine) << o.id;
@@ -322,6 +326,58 @@ TEST(Ycb, ImportsAllScansWithProvidedParts) {
   EXPECT_NEAR(extent.z(), 0.101, 0.005);
   EXPECT_TRUE(catalog.at("ycb_005_tomato_soup_can").properties.edible);
   EXPECT_TRUE(catalog.at("ycb_048_hammer").properties.sharp);
+}
+
+}  // namespace
+}  // namespace opapack::catalog
+
+namespace opapack::catalog {
+namespace {
+
+TEST(OrientationCache, ReusesWhatItWroteAndIgnoresDamage) {
+  test::TempDir dir;
+  const Catalog& catalog = builtin();
+  const std::vector<std::size_t> indices = {0, 5, 17, 400, 900};
+  OrientationCacheStats stats;
+  const auto fresh = orientations_for(catalog, indices, 0.01, 2, dir.path(), &stats);
+  EXPECT_EQ(stats.computed, indices.size());
+  const auto again = orientations_for(catalog, indices, 0.01, 2, dir.path(), &stats);
+  EXPECT_EQ(stats.reused, indices.size());
+  EXPECT_EQ(stats.computed, 0u);
+  ASSERT_EQ(fresh.size(), again.size());
+  for (std::size_t k = 0; k < fresh.size(); ++k) {
+    ASSERT_EQ(fresh[k].size(), again[k].size());
+    for (std::size_t o = 0; o < fresh[k].size(); ++o) {
+      EXPECT_EQ(fresh[k][o].maps, again[k][o].maps);
+      EXPECT_EQ(fresh[k][o].rotation, again[k][o].rotation);
+      EXPECT_EQ(fresh[k][o].translation, again[k][o].translation);
+    }
+  }
+  // Another cell size has its own file; a new object is computed and added.
+  orientations_for(catalog, {1}, 0.02, 1, dir.path(), &stats);
+  EXPECT_EQ(stats.computed, 1u);
+  orientations_for(catalog, {0, 1}, 0.01, 1, dir.path(), &stats);
+  EXPECT_EQ(stats.reused, 1u);
+  // A damaged file is ignored and rewritten.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    std::string bytes = test::read_file(entry.path());
+    test::write_file(entry.path(), bytes.substr(0, bytes.size() / 2));
+  }
+  const auto rebuilt = orientations_for(catalog, indices, 0.01, 2, dir.path(), &stats);
+  EXPECT_EQ(stats.computed, indices.size());
+  EXPECT_EQ(rebuilt[2][0].maps, fresh[2][0].maps);
+  // No cache folder: nothing is written.
+  orientations_for(catalog, indices, 0.01, 1, {}, &stats);
+  EXPECT_EQ(stats.computed, indices.size());
+}
+
+TEST(OrientationCache, FingerprintFollowsTheGeometry) {
+  CatalogObject a = builtin().objects()[3];
+  const auto before = orientation_fingerprint(a);
+  EXPECT_EQ(before, orientation_fingerprint(builtin().objects()[3]));
+  a.convex_parts[0].vertices[0].x() += 1e-6;
+  a.watertight = false;  // so the parts are the solid surfaces hashed
+  EXPECT_NE(before, orientation_fingerprint(a));
 }
 
 }  // namespace

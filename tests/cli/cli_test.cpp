@@ -123,6 +123,9 @@ TEST_F(Cli, CatalogListShowStatsExport) {
   EXPECT_NE(show.out.find("sharp=true"), std::string::npos);
   ASSERT_EQ(run("catalog export --id mug_01 --format obj --out '" + (home / "mug.obj").string() + "'").exit_code, 0);
   EXPECT_GT(geometry::load_mesh(home / "mug.obj").faces.size(), 20u);
+  ASSERT_EQ(run("catalog export --id mug_01 --format glb --out '" + (home / "mug.glb").string() + "'").exit_code, 0);
+  EXPECT_EQ(geometry::load_mesh(home / "mug.glb").faces.size(), geometry::load_mesh(home / "mug.obj").faces.size());
+  EXPECT_EQ(run("catalog export --id mug_01 --format stl --out x.stl").exit_code, 2);
 }
 
 TEST_F(Cli, YcbImportMakesTheYcbSubsetAvailable) {

@@ -4,6 +4,7 @@
 /// and a printed table. Also the single-sequence `pack` run and its result file.
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -31,6 +32,8 @@ struct RunConfig {
   packing::ContainerConfig container;
   packing::EpisodeConfig episode;
   packing::MetricsConfig metrics;
+  /// Where orientation maps are cached between runs; empty: no cache.
+  std::filesystem::path cache_dir;
   /// @throws Error(kUsage) naming the field and value when out of range.
   void validate() const;
 };

@@ -4,6 +4,7 @@
 /// orientations with heightmaps at the container's cell size and its convex part shapes.
 /// Built once, then shared read-only by every episode and thread.
 
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -42,10 +43,13 @@ struct ObjectModel {
 class PackingModel {
  public:
   /// Builds the model for the objects at `catalog_indices` (all objects when empty), using
-  /// `workers` threads (0: one per core). Keeps a reference to `catalog`, which must outlive it.
+  /// `workers` threads (0: one per core). With a `cache_dir`, orientation maps are read from and
+  /// written to the cache there (see catalog/orientation_cache.hpp). Keeps a reference to
+  /// `catalog`, which must outlive it.
   /// @throws Error(kUsage) for an invalid container.
   PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
-               const std::vector<std::size_t>& catalog_indices = {}, std::size_t workers = 0);
+               const std::vector<std::size_t>& catalog_indices = {}, std::size_t workers = 0,
+               const std::filesystem::path& cache_dir = {});
 
   const ContainerConfig& config() const { return config_; }
   const catalog::Catalog& catalog() const { return *catalog_; }
