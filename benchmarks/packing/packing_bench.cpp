@@ -3,6 +3,8 @@
 // 2 ms on one core. All runs are single-threaded.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <memory>
 
@@ -141,6 +143,30 @@ void BM_HmDecisionYcb(benchmark::State& state) {
   run_decisions(state, *model, "hm");
 }
 BENCHMARK(BM_HmDecisionYcb)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Start-up: the whole built-in catalog generated, then its model (orientations and maps at
+// 1 cm for every object) built from scratch (arg 0) or read from a warm cache (arg 1), on the
+// default worker count (one per core).
+void BM_LoadBuiltinWithModel(benchmark::State& state) {
+  const bool warm = state.range(0) == 1;
+  const auto cache = std::filesystem::temp_directory_path() / ("opapack_bench_cache_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(cache);
+  if (warm) {
+    const auto catalog = catalog::builtin_catalog();
+    PackingModel prime(catalog, ContainerConfig{}, {}, 0, cache);
+  }
+  std::size_t objects = 0;
+  for (auto _ : state) {
+    const auto catalog = catalog::builtin_catalog();
+    PackingModel model(catalog, ContainerConfig{}, {}, 0, warm ? cache : std::filesystem::path());
+    objects = model.indices().size();
+    benchmark::DoNotOptimize(model);
+  }
+  std::filesystem::remove_all(cache);
+  state.counters["objects"] = static_cast<double>(objects);
+  state.SetLabel(warm ? "warm orientation cache" : "no cache");
+}
+BENCHMARK(BM_LoadBuiltinWithModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 }  // namespace opapack::packing
