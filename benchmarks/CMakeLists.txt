@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-add_library(opapack_bench_support STATIC support/bench_context.cpp)
+add_library(opapack_bench_support STATIC support/bench_context.cpp support/bench_main.cpp)
 target_include_directories(opapack_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(opapack_bench_support PUBLIC opapack::core benchmark::benchmark)
 opapack_set_warnings(opapack_bench_support)

@@ -1,6 +1,7 @@
 // Rasterisation and orientation building: the one-off cost of bringing an object into a model.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "bench_context.hpp"
@@ -40,7 +41,9 @@ void BM_RasterizeYcbScan(benchmark::State& state) {
   const double cell = static_cast<double>(state.range(0)) * 1e-4;
   for (auto _ : state) benchmark::DoNotOptimize(geometry::rasterize({&mesh}, cell));
   state.counters["triangles"] = static_cast<double>(mesh.faces.size());
-  state.SetLabel("cell " + std::to_string(static_cast<double>(state.range(0)) / 10.0) + " mm");
+  char label[32];
+  std::snprintf(label, sizeof label, "cell %.1f mm", static_cast<double>(state.range(0)) / 10.0);
+  state.SetLabel(label);
 }
 BENCHMARK(BM_RasterizeYcbScan)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond);
 
@@ -53,11 +56,3 @@ BENCHMARK(BM_BuildOrientationsBuiltin)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace opapack
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  opapack::bench::add_context();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

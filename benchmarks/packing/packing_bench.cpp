@@ -170,11 +170,3 @@ BENCHMARK(BM_LoadBuiltinWithModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond
 
 }  // namespace
 }  // namespace opapack::packing
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  opapack::bench::add_context();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
