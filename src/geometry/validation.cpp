@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "opapack/core/error.hpp"
+#include "opapack/geometry/self_intersection.hpp"
 
 namespace opapack::geometry {
 namespace {
@@ -101,6 +102,11 @@ MeshReport validate_mesh(const TriangleMesh& mesh, const std::string& source, co
   if (report.inconsistent_edges > 0) {
     report.warnings.push_back(source + ": " + std::to_string(report.inconsistent_edges) +
                               " edges have inconsistently oriented faces; volume uses the fallback");
+  }
+  report.self_intersections = count_self_intersections(mesh);
+  if (report.self_intersections > 0) {
+    report.warnings.push_back(source + ": mesh self-intersects (" + std::to_string(report.self_intersections) +
+                              " crossing triangle pairs); volume and maps use the fallback");
   }
   if (report.degenerate_faces > 0) {
     report.warnings.push_back(source + ": " + std::to_string(report.degenerate_faces) + " degenerate faces ignored");

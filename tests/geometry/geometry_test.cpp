@@ -15,6 +15,7 @@
 #include "opapack/geometry/orientations.hpp"
 #include "opapack/geometry/raster.hpp"
 #include "opapack/geometry/sampling.hpp"
+#include "opapack/geometry/self_intersection.hpp"
 #include "opapack/geometry/stable_poses.hpp"
 #include "opapack/geometry/validation.hpp"
 #include "test_support.hpp"
@@ -61,6 +62,32 @@ TEST(Validation, OpenMeshIsAcceptedWithAWarning) {
   EXPECT_GT(r.open_edges, 0u);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("scan.obj: mesh is open"), std::string::npos);
+}
+
+TEST(Validation, CrossingTrianglesAreASelfIntersection) {
+  TriangleMesh overlapping = test::box_mesh({0.04, 0.04, 0.04});
+  overlapping.append(test::box_mesh({0.04, 0.04, 0.04}, {0.02, 0.01, 0.01}));
+  const MeshReport r = validate_mesh(overlapping, "scan.ply");
+  EXPECT_GT(r.self_intersections, 0u);
+  EXPECT_FALSE(r.watertight());
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("scan.ply: mesh self-intersects"), std::string::npos);
+  // Touching face to face, along an edge, or not at all is no intersection.
+  for (const Vector3d& offset : {Vector3d(0.04, 0, 0), Vector3d(0.04, 0.04, 0), Vector3d(0.1, 0, 0), Vector3d(0.04, 0.013, 0.007)}) {
+    TriangleMesh touching = test::box_mesh({0.04, 0.04, 0.04});
+    touching.append(test::box_mesh({0.04, 0.04, 0.04}, offset));
+    EXPECT_EQ(count_self_intersections(touching), 0u) << offset.transpose();
+  }
+  EXPECT_EQ(count_self_intersections(shapes::cylinder(0.03, 0.1)), 0u);
+}
+
+TEST(Validation, FindsTheKnownScanArtefactsInYcb) {
+  const auto dir = test::ycb_dir();
+  if (dir.empty()) GTEST_SKIP() << "YCB meshes not found";
+  // The dataset documents 4 crossing triangle pairs in the wrench and 1 in the racquetball.
+  EXPECT_EQ(count_self_intersections(load_mesh(dir / "042_adjustable_wrench" / "mesh.obj")), 4u);
+  EXPECT_EQ(count_self_intersections(load_mesh(dir / "057_racquetball" / "mesh.obj")), 1u);
+  EXPECT_EQ(count_self_intersections(load_mesh(dir / "025_mug" / "mesh.obj")), 0u);
 }
 
 TEST(Validation, FatalProblemsNameTheSource) {

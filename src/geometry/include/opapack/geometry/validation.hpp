@@ -22,11 +22,13 @@ struct MeshReport {
   std::size_t nonmanifold_edges = 0;   ///< edges used by more than two faces
   std::size_t inconsistent_edges = 0;  ///< edges whose two faces traverse them the same way
   std::size_t degenerate_faces = 0;    ///< faces with (near) zero area
+  std::size_t self_intersections = 0;  ///< pairs of triangles that cross each other
   double signed_volume_m3 = 0;         ///< divergence-theorem volume; negative means inverted
   /// Closed, 2-manifold and consistently oriented with positive volume: volume and centre of
   /// mass can be trusted from the surface itself.
   bool watertight() const {
-    return open_edges == 0 && nonmanifold_edges == 0 && inconsistent_edges == 0 && signed_volume_m3 > 0;
+    return open_edges == 0 && nonmanifold_edges == 0 && inconsistent_edges == 0 && self_intersections == 0 &&
+           signed_volume_m3 > 0;
   }
   std::vector<std::string> warnings;   ///< one line each, naming the source
 };
@@ -35,7 +37,7 @@ struct MeshReport {
 /// Loaders may renumber vertices, so the coordinates are what locates it in the file.
 void check_finite(const TriangleMesh& mesh, const std::string& source);
 
-/// Validates a mesh read from `source`.
+/// Validates a mesh read from `source`, including a search for crossing triangles.
 /// @throws Error(kInput) when it has no faces, a face index out of range, a NaN or infinite
 /// vertex, only degenerate faces, or a size outside `limits` (the message gives the extent).
 MeshReport validate_mesh(const TriangleMesh& mesh, const std::string& source, const SizeLimits& limits = {});
