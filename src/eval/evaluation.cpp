@@ -13,6 +13,7 @@
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/version.hpp"
+#include "opapack/sim/bullet_simulator.hpp"
 
 namespace opapack::eval {
 using nlohmann::json;
@@ -23,7 +24,8 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method) { return
 
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics) {
   if (physics == "none") return std::make_unique<packing::NoPhysics>();
-  throw_usage("unknown physics mode '" + physics + "' (known: none)");
+  if (physics == "bullet") return std::make_unique<sim::BulletSimulator>();
+  throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
 }
 
 void RunConfig::validate() const {
@@ -66,7 +68,7 @@ void check_objects_fit(const packing::PackingModel& model, const std::string& su
 MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMetrics> rows) {
   MethodSummary s;
   s.name = name;
-  double pressure = 0, decision_total = 0;
+  double pressure = 0, contact = 0, decision_total = 0;
   long decisions = 0;
   std::size_t ok = 0;
   for (const auto& m : rows) {
@@ -76,8 +78,11 @@ MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMe
     ok += m.avoidance_ok ? 1 : 0;
     if (!std::isnan(m.pressure_fragile_kg)) {
       pressure += m.pressure_fragile_kg;
+      contact += std::isnan(m.pressure_fragile_contact_kg) ? 0.0 : m.pressure_fragile_contact_kg;
       ++s.sequences_with_fragile;
     }
+    s.fallen += m.fallen;
+    s.moved += m.moved;
     decision_total += m.decision_ms * m.decisions;
     decisions += m.decisions;
   }
@@ -87,12 +92,33 @@ MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMe
   s.close_avoidance_pairs /= n;
   s.avoidance_accuracy = static_cast<double>(ok) / n;
   s.pressure_fragile_kg = s.sequences_with_fragile > 0 ? pressure / static_cast<double>(s.sequences_with_fragile) : 0.0;
+  s.pressure_fragile_contact_kg = s.sequences_with_fragile > 0 ? contact / static_cast<double>(s.sequences_with_fragile) : 0.0;
+  s.fallen /= n;
+  s.moved /= n;
   s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
   s.per_sequence = std::move(rows);
   return s;
 }
 
 json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+json pose_json(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d t = pose.translation();
+  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+// Final poses of every placed object, for replay.
+json poses_json(const catalog::Catalog& catalog, const packing::PackingState& state) {
+  json out = json::array();
+  for (const auto& p : state.placed()) {
+    json entry = pose_json(p.pose);
+    entry["object"] = catalog.objects()[p.placement.object].id;
+    entry["inside"] = p.inside;
+    out.push_back(entry);
+  }
+  return out;
+}
 
 json run_config_json(const RunConfig& c) {
   return {{"subset", c.subset},
@@ -138,6 +164,8 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
                                                           std::vector<packing::SequenceMetrics>(config.sequences));
+  const bool physics = config.run.physics != "none";
+  std::vector<std::vector<json>> poses(config.methods.size(), std::vector<json>(physics ? config.sequences : 0));
   ProgressBar bar(config.sequences * config.methods.size(), "eval sequences x methods",
                   config.progress && ProgressBar::stderr_is_terminal());
   parallel_for(config.sequences, workers, [&](std::size_t i, std::size_t w) {
@@ -145,11 +173,15 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
     for (std::size_t m = 0; m < config.methods.size(); ++m) {
       const auto episode = packing::run_episode(*model, sequence, *policies[w][m], *simulators[w], config.run.episode);
       rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
+      if (physics) poses[m][i] = poses_json(catalog, episode.final_state);
       bar.tick();
     }
   });
   bar.finish();
-  for (std::size_t m = 0; m < config.methods.size(); ++m) report.methods.push_back(summarise(config.methods[m], std::move(rows[m])));
+  for (std::size_t m = 0; m < config.methods.size(); ++m) {
+    report.methods.push_back(summarise(config.methods[m], std::move(rows[m])));
+    report.methods.back().settled_poses = std::move(poses[m]);
+  }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
@@ -164,6 +196,7 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"fragile_packed", m.fragile_packed},
           {"pressure_fragile_kg", nan_to_null(m.pressure_fragile_kg)},
           {"max_load_fragile_kg", m.max_load_fragile_kg},
+          {"pressure_fragile_contact_kg", nan_to_null(m.pressure_fragile_contact_kg)},
           {"decision_ms", m.decision_ms},
           {"decisions", m.decisions},
           {"fallen", m.fallen},
@@ -177,6 +210,7 @@ json report_json(const EvalReport& report) {
     for (std::size_t i = 0; i < s.per_sequence.size(); ++i) {
       json row = metrics_json(s.per_sequence[i]);
       row["index"] = i;
+      if (i < s.settled_poses.size()) row["settled_poses"] = s.settled_poses[i];
       rows.push_back(row);
     }
     methods[s.name] = {{"compactness", s.compactness},
@@ -186,6 +220,9 @@ json report_json(const EvalReport& report) {
                        {"decision_ms", s.decision_ms},
                        {"close_avoidance_pairs", s.close_avoidance_pairs},
                        {"sequences_with_fragile", s.sequences_with_fragile},
+                       {"fallen", s.fallen},
+                       {"moved", s.moved},
+                       {"pressure_fragile_contact_kg", s.pressure_fragile_contact_kg},
                        {"sequences", rows}};
   }
   json seeds = json::array();
@@ -238,8 +275,6 @@ json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
     const auto& p = placed.placement;
     const auto& object = catalog.objects()[p.object];
     const auto& orientation = result.model->object(p.object).orientations[static_cast<std::size_t>(p.orientation)];
-    const Eigen::Quaterniond q(placed.pose.linear());
-    const Eigen::Vector3d t = placed.pose.translation();
     placements.push_back({{"object", object.id},
                           {"name", object.name},
                           {"orientation", p.orientation},
@@ -248,7 +283,8 @@ json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
                           {"cell", {p.x, p.y}},
                           {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
                           {"z_m", static_cast<double>(p.z_m)},
-                          {"pose", {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}}}});
+                          {"pose", pose_json(placed.pose)},
+                          {"inside", placed.inside}});
   }
   json sequence = json::array();
   for (std::size_t index : result.sequence) sequence.push_back(catalog.objects()[index].id);

@@ -105,4 +105,22 @@ HeightMaps rasterize(const std::vector<const TriangleMesh*>& surfaces, double ce
   return maps;
 }
 
+GridMaps rasterize_on_grid(const std::vector<const TriangleMesh*>& surfaces, double cell_m) {
+  Aabb box;
+  for (const auto* mesh : surfaces) box.extend(mesh->bounds());
+  GridMaps out;
+  if (box.empty()) return out;
+  out.x = static_cast<int>(std::floor(box.min.x() / cell_m + 1e-9));
+  out.y = static_cast<int>(std::floor(box.min.y() / cell_m + 1e-9));
+  out.z = static_cast<float>(box.min.z());
+  const Eigen::Isometry3d shift(Eigen::Translation3d(-out.x * cell_m, -out.y * cell_m, -box.min.z()));
+  std::vector<TriangleMesh> moved;
+  moved.reserve(surfaces.size());
+  for (const auto* mesh : surfaces) moved.push_back(mesh->transformed(shift));
+  std::vector<const TriangleMesh*> pointers;
+  for (const auto& mesh : moved) pointers.push_back(&mesh);
+  out.maps = rasterize(pointers, cell_m);
+  return out;
+}
+
 }  // namespace opapack::geometry

@@ -162,15 +162,31 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
     if (pair.avoidance_mask != 0) ++m.close_avoidance_pairs;
   }
   m.avoidance_ok = m.close_avoidance_pairs == 0;
-  const SupportGraph graph = support_graph(planned_footprints(model, placed), weights, config.contact_tolerance_m);
-  double fragile_load = 0;
+  // The support graph comes from the final poses: the settled scene in physics mode (objects
+  // that fell out carry nothing and rest on nothing), else the planned placements.
+  std::vector<GridFootprint> footprints;
+  if (episode.settled) {
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+      const auto& f = episode.settled->footprints[i];
+      footprints.push_back({f.x, f.y, f.maps.nx, f.maps.ny, f.z, &f.maps});
+      if (!placed[i].inside) weights[i] = 0, footprints.back().nx = footprints.back().ny = 0;
+    }
+  } else {
+    footprints = planned_footprints(model, placed);
+  }
+  const SupportGraph graph = support_graph(footprints, weights, config.contact_tolerance_m);
+  double fragile_load = 0, fragile_contact = 0;
   for (std::size_t i = 0; i < placed.size(); ++i) {
     if (!placed[i].inside || !model.object(placed[i].placement.object).object->properties.fragile) continue;
     ++m.fragile_packed;
     fragile_load += graph.load_kg[i];
+    if (episode.settled) fragile_contact += episode.settled->contact_load_kg[i];
     m.max_load_fragile_kg = std::max(m.max_load_fragile_kg, graph.load_kg[i]);
   }
-  if (m.fragile_packed > 0) m.pressure_fragile_kg = fragile_load / m.fragile_packed;
+  if (m.fragile_packed > 0) {
+    m.pressure_fragile_kg = fragile_load / m.fragile_packed;
+    if (episode.settled) m.pressure_fragile_contact_kg = fragile_contact / m.fragile_packed;
+  }
   m.decisions = static_cast<int>(episode.decision_ms.size());
   if (m.decisions > 0) {
     m.decision_ms = std::accumulate(episode.decision_ms.begin(), episode.decision_ms.end(), 0.0) / m.decisions;

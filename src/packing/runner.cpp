@@ -8,7 +8,7 @@ namespace opapack::packing {
 
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
                           Simulator& simulator, const EpisodeConfig& config) {
-  EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, 0, 0, false};
+  EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, 0, 0, std::nullopt, false};
   PackingState& state = result.final_state;
   policy.reset(model, state);
   simulator.reset(model, state);
@@ -33,6 +33,7 @@ EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size
     result.placements.push_back(decision.placement);
     state.consume(decision.buffer_slot);
   }
+  result.settled = simulator.settled_scene(model, state);
   return result;
 }
 

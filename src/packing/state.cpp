@@ -60,14 +60,17 @@ bool PackingState::is_valid(const PackingModel& model, const Placement& p, float
 
 void PackingState::apply(const PackingModel& model, const Placement& p) {
   const auto& maps = model.object(p.object).orientations[static_cast<std::size_t>(p.orientation)].maps;
-  for (int i = 0; i < maps.nx; ++i) {
+  // Clipped to the grid: a simulator may be handed a placement that hangs over the wall.
+  const int i0 = std::max(0, -p.x), i1 = std::min(maps.nx, nx_ - p.x);
+  const int j0 = std::max(0, -p.y), j1 = std::min(maps.ny, ny_ - p.y);
+  for (int i = i0; i < i1; ++i) {
     float* row = hc_.data() + static_cast<std::ptrdiff_t>(p.x + i) * ny_ + p.y;
     const float* top = maps.top.data() + static_cast<std::ptrdiff_t>(i) * maps.ny;
-    for (int j = 0; j < maps.ny; ++j) row[j] = std::max(row[j], p.z_m + top[j]);
+    for (int j = j0; j < j1; ++j) row[j] = std::max(row[j], p.z_m + top[j]);
   }
   placed_.push_back({p, placement_pose(model, p), true});
   ++revision_;
-  last_change_ = {p.x, p.y, p.x + maps.nx, p.y + maps.ny};
+  last_change_ = {std::max(0, p.x), std::max(0, p.y), std::min(nx_, p.x + maps.nx), std::min(ny_, p.y + maps.ny)};
 }
 
 void PackingState::set_heightmap(std::vector<float> hc) {

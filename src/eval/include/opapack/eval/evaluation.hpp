@@ -21,7 +21,8 @@ namespace opapack::eval {
 std::vector<std::string> available_methods();
 /// A fresh policy for a method name. @throws Error(kUsage) naming the method and the known ones.
 std::unique_ptr<packing::Policy> make_policy(const std::string& method);
-/// Physics modes this build has ("none"). @throws Error(kUsage) for any other name.
+/// Physics modes this build has: "none" (planned poses are final) and "bullet" (sim module).
+/// @throws Error(kUsage) for any other name.
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics);
 
 struct RunConfig {
@@ -55,7 +56,11 @@ struct MethodSummary {
   double decision_ms = 0;          ///< mean over all decisions
   double close_avoidance_pairs = 0;
   std::size_t sequences_with_fragile = 0;
+  double fallen = 0;                       ///< mean objects per sequence that fell out (physics)
+  double moved = 0;                        ///< mean objects per sequence that moved > 2 cm (physics)
+  double pressure_fragile_contact_kg = 0;  ///< mean contact load on fragile objects (physics)
   std::vector<packing::SequenceMetrics> per_sequence;
+  std::vector<nlohmann::json> settled_poses;  ///< per sequence, in physics mode: every object's final pose
 };
 
 struct EvalReport {

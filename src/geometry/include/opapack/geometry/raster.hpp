@@ -42,4 +42,14 @@ struct HeightMaps {
 /// @throws Error(kInternal) when cell_m <= 0.
 HeightMaps rasterize(const std::vector<const TriangleMesh*>& surfaces, double cell_m);
 
+/// Maps of surfaces anywhere on a grid of `cell_m` cells anchored at the origin (a settled
+/// object in the container frame): the same conservative rule, with the footprint's first cell
+/// at (x, y) and the maps' zero at height z (the surfaces' lowest point).
+struct GridMaps {
+  int x = 0, y = 0;
+  float z = 0;
+  HeightMaps maps;
+};
+GridMaps rasterize_on_grid(const std::vector<const TriangleMesh*>& surfaces, double cell_m);
+
 }  // namespace opapack::geometry

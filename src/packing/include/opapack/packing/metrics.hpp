@@ -69,6 +69,8 @@ struct SequenceMetrics {
   /// Mean load on fragile objects, kg; NaN when none was packed (left out of averages).
   double pressure_fragile_kg = std::numeric_limits<double>::quiet_NaN();
   double max_load_fragile_kg = 0;
+  /// Mean contact load on fragile objects from a physics simulator, kg; NaN without physics.
+  double pressure_fragile_contact_kg = std::numeric_limits<double>::quiet_NaN();
   double decision_ms = 0;  ///< mean wall time per decision
   int decisions = 0;
   int fallen = 0;

@@ -20,6 +20,7 @@ struct EpisodeResult {
   std::vector<double> decision_ms;    ///< wall time of every decide() call, the last failed one included
   int fallen = 0;
   int moved = 0;
+  std::optional<SettledScene> settled;  ///< from a physics simulator, for the metrics
   bool ended_by_no_fit = false;       ///< false when the sequence and buffer ran out
 };
 

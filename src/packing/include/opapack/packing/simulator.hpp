@@ -3,7 +3,9 @@
 /// The simulator interface the episode runner is handed. `none` (here) takes every planned pose
 /// as final; Bullet physics implements the same interface in the sim module.
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "opapack/packing/state.hpp"
 
@@ -11,7 +13,21 @@ namespace opapack::packing {
 
 struct StepOutcome {
   int fallen = 0;  ///< objects that left the container during this step
-  int moved = 0;   ///< objects that ended more than 2 cm from where they were placed
+  int moved = 0;   ///< objects that, during this step, first ended more than 2 cm from where they were placed
+};
+
+/// An object's surfaces on the container grid after settling (container frame, metres): the
+/// maps of its settled convex parts with their footprint's first cell at (x, y).
+struct SettledFootprint {
+  int x = 0, y = 0;
+  float z = 0;  ///< height of the maps' zero
+  geometry::HeightMaps maps;
+};
+
+/// What a physics simulator knows about the final scene, for the metrics.
+struct SettledScene {
+  std::vector<SettledFootprint> footprints;  ///< per placed object, in placement order
+  std::vector<double> contact_load_kg;       ///< per placed object: vertical contact force from objects above it / g
 };
 
 class Simulator {
@@ -21,6 +37,8 @@ class Simulator {
   virtual void reset(const PackingModel& model, const PackingState& state) = 0;
   /// Executes a placement: records the object in `state` and updates its heightmap.
   virtual StepOutcome place(const PackingModel& model, PackingState& state, const Placement& placement) = 0;
+  /// The settled scene after the last placement; nullopt when poses are the planned ones.
+  virtual std::optional<SettledScene> settled_scene(const PackingModel& model, const PackingState& state) const = 0;
 };
 
 /// No physics: the planned pose is the final pose and the heightmap follows the object maps.
@@ -32,6 +50,7 @@ class NoPhysics final : public Simulator {
     state.apply(model, placement);
     return {};
   }
+  std::optional<SettledScene> settled_scene(const PackingModel&, const PackingState&) const override { return std::nullopt; }
 };
 
 }  // namespace opapack::packing

@@ -69,7 +69,8 @@ class PackingState {
 
   /// Whether a placement is inside the grid and under the lid, at its true placement height.
   bool is_valid(const PackingModel& model, const Placement& p, float tolerance_m = 1e-5f) const;
-  /// Raises the heightmap to z + top over the placement's footprint and records the object.
+  /// Raises the heightmap to z + top over the placement's footprint (the part inside the grid)
+  /// and records the object.
   void apply(const PackingModel& model, const Placement& p);
   /// Replaces the heightmap wholesale (a simulator rebuilding it from a settled scene).
   void set_heightmap(std::vector<float> hc);
