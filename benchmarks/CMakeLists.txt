@@ -17,3 +17,4 @@ endfunction()
 
 opapack_benchmark(geometry LIBS opapack::catalog)
 opapack_benchmark(packing LIBS opapack::packing)
+opapack_benchmark(sim LIBS opapack::sim)

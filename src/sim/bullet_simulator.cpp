@@ -3,6 +3,9 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
 #include <string>
 
 #include "opapack/core/error.hpp"
@@ -77,7 +80,11 @@ struct BulletSimulator::World {
   std::vector<std::unique_ptr<Body>> bodies;
   int last_steps = 0;
 
-  World() { dynamics.setGravity(btVector3(0, 0, -kGravity)); }
+  World() {
+    dynamics.setGravity(btVector3(0, 0, -kGravity));
+    // Deep, heavily loaded stacks jitter with the default 10 solver iterations.
+    dynamics.getSolverInfo().m_numIterations = 30;
+  }
   ~World() {
     for (auto& b : bodies) dynamics.removeRigidBody(b->body.get());
     for (auto& s : static_bodies) dynamics.removeRigidBody(s.get());
@@ -99,13 +106,25 @@ struct BulletSimulator::World {
   }
 };
 
-BulletSimulator::BulletSimulator(BulletConfig config) : config_(config) { config_.validate(); }
+BulletSimulator::BulletSimulator(BulletConfig config) : config_(config) {
+  config_.validate();
+  // Bullet puts a body to sleep after gDeactivationTime (a process-wide setting, 2 s by
+  // default) below its sleeping thresholds. Settled objects should sleep as soon as they count
+  // as at rest, so stepping a full container stays cheap. Set once; the value never changes.
+  static std::once_flag once;
+  std::call_once(once, [] { gDeactivationTime = btScalar(0.1); });
+}
 BulletSimulator::~BulletSimulator() = default;
 
 int BulletSimulator::last_settle_steps() const { return world_ ? world_->last_steps : 0; }
 
 void BulletSimulator::step() {
   if (world_) world_->dynamics.stepSimulation(config_.time_step_s, 0, config_.time_step_s);
+}
+
+void BulletSimulator::wake_all() {
+  if (!world_) return;
+  for (auto& b : world_->bodies) b->body->activate(true);
 }
 
 void BulletSimulator::reset(const packing::PackingModel& model, const packing::PackingState&) {
@@ -164,9 +183,12 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   btRigidBody::btRigidBodyConstructionInfo info(mass, body->motion.get(), compound.get(), inertia);
   info.m_friction = config_.friction;
   info.m_restitution = config_.restitution;
-  info.m_rollingFriction = 0.001;   // so round objects come to rest instead of rolling on
-  info.m_spinningFriction = 0.001;
+  info.m_rollingFriction = config_.rolling_friction;  // so round objects come to rest instead of rolling on
+  info.m_spinningFriction = config_.rolling_friction;
+  info.m_linearDamping = config_.linear_damping;
+  info.m_angularDamping = config_.angular_damping;
   body->body = std::make_unique<btRigidBody>(info);
+  body->body->setSleepingThresholds(config_.rest_linear_m_s, config_.rest_angular_rad_s);
   body->body->setUserIndex(static_cast<int>(world_->bodies.size()));
   body->compound = std::move(compound);
   world_->dynamics.addRigidBody(body->body.get());
@@ -179,13 +201,20 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
     ++steps;
     bool at_rest = true;
     for (const auto& b : world_->bodies) {
-      if (b->fallen) continue;
+      if (b->fallen || !b->body->isActive()) continue;
       at_rest = at_rest && b->body->getLinearVelocity().length() < config_.rest_linear_m_s &&
                 b->body->getAngularVelocity().length() < config_.rest_angular_rad_s;
     }
     calm = at_rest ? calm + 1 : 0;
   }
   world_->last_steps = steps;
+  if (std::getenv("OPAPACK_SIM_DEBUG") != nullptr && steps >= config_.max_steps) {
+    for (const auto& b : world_->bodies) {
+      if (b->fallen || !b->body->isActive()) continue;
+      const double v = b->body->getLinearVelocity().length(), w = b->body->getAngularVelocity().length();
+      if (v >= config_.rest_linear_m_s || w >= config_.rest_angular_rad_s) std::fprintf(stderr, "busy %s v %.3f w %.3f z %.3f\n", model.catalog().objects()[b->object].id.c_str(), v, w, b->body->getWorldTransform().getOrigin().z());
+    }
+  }
 
   // Read back, count, and rebuild the heightmap from the settled parts.
   state.apply(model, placement);

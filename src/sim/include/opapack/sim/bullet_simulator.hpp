@@ -19,11 +19,14 @@ struct BulletConfig {
   double time_step_s = 1.0 / 240.0;
   double friction = 0.6;          ///< Coulomb friction, typical for cardboard, plastic and wood
   double restitution = 0.05;      ///< most packed goods barely bounce
+  double rolling_friction = 0.01; ///< rolling and spinning resistance (m), so round objects stop
+  double linear_damping = 0.04;   ///< PyBullet's default, stands in for air and contact losses
+  double angular_damping = 0.1;
   double release_height_m = 0.002;  ///< gap between the planned pose and the release pose
-  double rest_linear_m_s = 0.01;  ///< an object is at rest below this speed ...
-  double rest_angular_rad_s = 0.1;  ///< ... and this angular speed
+  double rest_linear_m_s = 0.02;  ///< an object is at rest below this speed ...
+  double rest_angular_rad_s = 0.5;  ///< ... and this angular speed (thin parts jitter)
   int rest_steps = 24;            ///< ... for this many consecutive steps (0.1 s)
-  int max_steps = 1200;           ///< at most 5 s per placement
+  int max_steps = 480;            ///< at most 2 s per placement
   double moved_threshold_m = 0.02;  ///< a settled object this far from its planned position has moved
   double margin_m = 0.0002;       ///< Bullet collision margin of every shape (it pads the shapes)
   /// @throws Error(kUsage) naming the field and value when one is out of range.
@@ -48,6 +51,8 @@ class BulletSimulator final : public packing::Simulator {
   int last_settle_steps() const;
   /// Advances the scene one fixed step (for benchmarks).
   void step();
+  /// Wakes every sleeping object, so the next steps simulate all of them (for benchmarks).
+  void wake_all();
 
  private:
   struct World;
