@@ -56,7 +56,9 @@ void finalize_object(CatalogObject& object) {
     object.mass = geometry::voxelised_mass_properties(object.convex_parts);
   }
   if (!(object.mass.volume_m3 > 0)) throw_input(source, "object has no volume");
-  object.poses = geometry::stable_poses(object.hull, object.mass.center_of_mass_m);
+  // More candidates than the 4 that are used: poses whose maps repeat an earlier pose's (the
+  // opposite faces of a box) do not take one of the 4 places.
+  object.poses = geometry::stable_poses(object.hull, object.mass.center_of_mass_m, kCandidatePoses);
   if (object.poses.empty()) throw_input(source, "no planar-stable pose (centre of mass outside the convex hull)");
   object.weight_kg = properties::weight_kg(object.mass.volume_m3, object.properties.density_level);
 }

@@ -303,6 +303,11 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
               method.c_str(), run.subset.c_str(), static_cast<unsigned long long>(run.seed), m.objects_packed,
               m.sequence_length, m.compactness, m.avoidance_ok ? "ok" : "violated", m.close_avoidance_pairs,
               std::isnan(m.pressure_fragile_kg) ? "n/a" : format_number(m.pressure_fragile_kg, 2).c_str(), m.decision_ms);
+  if (run.physics != "none") {
+    std::printf("physics %s: %d fell out, %d moved more than 2 cm, contact pressure on fragile %s kg\n", run.physics.c_str(),
+                m.fallen, m.moved,
+                std::isnan(m.pressure_fragile_contact_kg) ? "n/a" : format_number(m.pressure_fragile_contact_kg, 2).c_str());
+  }
   if (!out.empty()) std::printf("wrote %s\n", out.c_str());
   return 0;
 }

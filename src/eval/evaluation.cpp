@@ -242,15 +242,26 @@ json report_json(const EvalReport& report) {
 }
 
 std::string format_table(const EvalReport& report) {
+  const bool physics = report.config.run.physics != "none";
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %12s %12s %16s %10s %14s\n", "method", "compactness", "avoid. acc.",
+  std::snprintf(line, sizeof line, "%-10s %12s %12s %16s %10s %14s", "method", "compactness", "avoid. acc.",
                 "press. frag (kg)", "packed", "decision (ms)");
   out += line;
+  if (physics) {
+    std::snprintf(line, sizeof line, " %8s %8s %18s", "fallen", "moved", "contact frag (kg)");
+    out += line;
+  }
+  out += "\n";
   for (const auto& s : report.methods) {
-    std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f\n", s.name.c_str(), s.compactness,
+    std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f", s.name.c_str(), s.compactness,
                   100 * s.avoidance_accuracy, s.pressure_fragile_kg, s.objects_packed, s.decision_ms);
     out += line;
+    if (physics) {
+      std::snprintf(line, sizeof line, " %8.2f %8.2f %18.2f", s.fallen, s.moved, s.pressure_fragile_contact_kg);
+      out += line;
+    }
+    out += "\n";
   }
   return out;
 }

@@ -5,12 +5,14 @@
 namespace opapack::geometry {
 
 std::vector<Orientation> build_orientations(const std::vector<StablePose>& poses,
-                                            const std::vector<const TriangleMesh*>& solid, double cell_m) {
+                                            const std::vector<const TriangleMesh*>& solid, double cell_m, int max_poses) {
   std::vector<Orientation> out;
   std::vector<TriangleMesh> moved(solid.size());
   std::vector<const TriangleMesh*> moved_pointers;
   for (const auto& mesh : moved) moved_pointers.push_back(&mesh);
-  for (std::size_t p = 0; p < poses.size(); ++p) {
+  int used_poses = 0;
+  for (std::size_t p = 0; p < poses.size() && used_poses < max_poses; ++p) {
+    const std::size_t before = out.size();
     for (int yaw = 0; yaw < kYawsPerPose; ++yaw) {
       Orientation o;
       o.pose = static_cast<int>(p);
@@ -30,6 +32,7 @@ std::vector<Orientation> build_orientations(const std::vector<StablePose>& poses
       for (const auto& kept : out) duplicate = duplicate || kept.maps.same_as(o.maps);
       if (!duplicate) out.push_back(std::move(o));
     }
+    if (out.size() > before) ++used_poses;
   }
   return out;
 }

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "opapack/geometry/distance.hpp"
+#include "opapack/packing/property_maps.hpp"
 
 namespace opapack::packing {
 
@@ -164,15 +165,9 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
   m.avoidance_ok = m.close_avoidance_pairs == 0;
   // The support graph comes from the final poses: the settled scene in physics mode (objects
   // that fell out carry nothing and rest on nothing), else the planned placements.
-  std::vector<GridFootprint> footprints;
-  if (episode.settled) {
-    for (std::size_t i = 0; i < placed.size(); ++i) {
-      const auto& f = episode.settled->footprints[i];
-      footprints.push_back({f.x, f.y, f.maps.nx, f.maps.ny, f.z, &f.maps});
-      if (!placed[i].inside) weights[i] = 0, footprints.back().nx = footprints.back().ny = 0;
-    }
-  } else {
-    footprints = planned_footprints(model, placed);
+  const std::vector<GridFootprint> footprints = final_footprints(model, placed, episode.settled);
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    if (!placed[i].inside) weights[i] = 0;
   }
   const SupportGraph graph = support_graph(footprints, weights, config.contact_tolerance_m);
   double fragile_load = 0, fragile_contact = 0;

@@ -3,8 +3,6 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <string>
 
@@ -208,13 +206,6 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
     calm = at_rest ? calm + 1 : 0;
   }
   world_->last_steps = steps;
-  if (std::getenv("OPAPACK_SIM_DEBUG") != nullptr && steps >= config_.max_steps) {
-    for (const auto& b : world_->bodies) {
-      if (b->fallen || !b->body->isActive()) continue;
-      const double v = b->body->getLinearVelocity().length(), w = b->body->getAngularVelocity().length();
-      if (v >= config_.rest_linear_m_s || w >= config_.rest_angular_rad_s) std::fprintf(stderr, "busy %s v %.3f w %.3f z %.3f\n", model.catalog().objects()[b->object].id.c_str(), v, w, b->body->getWorldTransform().getOrigin().z());
-    }
-  }
 
   // Read back, count, and rebuild the heightmap from the settled parts.
   state.apply(model, placement);

@@ -9,6 +9,7 @@
 #include "opapack/packing/candidates.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/offsets.hpp"
+#include "opapack/packing/property_maps.hpp"
 #include "opapack/packing/runner.hpp"
 #include "test_support.hpp"
 
@@ -425,6 +426,39 @@ TEST(Container, ValidationNamesTheValue) {
   c = ContainerConfig{};
   c.cell_m = 0.5;
   EXPECT_THROW(c.validate(), Error);
+}
+
+}  // namespace
+}  // namespace opapack::packing
+
+namespace opapack::packing {
+namespace {
+
+TEST(PropertyMaps, FragilityAndAvoidanceHeights) {
+  properties::Properties glass, knife, bread;
+  glass.fragile = true;
+  knife.sharp = true;
+  bread.soft = true;
+  catalog::Catalog c;
+  c.add(test::box_object("glass", {0.02, 0.02, 0.05}, glass));
+  c.add(test::box_object("knife", {0.03, 0.02, 0.01}, knife));
+  const PackingModel model(c, ContainerConfig{0.1, 0.1, 0.1, 0.01});
+  PackingState state(model, {});
+  const int og = find_orientation(model, 0, 2, 2, 0.05), ok = find_orientation(model, 1, 3, 2, 0.01);
+  ASSERT_GE(og, 0);
+  ASSERT_GE(ok, 0);
+  state.apply(model, {0, og, 0, 0, 0.0f});
+  state.apply(model, {1, ok, 5, 5, 0.0f});
+  const auto footprints = final_footprints(model, state.placed(), std::nullopt);
+  const auto hg = fragility_heightmap(model, state.placed(), footprints);
+  const auto hd = avoidance_heightmap(model, state.placed(), footprints, bread);
+  const int ny = model.config().ny();
+  EXPECT_NEAR(hg[0], 0.05, 1e-6);
+  EXPECT_NEAR(hg[static_cast<std::size_t>(1 * ny + 1)], 0.05, 1e-6);
+  EXPECT_EQ(hg[static_cast<std::size_t>(5 * ny + 5)], 0.0f);
+  EXPECT_NEAR(hd[static_cast<std::size_t>(5 * ny + 5)], 0.01, 1e-6);  // the knife, for a soft candidate
+  EXPECT_EQ(hd[0], 0.0f);                                              // the glass is no threat to bread
+  EXPECT_EQ(avoidance_heightmap(model, state.placed(), footprints, properties::Properties{}), std::vector<float>(model.config().cells(), 0.0f));
 }
 
 }  // namespace

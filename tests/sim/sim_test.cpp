@@ -3,6 +3,7 @@
 #include "opapack/catalog/shapes.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/packing/property_maps.hpp"
 #include "opapack/packing/runner.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
 #include "test_support.hpp"
@@ -90,6 +91,14 @@ TEST_F(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
   EXPECT_NEAR(lowest_point(catalog.objects()[0], physical.placed()[1].pose), 0.02, 1e-3);
   EXPECT_NEAR(lowest_point(catalog.objects()[0], physical.placed()[3].pose), 0.04, 1e-3);
   EXPECT_EQ(physical.heightmap(), planned.heightmap());
+  // So do the property maps the learned policy sees.
+  const auto settled = packing::final_footprints(model, physical.placed(), sim.settled_scene(model, physical));
+  const auto plan = packing::final_footprints(model, planned.placed(), std::nullopt);
+  properties::Properties soft;
+  soft.soft = true;
+  EXPECT_EQ(packing::avoidance_heightmap(model, physical.placed(), settled, soft),
+            packing::avoidance_heightmap(model, planned.placed(), plan, soft));
+  EXPECT_EQ(packing::fragility_heightmap(model, physical.placed(), settled), std::vector<float>(model.config().cells(), 0.0f));
 }
 
 TEST_F(Physics, ABallAtTheEdgeOfATowerFallsOffAndCountsAsMoved) {

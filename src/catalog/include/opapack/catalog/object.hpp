@@ -29,6 +29,9 @@ std::optional<Decomposition> decomposition_from_string(const std::string& s);
 /// The four subsets named by the paper plus `ycb` for imported real scans.
 inline constexpr const char* kSubsets[] = {"kitchen", "hardware_stationery", "daily_necessities", "ycb"};
 
+/// Resting poses kept per object; orientations use the 4 most probable distinct ones.
+inline constexpr int kCandidatePoses = 12;
+
 struct CatalogObject {
   std::string id;        ///< unique, stable: used on the command line and in reports
   std::string name;      ///< human-readable ("ceramic mug")
@@ -45,13 +48,14 @@ struct CatalogObject {
   std::vector<std::string> warnings;     ///< validation warnings, one line each
   geometry::MassProperties mass;         ///< volume and centre of mass (method records the fallback)
   geometry::ConvexHull hull;             ///< hull of the whole mesh
-  std::vector<geometry::StablePose> poses;  ///< at most 4, most probable first
+  std::vector<geometry::StablePose> poses;  ///< candidate resting poses, most probable first (at most kCandidatePoses)
   double weight_kg = 0;                  ///< volume x mean density of the density level
   std::optional<double> measured_mass_kg;  ///< a dataset's real mass, when it has one
 
   /// The closed surfaces that bound the solid: the mesh when watertight, else the convex parts.
   std::vector<const geometry::TriangleMesh*> solid_surfaces() const;
-  /// Orientations with conservative maps at `cell_m` (see geometry::build_orientations).
+  /// Orientations with conservative maps at `cell_m`: the 4 most probable poses that add maps
+  /// no earlier pose had, 8 yaws each, duplicates merged (see geometry::build_orientations).
   std::vector<geometry::Orientation> orientations(double cell_m) const;
 };
 

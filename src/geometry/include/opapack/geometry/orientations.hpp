@@ -31,8 +31,10 @@ struct Orientation {
 
 /// For each stable pose (most probable first) and yaw, rasterises `solid` (the surfaces that
 /// bound the object: its closed mesh, or its convex parts) at `cell_m`, dropping any
-/// orientation whose maps equal an earlier one's within 1e-6 m.
+/// orientation whose maps equal an earlier one's within 1e-6 m. A pose all of whose yaws are
+/// such duplicates (a box's opposite face) is skipped; at most `max_poses` poses contribute.
 std::vector<Orientation> build_orientations(const std::vector<StablePose>& poses,
-                                            const std::vector<const TriangleMesh*>& solid, double cell_m);
+                                            const std::vector<const TriangleMesh*>& solid, double cell_m,
+                                            int max_poses = 4);
 
 }  // namespace opapack::geometry

@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// The property heightmaps the learned policy observes, from the final scene (the settled one
+/// in physics mode): H_G, the highest point of packed fragile objects per cell, and H_D^b, the
+/// highest point of packed objects that a candidate object b must avoid. Both are nx x ny,
+/// row-major over x (index x * ny + y), in metres, 0 where no such object is.
+
+#include <optional>
+#include <vector>
+
+#include "opapack/packing/metrics.hpp"
+
+namespace opapack::packing {
+
+/// Grid footprints of the placed objects in the final scene: the settled ones when `settled`
+/// holds a physics scene, else the planned ones. Objects that fell out get an empty footprint.
+std::vector<GridFootprint> final_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                            const std::optional<SettledScene>& settled);
+
+/// H_G: per cell, the highest top of a packed fragile object.
+std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                       const std::vector<GridFootprint>& footprints);
+
+/// H_D^b: per cell, the highest top of a packed object in an avoidance relation with an object
+/// whose properties are `candidate`.
+std::vector<float> avoidance_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                       const std::vector<GridFootprint>& footprints, const properties::Properties& candidate);
+
+}  // namespace opapack::packing

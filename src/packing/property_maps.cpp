@@ -1,0 +1,55 @@
+#include "opapack/packing/property_maps.hpp"
+
+#include <algorithm>
+#include <functional>
+
+namespace opapack::packing {
+namespace {
+
+std::vector<float> max_top_of(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                              const std::vector<GridFootprint>& footprints, const std::function<bool(const properties::Properties&)>& keep) {
+  const int nx = model.config().nx(), ny = model.config().ny();
+  std::vector<float> map(model.config().cells(), 0.0f);
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (!placed[k].inside || !keep(model.object(placed[k].placement.object).object->properties)) continue;
+    const GridFootprint& f = footprints[k];
+    for (int i = 0; i < f.nx; ++i) {
+      const int x = f.x + i;
+      if (x < 0 || x >= nx) continue;
+      for (int j = 0; j < f.ny; ++j) {
+        const int y = f.y + j;
+        if (y < 0 || y >= ny || !f.maps->covers(i, j)) continue;
+        float& cell = map[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
+        cell = std::max(cell, f.top(i, j));
+      }
+    }
+  }
+  return map;
+}
+
+}  // namespace
+
+std::vector<GridFootprint> final_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                            const std::optional<SettledScene>& settled) {
+  if (!settled) return planned_footprints(model, placed);
+  std::vector<GridFootprint> out;
+  out.reserve(placed.size());
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const auto& f = settled->footprints[i];
+    out.push_back({f.x, f.y, placed[i].inside ? f.maps.nx : 0, placed[i].inside ? f.maps.ny : 0, f.z, &f.maps});
+  }
+  return out;
+}
+
+std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                       const std::vector<GridFootprint>& footprints) {
+  return max_top_of(model, placed, footprints, [](const properties::Properties& p) { return p.fragile; });
+}
+
+std::vector<float> avoidance_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                       const std::vector<GridFootprint>& footprints, const properties::Properties& candidate) {
+  return max_top_of(model, placed, footprints,
+                    [&candidate](const properties::Properties& p) { return properties::must_avoid(candidate, p); });
+}
+
+}  // namespace opapack::packing
