@@ -57,6 +57,26 @@ TEST_F(Cli, EvalWritesTheReportAndPrintsATable) {
   EXPECT_EQ(report["methods"]["dbl"]["sequences"].size(), 4u);
 }
 
+TEST_F(Cli, PhysicsModeReportsFallenMovedAndContactPressure) {
+  const auto pack = run("pack --subset kitchen --method minz --seed 2 --sequence-length 15 --physics bullet --out '" +
+                        (home / "p.json").string() + "'");
+  ASSERT_EQ(pack.exit_code, 0) << pack.err;
+  EXPECT_NE(pack.out.find("physics bullet:"), std::string::npos) << pack.out;
+  const json result = json::parse(test::read_file(home / "p.json"));
+  EXPECT_TRUE(result["metrics"]["fallen"].is_number());
+  EXPECT_TRUE(result["metrics"]["moved"].is_number());
+  const auto eval = run("eval --subset kitchen --methods dbl,hm --sequences 2 --sequence-length 15 --seed 3 --physics bullet --out '" +
+                        (home / "e.json").string() + "'");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("contact frag (kg)"), std::string::npos);
+  const json report = json::parse(test::read_file(home / "e.json"));
+  for (const char* field : {"fallen", "moved", "pressure_fragile_contact_kg"}) EXPECT_TRUE(report["methods"]["hm"][field].is_number()) << field;
+  const auto& row = report["methods"]["hm"]["sequences"][0];
+  ASSERT_TRUE(row["settled_poses"].is_array());
+  EXPECT_EQ(row["settled_poses"].size(), static_cast<std::size_t>(row["objects_packed"].get<int>() + row["fallen"].get<int>()));
+  EXPECT_EQ(row["settled_poses"][0]["quaternion_wxyz"].size(), 4u);
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   expect_one_line_error(run("pack --method teleport"), 2, "unknown method 'teleport' (known: firstfit, dbl, minz, hm)");
   expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");
