@@ -48,6 +48,8 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
   app.add_option("--sequence-length", run.sequence_length, "Objects per sequence")->capture_default_str();
   app.add_option("--buffer", run.episode.buffer_size, "Objects visible at once (k)")->capture_default_str();
   app.add_option("--physics", run.physics, "Physics mode: none or bullet")->capture_default_str();
+  app.add_option("--friction", run.physics_parameters.friction, "Coulomb friction in physics mode")->capture_default_str();
+  app.add_option("--restitution", run.physics_parameters.restitution, "Restitution in physics mode, 0..1")->capture_default_str();
   app.add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
       ->delimiter(',')->expected(3)->capture_default_str();
   app.add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();

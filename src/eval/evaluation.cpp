@@ -22,9 +22,14 @@ std::vector<std::string> available_methods() { return packing::heuristic_names()
 
 std::unique_ptr<packing::Policy> make_policy(const std::string& method) { return packing::make_heuristic(method); }
 
-std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics) {
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const PhysicsParameters& parameters) {
   if (physics == "none") return std::make_unique<packing::NoPhysics>();
-  if (physics == "bullet") return std::make_unique<sim::BulletSimulator>();
+  if (physics == "bullet") {
+    sim::BulletConfig config;
+    config.friction = parameters.friction;
+    config.restitution = parameters.restitution;
+    return std::make_unique<sim::BulletSimulator>(config);
+  }
   throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
 }
 
@@ -39,7 +44,7 @@ void RunConfig::validate() const {
   if (!(metrics.close_distance_m >= 0) || !std::isfinite(metrics.close_distance_m)) {
     throw_usage("close distance " + std::to_string(metrics.close_distance_m) + " m must be >= 0");
   }
-  make_simulator(physics);
+  make_simulator(physics, physics_parameters);
 }
 
 std::uint64_t sequence_seed(std::uint64_t seed, std::size_t index) { return Rng::derive_seed(seed, index); }
@@ -125,6 +130,8 @@ json run_config_json(const RunConfig& c) {
           {"sequence_length", c.sequence_length},
           {"seed", c.seed},
           {"physics", c.physics},
+          {"friction", c.physics_parameters.friction},
+          {"restitution", c.physics_parameters.restitution},
           {"buffer_size", c.episode.buffer_size},
           {"close_distance_m", c.metrics.close_distance_m},
           {"contact_tolerance_m", c.metrics.contact_tolerance_m},
@@ -160,7 +167,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
   for (std::size_t w = 0; w < workers; ++w) {
     for (const auto& m : config.methods) policies[w].push_back(make_policy(m));
-    simulators[w] = make_simulator(config.run.physics);
+    simulators[w] = make_simulator(config.run.physics, config.run.physics_parameters);
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
                                                           std::vector<packing::SequenceMetrics>(config.sequences));
@@ -269,7 +276,7 @@ std::string format_table(const EvalReport& report) {
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
   config.validate();
   auto policy = make_policy(method);
-  auto simulator = make_simulator(config.physics);
+  auto simulator = make_simulator(config.physics, config.physics_parameters);
   auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
                                                        config.cache_dir);
   check_objects_fit(*model, config.subset);

@@ -44,10 +44,9 @@ void BulletConfig::validate() const {
   check_positive("rest angular speed", rest_angular_rad_s);
   check_positive("margin", margin_m);
   check_positive("moved threshold", moved_threshold_m);
-  if (!(friction >= 0) || !(restitution >= 0) || restitution > 1 || !(release_height_m >= 0)) {
-    throw_usage("physics friction " + std::to_string(friction) + ", restitution " + std::to_string(restitution) +
-                " or release height " + std::to_string(release_height_m) + " is out of range");
-  }
+  if (!(friction >= 0) || !std::isfinite(friction)) throw_usage("physics friction " + std::to_string(friction) + " must be >= 0");
+  if (!(restitution >= 0) || restitution > 1) throw_usage("physics restitution " + std::to_string(restitution) + " must be in 0..1");
+  if (!(release_height_m >= 0)) throw_usage("physics release height " + std::to_string(release_height_m) + " m must be >= 0");
   if (rest_steps < 1 || max_steps < 1) throw_usage("physics rest steps and step limit must be at least 1");
 }
 

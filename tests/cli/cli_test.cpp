@@ -84,6 +84,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   expect_one_line_error(run("pack --container-cm 3,3,3"), 2, "container 3.0 x 3.0 x 3.0 cm is too small for every object");
   expect_one_line_error(run("pack --cell-cm 0"), 2, "container cell size 0");
   expect_one_line_error(run("pack --physics warp"), 2, "unknown physics mode 'warp'");
+  expect_one_line_error(run("pack --physics bullet --restitution 3"), 2, "physics restitution 3.000000 must be in 0..1");
   expect_one_line_error(run("catalog show no_such_thing"), 2, "unknown object id 'no_such_thing'");
 }
 

@@ -21,15 +21,22 @@ namespace opapack::eval {
 std::vector<std::string> available_methods();
 /// A fresh policy for a method name. @throws Error(kUsage) naming the method and the known ones.
 std::unique_ptr<packing::Policy> make_policy(const std::string& method);
+/// Contact parameters of the physics mode (see docs/physics.md for the other defaults).
+struct PhysicsParameters {
+  double friction = 0.6;
+  double restitution = 0.05;
+};
+
 /// Physics modes this build has: "none" (planned poses are final) and "bullet" (sim module).
-/// @throws Error(kUsage) for any other name.
-std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics);
+/// @throws Error(kUsage) for any other name, or parameters out of range (naming the value).
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const PhysicsParameters& parameters = {});
 
 struct RunConfig {
   std::string subset = "all";
   std::size_t sequence_length = 100;
   std::uint64_t seed = 0;
   std::string physics = "none";
+  PhysicsParameters physics_parameters;
   packing::ContainerConfig container;
   packing::EpisodeConfig episode;
   packing::MetricsConfig metrics;
