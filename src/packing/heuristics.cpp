@@ -1,7 +1,8 @@
 // The four heuristics of the method table. Each searches every orientation and every grid
 // offset of every buffered object. Per-object offset maps (placement height and covered-height
 // sum) are kept across steps: after a placement only the cells that rose are folded in, so a
-// step costs |changed cells| x |footprint| per orientation instead of |offsets| x |footprint|.
+// step costs |changed cells| x |footprint| per orientation instead of |offsets| x |footprint|;
+// when cells also dropped (a settled physics scene), only the offsets that see them are recomputed.
 // All scratch is allocated in reset(), none in decide().
 #include <algorithm>
 #include <limits>
@@ -143,10 +144,14 @@ class HeuristicPolicy final : public Policy {
       if (all.empty()) continue;
       float* z = cache->z.data() + o * cells_;
       float* covered = covered_base ? covered_base + o * cells_ : nullptr;
-      if (fresh || !monotone) {
+      if (fresh) {
         evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
-      } else {
+      } else if (monotone) {
         update_offsets(hc, seen_hc_, ny_, object.footprints[o], all, changed, z, covered);
+      } else {
+        // A settled scene can also lower cells: recompute the offsets that see the change.
+        const CellRect affected = affected_offsets(nx_, ny_, object.orientations[o].maps, changed);
+        if (!affected.empty()) evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
       }
     }
   }

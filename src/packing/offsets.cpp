@@ -8,6 +8,12 @@ CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps) {
   return {0, 0, std::max(0, nx - maps.nx + 1), std::max(0, ny - maps.ny + 1)};
 }
 
+CellRect affected_offsets(int nx, int ny, const geometry::HeightMaps& maps, const CellRect& changed) {
+  const CellRect all = offset_range(nx, ny, maps);
+  return {std::max(all.x0, changed.x0 - maps.nx + 1), std::max(all.y0, changed.y0 - maps.ny + 1), std::min(all.x1, changed.x1),
+          std::min(all.y1, changed.y1)};
+}
+
 float z_limit(double lid_m, const geometry::HeightMaps& maps) {
   return static_cast<float>(lid_m + 1e-5) - maps.height_m;
 }

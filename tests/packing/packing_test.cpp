@@ -211,6 +211,42 @@ TEST_P(HeuristicReference, DecisionsMatchBruteForceEveryStep) {
 
 INSTANTIATE_TEST_SUITE_P(All, HeuristicReference, ::testing::Values("firstfit", "dbl", "minz", "hm"));
 
+// As a settled physics scene does, cells may also drop between decisions: the cached offset maps
+// must still give the brute-force decision.
+TEST(Heuristics, FollowHeightmapsThatDrop) {
+  const PackingModel& model = builtin_model();
+  Rng rng(9);
+  for (const std::string rule : {"minz", "hm"}) {
+    PackingState state(model, make_sequence(model.indices(), 30, rng));
+    auto policy = make_heuristic(rule);
+    policy->reset(model, state);
+    for (int step = 0; step < 25 && !state.buffer().empty(); ++step) {
+      const Decision d = policy->decide(model, state);
+      const Reference ref = reference_decision(model, state, rule);
+      ASSERT_EQ(d.status == DecisionStatus::kPlace, ref.found);
+      if (!ref.found) break;
+      if (rule == "hm") {
+        const auto& maps = model.object(d.placement.object).orientations[static_cast<std::size_t>(d.placement.orientation)].maps;
+        EXPECT_LE(hm_increase(state, maps, d.placement.x, d.placement.y, d.placement.z_m), ref.score + 1e-4) << step;
+      } else {
+        EXPECT_EQ(d.placement, ref.placement) << step;
+      }
+      state.apply(model, d.placement);
+      state.consume(d.buffer_slot);
+      // Lower a random rectangle by up to 2 cm, as objects that slid would.
+      auto hc = state.heightmap();
+      const int x0 = static_cast<int>(rng.uniform_index(28)), y0 = static_cast<int>(rng.uniform_index(28));
+      for (int x = x0; x < x0 + 4; ++x) {
+        for (int y = y0; y < y0 + 4; ++y) {
+          float& cell = hc[static_cast<std::size_t>(x * state.ny() + y)];
+          cell = std::max(0.0f, cell - static_cast<float>(rng.uniform(0, 0.02)));
+        }
+      }
+      state.set_heightmap(hc);
+    }
+  }
+}
+
 TEST(Heuristics, UnknownMethodIsAUsageError) {
   try {
     make_heuristic("greedy");

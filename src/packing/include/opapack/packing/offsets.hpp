@@ -18,6 +18,9 @@ namespace opapack::packing {
 /// All offsets that keep the footprint inside the grid (empty when it does not fit at all).
 CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps);
 
+/// Offsets whose footprint overlaps the cells `changed`, within offset_range().
+CellRect affected_offsets(int nx, int ny, const geometry::HeightMaps& maps, const CellRect& changed);
+
 /// The highest placement height z that keeps an orientation under the lid (z + height <= lid),
 /// with 10 um of slack for float rounding.
 float z_limit(double lid_m, const geometry::HeightMaps& maps);
