@@ -9,6 +9,7 @@ packages=(
   libassimp-dev libqhull-dev libfcl-dev
   libbullet-dev libbullet-extras-dev
   libopencv-dev
+  wordnet-base wordnet-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
 )
 

@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// WordNet 3.0 noun lookups (Debian wordnet-base, through its C library): senses, glosses and
+/// hypernym chains. The C library keeps global state, so every call is serialised here.
+
+#include <string>
+#include <vector>
+
+namespace opapack::recognition {
+
+struct NounSense {
+  std::vector<std::string> synonyms;   ///< the synset's words, '_' turned into spaces
+  std::string gloss;                   ///< the definition and examples
+  /// Hypernyms from the nearest up to the root ("edge tool", "cutter", "cutting implement", ...,
+  /// "entity"), following the first hypernym (or instance hypernym) at each level; each entry is
+  /// a synset's first word.
+  std::vector<std::string> hypernyms;
+};
+
+class WordNet {
+ public:
+  /// Opens the database (WNHOME or the Debian default, /usr/share/wordnet).
+  /// @throws Error(kInput) naming the folder when the database cannot be opened.
+  static const WordNet& instance();
+
+  /// Whether the database is installed (false instead of throwing, for tests that skip).
+  static bool available();
+
+  /// The base form of a noun ("knives" -> "knife"), or the word itself when WordNet has no
+  /// morphological entry; empty when WordNet does not know the noun at all.
+  std::string base_form(const std::string& noun) const;
+
+  /// Every sense of a noun in the database's order (its index lists tagged-frequent senses
+  /// first); empty when unknown. Multi-word nouns use spaces.
+  std::vector<NounSense> senses(const std::string& noun) const;
+
+ private:
+  WordNet();
+};
+
+}  // namespace opapack::recognition

@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "opapack/recognition/name_parser.hpp"
+#include "opapack/recognition/wordnet.hpp"
+
+namespace opapack::recognition {
+namespace {
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+TEST(NameParser, ContainerOfContents) {
+  const ParsedName bleach = parse_name("1 L bottle of bleach");
+  EXPECT_EQ(bleach.container, "bottle");
+  EXPECT_EQ(bleach.head, "bleach");
+  ASSERT_EQ(bleach.quantities.size(), 1u);
+  EXPECT_DOUBLE_EQ(bleach.quantities[0].value, 1.0);
+  EXPECT_EQ(bleach.quantities[0].unit, "l");
+
+  const ParsedName screws = parse_name("Box of steel screws");
+  EXPECT_EQ(screws.container, "box");
+  EXPECT_EQ(screws.head, "screw");
+  EXPECT_TRUE(has(screws.materials, "steel"));
+
+  const ParsedName oil = parse_name("500ml glass bottle of olive oil");
+  EXPECT_EQ(oil.container, "bottle");
+  EXPECT_EQ(oil.head, "oil");
+  EXPECT_EQ(oil.subject, (std::vector<std::string>{"olive", "oil"}));
+  EXPECT_TRUE(has(oil.materials, "glass"));
+  ASSERT_EQ(oil.quantities.size(), 1u);
+  EXPECT_EQ(oil.quantities[0].unit, "ml");
+}
+
+TEST(NameParser, MaterialAndHeadNoun) {
+  const ParsedName mug = parse_name("ceramic mug");
+  EXPECT_TRUE(mug.container.empty());
+  EXPECT_EQ(mug.head, "mug");
+  EXPECT_EQ(mug.materials, std::vector<std::string>{"ceramic"});
+  const ParsedName knife = parse_name("Chef's knife");
+  EXPECT_EQ(knife.head, "knife");
+  const ParsedName spoon = parse_name("wooden spoon");
+  EXPECT_EQ(spoon.materials, std::vector<std::string>{"wood"});
+  const ParsedName pack = parse_name("pack of 6 AA batteries");
+  EXPECT_EQ(pack.container, "pack");
+  EXPECT_EQ(pack.head, "battery");
+  EXPECT_TRUE(parse_name("").tokens.empty());
+  EXPECT_TRUE(parse_name("!!!").head.empty());
+}
+
+TEST(NameParser, Singulars) {
+  EXPECT_EQ(singular("knives"), "knife");
+  EXPECT_EQ(singular("boxes"), "box");
+  EXPECT_EQ(singular("batteries"), "battery");
+  EXPECT_EQ(singular("screws"), "screw");
+  EXPECT_EQ(singular("glass"), "glass");
+  EXPECT_EQ(singular("scissors"), "scissors");
+  EXPECT_EQ(material_word("porcelain"), "ceramic");
+  EXPECT_FALSE(material_word("mug").has_value());
+}
+
+TEST(WordNet, HypernymChainsAndGlosses) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const WordNet& wn = WordNet::instance();
+  const auto knife = wn.senses("knife");
+  ASSERT_FALSE(knife.empty());
+  EXPECT_TRUE(has(knife[0].hypernyms, "edge tool")) << knife[0].gloss;
+  EXPECT_FALSE(knife[0].gloss.empty());
+  EXPECT_EQ(knife[0].hypernyms.back(), "entity");
+  EXPECT_LT(knife[0].hypernyms.size(), 20u);
+  const auto mug = wn.senses("mug");
+  EXPECT_TRUE(std::any_of(mug.begin(), mug.end(), [](const NounSense& s) { return has(s.hypernyms, "drinking vessel"); }));
+  EXPECT_EQ(wn.base_form("knives"), "knife");
+  EXPECT_EQ(wn.base_form("olive oil"), "olive oil");
+  EXPECT_TRUE(wn.senses("zzqxv").empty());
+  EXPECT_TRUE(wn.base_form("zzqxv").empty());
+  // Same answers every time (the C library keeps global state).
+  EXPECT_EQ(wn.senses("knife")[0].hypernyms, knife[0].hypernyms);
+}
+
+}  // namespace
+}  // namespace opapack::recognition
