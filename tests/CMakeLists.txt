@@ -19,6 +19,7 @@ function(opapack_test module)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} opapack_test_support GTest::gtest_main rapidcheck_gtest rapidcheck)
   target_compile_definitions(${name} PRIVATE
     OPAPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OPAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}"
     OPAPACK_BINARY="$<TARGET_FILE:opapack>")
   opapack_set_warnings(${name})
@@ -31,7 +32,7 @@ opapack_test(properties LIBS opapack::properties)
 opapack_test(catalog LIBS opapack::catalog)
 opapack_test(packing LIBS opapack::packing)
 opapack_test(sim LIBS opapack::sim)
-opapack_test(recognition LIBS opapack::recognition)
+opapack_test(recognition LIBS opapack::recognition opapack::core)
 opapack_test(eval LIBS opapack::eval)
 opapack_test(cli LIBS opapack::eval)
 add_dependencies(test_cli opapack)

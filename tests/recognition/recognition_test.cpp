@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <set>
 
+#include "opapack/core/csv.hpp"
+#include "opapack/properties/properties.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/wordnet.hpp"
 
@@ -76,6 +80,46 @@ TEST(WordNet, HypernymChainsAndGlosses) {
   EXPECT_TRUE(wn.base_form("zzqxv").empty());
   // Same answers every time (the C library keeps global state).
   EXPECT_EQ(wn.senses("knife")[0].hypernyms, knife[0].hypernyms);
+}
+
+
+properties::Properties labels_of(const CsvRow& row) {
+  properties::Properties p;
+  for (auto flag : properties::kAllFlags) p.set(flag, row.boolean(std::string(properties::flag_name(flag))));
+  p.density_level = static_cast<int>(row.integer("density_level", 0, 5));
+  p.outer_material = row.required("outer_material");
+  p.inner_material = row.required("inner_material");
+  properties::validate(p, row.where());
+  return p;
+}
+
+TEST(LabelledSets, ValidDisjointAndCoveringEveryProperty) {
+  const std::string dir = std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/";
+  const auto examples = CsvTable::read_file(dir + "examples.csv");
+  const auto dev = CsvTable::read_file(dir + "dev_set.csv");
+  EXPECT_GE(examples.rows().size(), 40u);
+  EXPECT_GE(dev.rows().size(), 80u);
+  std::set<std::string> example_names;
+  for (const auto& row : examples.rows()) {
+    labels_of(row);
+    EXPECT_FALSE(row.required("rationale").empty());
+    EXPECT_TRUE(example_names.insert(row.required("name")).second) << row.where();
+  }
+  std::map<std::string, int> positives;
+  int avoidance_pairs = 0;
+  std::vector<properties::Properties> dev_labels;
+  for (const auto& row : dev.rows()) {
+    const auto p = labels_of(row);
+    EXPECT_EQ(example_names.count(row.required("name")), 0u) << row.where() << ": also an example";
+    for (auto flag : properties::kAllFlags) positives[std::string(properties::flag_name(flag))] += p.get(flag) ? 1 : 0;
+    for (const char* column : {"length_cm", "width_cm", "height_cm"}) EXPECT_GT(row.number(column), 0) << row.where();
+    dev_labels.push_back(p);
+  }
+  for (const auto& [flag, count] : positives) EXPECT_GE(count, 3) << flag;
+  for (std::size_t a = 0; a < dev_labels.size(); ++a) {
+    for (std::size_t b = a + 1; b < dev_labels.size(); ++b) avoidance_pairs += properties::must_avoid(dev_labels[a], dev_labels[b]) ? 1 : 0;
+  }
+  EXPECT_GT(avoidance_pairs, 100);
 }
 
 }  // namespace
