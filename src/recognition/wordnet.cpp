@@ -65,6 +65,13 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
   std::vector<NounSense> out;
   std::string key = to_key(noun);
   SynsetPtr result = findtheinfo_ds(key.data(), NOUN, HYPERPTR, ALLSENSES);
+  if (result == nullptr) {
+    // An inflected form ("grapes", "knives"): look up its base form.
+    if (char* base = morphstr(key.data(), NOUN); base != nullptr) {
+      key = base;
+      result = findtheinfo_ds(key.data(), NOUN, HYPERPTR, ALLSENSES);
+    }
+  }
   for (SynsetPtr sense = result; sense != nullptr; sense = sense->nextss) {
     NounSense s;
     for (int w = 0; w < sense->wcount; ++w) s.synonyms.push_back(to_words(sense->words[w]));

@@ -77,6 +77,8 @@ TEST(WordNet, HypernymChainsAndGlosses) {
   EXPECT_EQ(wn.base_form("knives"), "knife");
   EXPECT_EQ(wn.base_form("olive oil"), "olive oil");
   EXPECT_TRUE(wn.senses("zzqxv").empty());
+  const auto grapes = wn.senses("grapes");
+  EXPECT_TRUE(std::any_of(grapes.begin(), grapes.end(), [](const NounSense& s) { return has(s.hypernyms, "edible fruit"); }));
   EXPECT_TRUE(wn.base_form("zzqxv").empty());
   // Same answers every time (the C library keeps global state).
   EXPECT_EQ(wn.senses("knife")[0].hypernyms, knife[0].hypernyms);

@@ -31,7 +31,8 @@ class WordNet {
   std::string base_form(const std::string& noun) const;
 
   /// Every sense of a noun in the database's order (its index lists tagged-frequent senses
-  /// first); empty when unknown. Multi-word nouns use spaces.
+  /// first); empty when unknown. Inflected forms are looked up by their base form ("grapes").
+  /// Multi-word nouns use spaces.
   std::vector<NounSense> senses(const std::string& noun) const;
 
  private:
