@@ -69,15 +69,11 @@ void PackingState::apply(const PackingModel& model, const Placement& p) {
     for (int j = j0; j < j1; ++j) row[j] = std::max(row[j], p.z_m + top[j]);
   }
   placed_.push_back({p, placement_pose(model, p), true});
-  ++revision_;
-  last_change_ = {std::max(0, p.x), std::max(0, p.y), std::min(nx_, p.x + maps.nx), std::min(ny_, p.y + maps.ny)};
 }
 
 void PackingState::set_heightmap(std::vector<float> hc) {
   if (hc.size() != hc_.size()) throw_internal("PackingState::set_heightmap: wrong size");
   hc_ = std::move(hc);
-  ++revision_;
-  last_change_ = {0, 0, nx_, ny_};
 }
 
 void PackingState::consume(std::size_t slot) {

@@ -24,8 +24,6 @@ class Rng {
   double uniform01();
   /// Uniform double in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
-  /// Standard normal draw (Box-Muller on uniform01(), so reproducible everywhere).
-  double normal();
 
   /// A seed for an independent stream, derived from (seed, stream) by SplitMix64 mixing. Used so
   /// that sequence i of an evaluation has the same objects whatever the thread count.

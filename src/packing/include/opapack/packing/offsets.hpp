@@ -7,7 +7,6 @@
 /// The loops run over the footprint's covered cells outside and the offsets' y inside, so the
 /// inner loop is an element-wise max/add over contiguous floats that the compiler vectorises.
 
-#include <limits>
 #include <vector>
 
 #include "opapack/packing/model.hpp"

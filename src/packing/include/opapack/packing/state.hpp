@@ -77,11 +77,6 @@ class PackingState {
   /// Removes buffer entry `slot` (placed) and appends the next object of the sequence.
   void consume(std::size_t slot);
 
-  /// Incremented by every heightmap change. With last_change() a policy that saw revision r
-  /// knows which cells changed when revision() == r + 1; otherwise it refreshes everything.
-  std::uint64_t revision() const { return revision_; }
-  const CellRect& last_change() const { return last_change_; }
-
  private:
   void refill();
   std::vector<float> hc_;
@@ -92,8 +87,6 @@ class PackingState {
   std::size_t next_ = 0;
   std::size_t buffer_size_;
   std::uint64_t next_serial_ = 0;
-  std::uint64_t revision_ = 0;
-  CellRect last_change_;
 };
 
 }  // namespace opapack::packing
