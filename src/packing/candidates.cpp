@@ -44,6 +44,8 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
   std::vector<int> level(z.size());
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Point> simplified, vertices;
+  std::vector<CellRect> boxes(64);
+  cv::Mat mask(nx + 2, ny + 2, CV_8UC1);
   const ObjectModel& om = model.object(object);
   for (std::size_t o = 0; o < om.orientations.size(); ++o) {
     const auto& maps = om.orientations[o].maps;
@@ -51,29 +53,36 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
     if (range.empty()) continue;
     evaluate_offsets(state.heightmap(), ny, om.footprints[o], range, z.data(), nullptr);
     const float limit = z_limit(model.config().height_m, maps);
-    // Quantise; a 1-cell zero border lets contours touching the grid edge close properly.
-    std::vector<int> levels;
+    // Quantise, and keep each level's bounding box so its contours are traced on that window only.
+    std::fill(boxes.begin(), boxes.end(), CellRect{nx, ny, 0, 0});
+    int top_level = -1;
     for (int x = range.x0; x < range.x1; ++x) {
       for (int y = range.y0; y < range.y1; ++y) {
         const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
         level[k] = z[k] > limit ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
-        if (level[k] >= 0) levels.push_back(level[k]);
+        if (level[k] < 0) continue;
+        if (static_cast<std::size_t>(level[k]) >= boxes.size()) boxes.resize(static_cast<std::size_t>(level[k]) + 1, CellRect{nx, ny, 0, 0});
+        CellRect& b = boxes[static_cast<std::size_t>(level[k])];
+        b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x + 1), std::max(b.y1, y + 1)};
+        top_level = std::max(top_level, level[k]);
       }
     }
-    std::sort(levels.begin(), levels.end());
-    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-    cv::Mat mask(range.x1 + 2, range.y1 + 2, CV_8UC1);
-    for (int lv : levels) {
-      mask.setTo(0);
-      for (int x = range.x0; x < range.x1; ++x) {
-        for (int y = range.y0; y < range.y1; ++y) {
+    for (int lv = 0; lv <= top_level; ++lv) {
+      const CellRect& b = boxes[static_cast<std::size_t>(lv)];
+      if (b.empty()) continue;
+      // The window with a 1-cell zero border, so contours touching its edge close properly;
+      // mask cell (x + 1, y + 1) holds offset (x, y).
+      cv::Mat window = mask(cv::Rect(b.y0, b.x0, b.y1 - b.y0 + 2, b.x1 - b.x0 + 2));
+      window.setTo(0);
+      for (int x = b.x0; x < b.x1; ++x) {
+        for (int y = b.y0; y < b.y1; ++y) {
           if (level[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)] == lv) {
             mask.at<unsigned char>(x + 1, y + 1) = 1;
           }
         }
       }
       contours.clear();
-      cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+      cv::findContours(window, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(b.y0, b.x0));
       for (const auto& contour : contours) {
         simplified.clear();
         vertices.clear();
