@@ -21,7 +21,9 @@
 #include "opapack/core/version.hpp"
 #include "opapack/eval/evaluation.hpp"
 #include "opapack/geometry/mesh_io.hpp"
+#include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
+#include "opapack/recognition/recognizer.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -293,6 +295,45 @@ int cmd_catalog_export(const CommonOptions& common, const std::string& id, const
   return 0;
 }
 
+int cmd_recognize(const std::string& in, const std::string& out, const std::string& backend, bool explain,
+                  const recognition::OfflineOptions& options) {
+  if (backend != "offline") throw_usage("unknown recogniser backend '" + backend + "' (known: offline)");
+  check_output(out, {in});
+  const CsvTable table = CsvTable::read_file(in);
+  table.require_columns({"name", "length_cm", "width_cm", "height_cm"});
+  const recognition::OfflineRecognizer recognizer(recognition::load_examples(recognition::default_examples()), options);
+  std::string csv = "name";
+  for (const auto& c : catalog::property_columns()) csv += "," + c;
+  csv += ",outer_material,inner_material,confidence";
+  if (explain) csv += ",rationale";
+  csv += "\n";
+  std::size_t done = 0;
+  try {
+    for (const auto& row : table.rows()) {
+      recognition::ObjectDescription object{row.required("name"), row.number("length_cm"), row.number("width_cm"),
+                                            row.number("height_cm")};
+      const auto r = recognizer.recognize(object);
+      const auto& p = r.properties;
+      csv += csv_escape(object.name);
+      for (const auto& c : catalog::property_columns()) {
+        csv += ",";
+        csv += c == "density_level" ? std::to_string(p.density_level) : (p.get(*properties::flag_from_name(c)) ? "1" : "0");
+      }
+      csv += "," + p.outer_material + "," + p.inner_material + "," + format_number(r.confidence, 2);
+      if (explain) csv += "," + csv_escape(r.rationale);
+      csv += "\n";
+      ++done;
+    }
+  } catch (const Error&) {
+    // Keep what was labelled before the bad row, then report it.
+    write_text_file_atomic(out, csv);
+    throw;
+  }
+  write_text_file_atomic(out, csv);
+  std::printf("labelled %zu objects into %s\n", done, out.c_str());
+  return 0;
+}
+
 int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const std::string& out) {
   apply_container(common, run);
   check_output(out, common.catalogs);
@@ -388,8 +429,21 @@ int main(int argc, char** argv) {
   exporter->add_option("--format", export_format, "obj or glb")->check(CLI::IsMember({"obj", "glb"}))->capture_default_str();
   exporter->add_option("--out", export_out, "Output file")->required();
 
+  std::string recognize_in, recognize_out, recognize_backend = "offline";
+  bool recognize_explain = false, no_retrieval = false, no_materials_first = false;
+  auto* recognize = app.add_subcommand("recognize", "Label objects' properties from their names and sizes");
+  recognize->add_option("--in", recognize_in, "CSV with name,length_cm,width_cm,height_cm")->required();
+  recognize->add_option("--out", recognize_out, "Labels CSV to write")->required();
+  recognize->add_option("--backend", recognize_backend, "offline")->capture_default_str();
+  recognize->add_flag("--explain", recognize_explain, "Add each answer's rationale");
+  recognize->add_flag("--no-retrieval", no_retrieval, "Ablation: ignore the labelled examples");
+  recognize->add_flag("--no-materials-first", no_materials_first, "Ablation: no fragility and density from the materials");
+
   try {
     app.parse(argc, argv);
+    if (*recognize) {
+      return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first});
+    }
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
     if (*list) return cmd_catalog_list(common, list_subset);

@@ -1,6 +1,7 @@
 # WordNet's C library (Debian wordnet-dev) is linked privately; its database comes from wordnet-base.
 find_library(WORDNET_LIBRARY wordnet REQUIRED)
 find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
-opapack_module(recognition SOURCES name_parser.cpp wordnet.cpp PUBLIC_DEPS opapack::properties
+opapack_module(recognition SOURCES name_parser.cpp wordnet.cpp recognizer.cpp PUBLIC_DEPS opapack::properties
   PRIVATE_DEPS ${WORDNET_LIBRARY})
 target_include_directories(opapack_recognition SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
+target_compile_definitions(opapack_recognition PRIVATE OPAPACK_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -77,6 +77,25 @@ TEST_F(Cli, PhysicsModeReportsFallenMovedAndContactPressure) {
   EXPECT_EQ(row["settled_poses"][0]["quaternion_wxyz"].size(), 4u);
 }
 
+TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
+  test::write_file(home / "objects.csv", "name,length_cm,width_cm,height_cm\nchef's knife,32,5,2\n1 L bottle of bleach,10,7,25\n");
+  const std::string out = (home / "labels.csv").string();
+  const auto r = run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + out + "' --explain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string labels = test::read_file(out);
+  EXPECT_NE(labels.find("name,soft,sharp,fragile,density_level,medicine,edible,household_chemical,ignition,flammable,outer_material,inner_material,confidence,rationale"), std::string::npos);
+  EXPECT_NE(labels.find("chef's knife,0,1,0,5"), std::string::npos) << labels;
+  EXPECT_NE(labels.find("1 L bottle of bleach,0,0,0,2,0,0,1,0,0,plastic,water"), std::string::npos) << labels;
+  test::write_file(home / "bad.csv", "name,length_cm,width_cm,height_cm\nceramic mug,12,8,10\nspoon,abc,3,2\n");
+  expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out '" + out + "'"), 3,
+                        "bad.csv:3: column 'length_cm' value 'abc' is not a finite number");
+  EXPECT_NE(test::read_file(out).find("ceramic mug"), std::string::npos);  // the row before it is kept
+  expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out x.csv --backend oracle"), 2,
+                        "unknown recogniser backend 'oracle'");
+  test::write_file(home / "nocols.csv", "name\nmug\n");
+  expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   expect_one_line_error(run("pack --method teleport"), 2, "unknown method 'teleport' (known: firstfit, dbl, minz, hm)");
   expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");

@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/recognition/name_parser.hpp"
+#include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/wordnet.hpp"
 
 namespace opapack::recognition {
@@ -122,6 +125,70 @@ TEST(LabelledSets, ValidDisjointAndCoveringEveryProperty) {
     for (std::size_t b = a + 1; b < dev_labels.size(); ++b) avoidance_pairs += properties::must_avoid(dev_labels[a], dev_labels[b]) ? 1 : 0;
   }
   EXPECT_GT(avoidance_pairs, 100);
+}
+
+}  // namespace
+}  // namespace opapack::recognition
+
+namespace opapack::recognition {
+namespace {
+
+struct Accuracy {
+  std::map<std::string, double> per_flag;
+  double density_exact = 0, density_within_one = 0;
+  int objects = 0;
+};
+
+Accuracy measure(const OfflineRecognizer& recognizer, const std::vector<LabelledExample>& truth, bool print) {
+  Accuracy a;
+  for (const auto& t : truth) {
+    const Recognition r = recognizer.recognize({t.name, 0, 0, 0});
+    for (auto flag : properties::kAllFlags) {
+      const bool ok = r.properties.get(flag) == t.properties.get(flag);
+      a.per_flag[std::string(properties::flag_name(flag))] += ok ? 1 : 0;
+      if (!ok && print) std::printf("  %-36s %-18s got %d want %d | %s\n", t.name.c_str(), std::string(properties::flag_name(flag)).c_str(), r.properties.get(flag), t.properties.get(flag), r.rationale.c_str());
+    }
+    a.density_exact += r.properties.density_level == t.properties.density_level ? 1 : 0;
+    a.density_within_one += std::abs(r.properties.density_level - t.properties.density_level) <= 1 ? 1 : 0;
+    ++a.objects;
+  }
+  for (auto& [flag, hits] : a.per_flag) hits /= a.objects;
+  a.density_exact /= a.objects;
+  a.density_within_one /= a.objects;
+  return a;
+}
+
+TEST(OfflineRecognizer, DevelopmentSetAccuracy) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const auto examples = load_examples(default_examples());
+  const auto dev = load_examples(std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/dev_set.csv");
+  const OfflineRecognizer full(examples);
+  const Accuracy a = measure(full, dev, std::getenv("OPAPACK_SHOW_ERRORS") != nullptr);
+  for (const auto& [flag, acc] : a.per_flag) std::printf("%-20s %.3f\n", flag.c_str(), acc);
+  std::printf("density exact %.3f, within one %.3f\n", a.density_exact, a.density_within_one);
+  for (const auto& [flag, acc] : a.per_flag) EXPECT_GE(acc, 0.8) << flag;
+  EXPECT_GE(a.density_within_one, 0.8);
+}
+
+}  // namespace
+}  // namespace opapack::recognition
+
+#include "opapack/catalog/catalog.hpp"
+
+namespace opapack::recognition {
+namespace {
+
+// The built-in catalog's names and labels as a second, larger measure.
+TEST(OfflineRecognizer, BuiltinCatalogAccuracy) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const OfflineRecognizer recognizer(load_examples(default_examples()));
+  std::vector<LabelledExample> truth;
+  const catalog::Catalog builtin = catalog::builtin_catalog();
+  for (const auto& o : builtin.objects()) truth.push_back({o.name, o.properties});
+  const Accuracy a = measure(recognizer, truth, false);
+  for (const auto& [flag, acc] : a.per_flag) std::printf("%-20s %.3f\n", flag.c_str(), acc);
+  std::printf("density exact %.3f, within one %.3f (%d objects)\n", a.density_exact, a.density_within_one, a.objects);
+  for (const auto& [flag, acc] : a.per_flag) EXPECT_GE(acc, 0.7) << flag;
 }
 
 }  // namespace

@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The offline knowledge recogniser: labels an object from its name and size, with no network
+/// and no model. It reasons in the OPA-Pack order: outer and inner material first (from material
+/// words, the container word, a lexicon and WordNet hypernyms, then the nearest labelled
+/// example), fragility and density from the material table, then the other properties from
+/// category cues; the nearest labelled examples fill in what the cues leave open.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "opapack/properties/properties.hpp"
+
+namespace opapack::recognition {
+
+struct ObjectDescription {
+  std::string name;
+  double length_cm = 0, width_cm = 0, height_cm = 0;  ///< 0 when unknown
+};
+
+struct Recognition {
+  properties::Properties properties;
+  double confidence = 0;  ///< 0..1; below 0.5 means few cues and a distant nearest example
+  std::string rationale;  ///< short, readable: "outer glass (word); glass -> fragile, level 3; ..."
+};
+
+struct LabelledExample {
+  std::string name;
+  properties::Properties properties;
+};
+
+/// Reads labelled objects (data/recognition/examples.csv layout).
+/// @throws Error(kInput) naming the file, line, column and value of a bad row.
+std::vector<LabelledExample> load_examples(const std::filesystem::path& csv);
+/// The example set kept in the project.
+std::filesystem::path default_examples();
+
+struct OfflineOptions {
+  bool retrieval = true;        ///< use the nearest labelled examples
+  bool materials_first = true;  ///< read fragility and density from the materials
+};
+
+class OfflineRecognizer {
+ public:
+  OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options = {});
+  /// Deterministic: the same description gives the same answer.
+  Recognition recognize(const ObjectDescription& object) const;
+
+ private:
+  struct Example {
+    LabelledExample labels;
+    std::vector<std::string> words;      ///< subject and container words
+    std::vector<std::string> hypernyms;  ///< of the head noun's physical senses
+  };
+  std::vector<Example> examples_;
+  OfflineOptions options_;
+};
+
+}  // namespace opapack::recognition
