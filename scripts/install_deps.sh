@@ -10,6 +10,7 @@ packages=(
   libbullet-dev libbullet-extras-dev
   libopencv-dev
   wordnet-base wordnet-dev
+  libcpp-httplib-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
 )
 

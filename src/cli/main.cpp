@@ -1,9 +1,12 @@
 // The opapack command. It uses the public API of the library modules only.
 //
 // Exit codes: 0 success, 1 internal error, 2 usage error (bad option, unknown method or
-// subset), 3 bad input file or value, 4 an output could not be written.
+// subset), 3 bad input file or value, 4 an output could not be written or a remote service did
+// not answer.
 #include <array>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +27,7 @@
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/recognition/recognizer.hpp"
+#include "opapack/recognition/vlm_backend.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -296,12 +300,21 @@ int cmd_catalog_export(const CommonOptions& common, const std::string& id, const
 }
 
 int cmd_recognize(const std::string& in, const std::string& out, const std::string& backend, bool explain,
-                  const recognition::OfflineOptions& options) {
-  if (backend != "offline") throw_usage("unknown recogniser backend '" + backend + "' (known: offline)");
+                  const recognition::OfflineOptions& options, recognition::VlmConfig vlm) {
+  if (backend != "offline" && backend != "vlm") throw_usage("unknown recogniser backend '" + backend + "' (known: offline, vlm)");
   check_output(out, {in});
   const CsvTable table = CsvTable::read_file(in);
   table.require_columns({"name", "length_cm", "width_cm", "height_cm"});
-  const recognition::OfflineRecognizer recognizer(recognition::load_examples(recognition::default_examples()), options);
+  auto examples = recognition::load_examples(recognition::default_examples());
+  std::function<recognition::Recognition(const recognition::ObjectDescription&)> label;
+  if (backend == "vlm") {
+    if (vlm.cache_dir.empty()) vlm.cache_dir = catalog::data_home() / "cache" / "vlm";
+    auto recognizer = std::make_shared<recognition::VlmRecognizer>(vlm, std::move(examples));
+    label = [recognizer](const recognition::ObjectDescription& o) { return recognizer->recognize(o); };
+  } else {
+    auto recognizer = std::make_shared<recognition::OfflineRecognizer>(std::move(examples), options);
+    label = [recognizer](const recognition::ObjectDescription& o) { return recognizer->recognize(o); };
+  }
   std::string csv = "name";
   for (const auto& c : catalog::property_columns()) csv += "," + c;
   csv += ",outer_material,inner_material,confidence";
@@ -312,7 +325,7 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
     for (const auto& row : table.rows()) {
       recognition::ObjectDescription object{row.required("name"), row.number("length_cm"), row.number("width_cm"),
                                             row.number("height_cm")};
-      const auto r = recognizer.recognize(object);
+      const auto r = label(object);
       const auto& p = r.properties;
       csv += csv_escape(object.name);
       for (const auto& c : catalog::property_columns()) {
@@ -434,7 +447,13 @@ int main(int argc, char** argv) {
   auto* recognize = app.add_subcommand("recognize", "Label objects' properties from their names and sizes");
   recognize->add_option("--in", recognize_in, "CSV with name,length_cm,width_cm,height_cm")->required();
   recognize->add_option("--out", recognize_out, "Labels CSV to write")->required();
-  recognize->add_option("--backend", recognize_backend, "offline")->capture_default_str();
+  recognize->add_option("--backend", recognize_backend, "offline or vlm")->capture_default_str();
+  recognition::VlmConfig vlm;
+  recognize->add_option("--endpoint", vlm.endpoint, "vlm: OpenAI-compatible base URL, e.g. http://127.0.0.1:8000/v1");
+  recognize->add_option("--model", vlm.model, "vlm: model name");
+  recognize->add_option("--api-key-env", vlm.api_key_env, "vlm: environment variable with the API key")->capture_default_str();
+  recognize->add_option("--timeout-s", vlm.timeout_s, "vlm: seconds per request")->capture_default_str();
+  recognize->add_option("--retries", vlm.retries, "vlm: extra attempts on timeouts and HTTP 5xx")->capture_default_str();
   recognize->add_flag("--explain", recognize_explain, "Add each answer's rationale");
   recognize->add_flag("--no-retrieval", no_retrieval, "Ablation: ignore the labelled examples");
   recognize->add_flag("--no-materials-first", no_materials_first, "Ablation: no fragility and density from the materials");
@@ -442,7 +461,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (*recognize) {
-      return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first});
+      return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first}, vlm);
     }
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);

@@ -1,7 +1,10 @@
 # WordNet's C library (Debian wordnet-dev) is linked privately; its database comes from wordnet-base.
 find_library(WORDNET_LIBRARY wordnet REQUIRED)
 find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
-opapack_module(recognition SOURCES name_parser.cpp wordnet.cpp recognizer.cpp PUBLIC_DEPS opapack::properties
-  PRIVATE_DEPS ${WORDNET_LIBRARY})
+# cpp-httplib (Debian libcpp-httplib-dev, built with OpenSSL) talks to VLM endpoints.
+find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+find_package(OpenSSL REQUIRED)
+opapack_module(recognition SOURCES name_parser.cpp wordnet.cpp recognizer.cpp vlm_backend.cpp PUBLIC_DEPS opapack::properties
+  PRIVATE_DEPS ${WORDNET_LIBRARY} ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json)
 target_include_directories(opapack_recognition SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
 target_compile_definitions(opapack_recognition PRIVATE OPAPACK_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

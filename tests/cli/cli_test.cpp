@@ -92,6 +92,12 @@ TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
   EXPECT_NE(test::read_file(out).find("ceramic mug"), std::string::npos);  // the row before it is kept
   expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out x.csv --backend oracle"), 2,
                         "unknown recogniser backend 'oracle'");
+  expect_one_line_error(run("recognize --in '" + (home / "objects.csv").string() + "' --out x.csv --backend vlm --model m"), 2,
+                        "VLM endpoint '' must start with http:// or https://");
+  // Nothing listens on port 9 of loopback: the run fails cleanly, naming the endpoint.
+  expect_one_line_error(run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + (home / "v.csv").string() +
+                            "' --backend vlm --endpoint http://127.0.0.1:9/v1 --model m --retries 0 --timeout-s 1"),
+                        4, "http://127.0.0.1:9/v1: no answer");
   test::write_file(home / "nocols.csv", "name\nmug\n");
   expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
 }
