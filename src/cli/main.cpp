@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 1 internal error, 2 usage error (bad option, unknown method or
 // subset), 3 bad input file or value, 4 an output could not be written or a remote service did
 // not answer.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -26,6 +27,7 @@
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
+#include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
 
@@ -260,25 +262,66 @@ int cmd_catalog_stats(const CommonOptions& common) {
   return 0;
 }
 
-int cmd_catalog_import(const std::string& ycb, const std::string& dir, std::string properties_csv, std::string out, bool force) {
-  if (ycb.empty() == dir.empty()) throw_usage("give exactly one of --ycb DIR or --dir DIR (with --properties CSV)");
-  catalog::Catalog imported;
-  std::vector<std::string> inputs;
-  if (!ycb.empty()) {
-    if (properties_csv.empty()) properties_csv = catalog::default_ycb_properties().string();
-    imported = catalog::import_ycb(ycb, properties_csv);
-    if (out.empty()) out = (catalog::data_home() / "catalogs" / "ycb.json").string();
-  } else {
-    if (properties_csv.empty()) throw_usage("--dir needs --properties CSV");
-    imported = catalog::import_folder(dir, properties_csv);
-    if (out.empty()) out = (catalog::data_home() / "catalogs" / "imported.json").string();
+// Labels every mesh of a folder with the offline recogniser, from its file name ("bottle_of_bleach.obj")
+// and size, into a property CSV the user can review: <out without .json>.labels.csv.
+std::string label_meshes(const std::string& dir, const std::string& subset, const std::string& out) {
+  std::vector<fs::path> meshes;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (entry.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".gltf" || ext == ".glb")) {
+      meshes.push_back(entry.path());
+    }
   }
-  inputs.push_back(properties_csv);
-  check_output(out, inputs);
+  std::sort(meshes.begin(), meshes.end());
+  if (meshes.empty()) throw_input(dir, "no mesh files (.obj, .stl, .ply, .gltf, .glb) to import");
+  const recognition::OfflineRecognizer recognizer(recognition::load_examples(recognition::default_examples()));
+  std::string csv = "id,name,category,subset,mesh";
+  for (const auto& c : catalog::property_columns()) csv += "," + c;
+  csv += ",outer_material,inner_material,confidence\n";
+  for (const auto& mesh_file : meshes) {
+    std::string name = mesh_file.stem().string();
+    std::replace_if(name.begin(), name.end(), [](char c) { return c == '_' || c == '-'; }, ' ');
+    Eigen::Vector3d extent = geometry::load_mesh(mesh_file).bounds().extents() * 100.0;  // cm, longest first
+    std::sort(extent.data(), extent.data() + 3, std::greater<>());
+    const auto r = recognizer.recognize({name, extent[0], extent[1], extent[2]});
+    const std::string head = recognition::parse_name(name).head;
+    csv += csv_escape(mesh_file.stem().string()) + "," + csv_escape(name) + "," + csv_escape(head.empty() ? "object" : head) + "," +
+           subset + "," + csv_escape(mesh_file.filename().string());
+    for (const auto& c : catalog::property_columns()) {
+      csv += ",";
+      csv += c == "density_level" ? std::to_string(r.properties.density_level) : (r.properties.get(*properties::flag_from_name(c)) ? "1" : "0");
+    }
+    csv += "," + r.properties.outer_material + "," + r.properties.inner_material + "," + format_number(r.confidence, 2) + "\n";
+  }
+  fs::path labels = fs::path(out);
+  labels.replace_extension(".labels.csv");
+  write_text_file_atomic(labels, csv);
+  std::printf("labelled %zu meshes with the offline recogniser: %s (review and pass it as --properties to change them)\n",
+              meshes.size(), labels.c_str());
+  return labels.string();
+}
+
+int cmd_catalog_import(const std::string& ycb, const std::string& dir, std::string properties_csv, std::string out, bool force,
+                       const std::string& subset) {
+  if (ycb.empty() == dir.empty()) throw_usage("give exactly one of --ycb DIR or --dir DIR");
+  if (out.empty()) out = (catalog::data_home() / "catalogs" / (ycb.empty() ? "imported.json" : "ycb.json")).string();
+  if (!properties_csv.empty()) check_output(out, {properties_csv});
   if (fs::exists(out) && !force) {
     // Re-importing into the data home replaces opapack's own earlier import; elsewhere, ask.
     const bool own = fs::path(out).parent_path() == catalog::data_home() / "catalogs";
     if (!own) throw_usage("output " + out + " exists; pass --force to replace it");
+  }
+  catalog::Catalog imported;
+  if (!ycb.empty()) {
+    if (properties_csv.empty()) properties_csv = catalog::default_ycb_properties().string();
+    imported = catalog::import_ycb(ycb, properties_csv);
+  } else {
+    if (properties_csv.empty()) {
+      if (subset.empty()) throw_usage("--dir without --properties labels the meshes with the recogniser and needs --subset");
+      properties_csv = label_meshes(dir, subset, out);
+    }
+    imported = catalog::import_folder(dir, properties_csv);
   }
   catalog::save_catalog_json(imported, out);
   std::size_t warnings = 0;
@@ -433,9 +476,12 @@ int main(int argc, char** argv) {
   auto* import = cat->add_subcommand("import", "Import a folder of meshes with a property CSV, or the YCB scans");
   import->add_option("--ycb", import_ycb, "YCB folder (index.json and <id>/mesh.obj, hull_<k>.obj)");
   import->add_option("--dir", import_dir, "Folder of mesh files (paths in the CSV are relative to it)");
-  import->add_option("--properties", import_properties, "Property CSV (default for --ycb: the project's data/ycb_properties.csv)");
+  import->add_option("--properties", import_properties,
+                     "Property CSV (default for --ycb: the project's data/ycb_properties.csv; without it, --dir meshes are labelled by the recogniser)");
   import->add_option("--out", import_out, "Catalog JSON to write (default: <data home>/catalogs/<name>.json)");
   import->add_flag("--force", import_force, "Replace an existing output file");
+  std::string import_subset;
+  import->add_option("--subset", import_subset, "With --dir and no --properties: the subset of the labelled meshes");
   auto* exporter = cat->add_subcommand("export", "Write an object's mesh");
   add_catalog_option(*exporter, common);
   exporter->add_option("--id", export_id, "Object id")->required();
@@ -468,7 +514,7 @@ int main(int argc, char** argv) {
     if (*list) return cmd_catalog_list(common, list_subset);
     if (*show) return cmd_catalog_show(common, show_id);
     if (*stats) return cmd_catalog_stats(common);
-    if (*import) return cmd_catalog_import(import_ycb, import_dir, import_properties, import_out, import_force);
+    if (*import) return cmd_catalog_import(import_ycb, import_dir, import_properties, import_out, import_force, import_subset);
     if (*exporter) return cmd_catalog_export(common, export_id, export_format, export_out);
     return 0;
   } catch (const CLI::ParseError& e) {

@@ -149,6 +149,20 @@ TEST_F(Cli, ImportedCatalogIsUsableAndNotOverwrittenWithoutForce) {
   EXPECT_EQ(test::read_file(out), test::read_file(out));
 }
 
+TEST_F(Cli, ImportWithoutAPropertyFileLabelsMeshesWithTheRecogniser) {
+  geometry::save_obj(test::box_mesh({0.1, 0.07, 0.25}), home / "meshes" / "bottle_of_bleach.obj");
+  geometry::save_obj(test::box_mesh({0.03, 0.02, 0.3}), home / "meshes" / "chef_knife.obj");
+  const std::string out = (home / "mine.json").string();
+  expect_one_line_error(run("catalog import --dir '" + (home / "meshes").string() + "' --out '" + out + "'"), 2, "needs --subset");
+  const auto r = run("catalog import --dir '" + (home / "meshes").string() + "' --subset daily_necessities --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string labels = test::read_file(home / "mine.labels.csv");
+  EXPECT_NE(labels.find("bottle_of_bleach,bottle of bleach,bleach,daily_necessities,bottle_of_bleach.obj,0,0,0,2,0,0,1,0,0"), std::string::npos) << labels;
+  const auto show = run("catalog show chef_knife --json --catalog '" + out + "'");
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_EQ(json::parse(show.out)["properties"]["sharp"], true);
+}
+
 TEST_F(Cli, UnwritableOutputExitsFour) {
   test::write_file(home / "file", "x");
   expect_one_line_error(run("pack --out '" + (home / "file" / "r.json").string() + "'"), 4, "cannot create folder");
