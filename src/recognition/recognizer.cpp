@@ -272,6 +272,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   if (inner.empty()) inner = outer == "fruits" || outer == "bread" ? outer : (nearest != nullptr && best >= 0.3 ? nearest->labels.properties.inner_material : outer);
   p.outer_material = outer;
   p.inner_material = inner;
+  if (hypernyms.size() >= 2) why += "hypernym: " + hypernyms[0] + " > " + hypernyms[1] + "; ";
   why += "outer " + outer + " (" + outer_why + "), inner " + inner;
 
   // 2. Fragility and density from the materials.
@@ -313,7 +314,9 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     }
     why += "; like '" + nearest->labels.name + "'";
   }
-  out.confidence = std::min(1.0, 0.3 + 0.15 * cued + 0.4 * best + (hypernyms.empty() ? 0.0 : 0.1));
+  // Few cues, no WordNet sense and no close example: an answer, marked low-confidence (< 0.5).
+  out.confidence = std::min(1.0, 0.2 + 0.15 * cued + 0.4 * best + (hypernyms.empty() ? 0.0 : 0.15));
+  if (out.confidence < 0.5) why += "; low confidence: unknown words";
   out.rationale = why;
   return out;
 }

@@ -178,6 +178,28 @@ TEST(OfflineRecognizer, DevelopmentSetAccuracy) {
 namespace opapack::recognition {
 namespace {
 
+TEST(OfflineRecognizer, SeparatesEveryAvoidanceClassAndExplains) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const OfflineRecognizer r(load_examples(default_examples()));
+  auto labels = [&](const std::string& name) { return r.recognize({name, 10, 10, 10}).properties; };
+  EXPECT_EQ(properties::avoidance_mask(labels("kitchen knife"), labels("loaf of bread")), 1u);
+  EXPECT_EQ(properties::avoidance_mask(labels("bottle of aspirin tablets"), labels("can of vegetable soup")), 2u);
+  EXPECT_EQ(properties::avoidance_mask(labels("bottle of bleach"), labels("apple")) & 4u, 4u);
+  EXPECT_EQ(properties::avoidance_mask(labels("box of matches"), labels("bottle of vodka")) & 8u, 8u);
+  const Recognition knife = r.recognize({"steel carving knife", 30, 4, 2});
+  EXPECT_NE(knife.rationale.find("hypernym: edge tool > cutter"), std::string::npos) << knife.rationale;
+  EXPECT_NE(knife.rationale.find("outer steel"), std::string::npos);
+  EXPECT_EQ(knife.properties.density_level, 5);
+  EXPECT_GE(knife.confidence, 0.5);
+  // Same answer every time.
+  EXPECT_EQ(r.recognize({"steel carving knife", 30, 4, 2}).rationale, knife.rationale);
+  // Unknown words still get an answer, marked low-confidence.
+  const Recognition unknown = r.recognize({"zorblax thingamajig", 5, 5, 5});
+  EXPECT_LT(unknown.confidence, 0.5);
+  EXPECT_NE(unknown.rationale.find("low confidence"), std::string::npos);
+  EXPECT_NO_THROW(properties::validate(unknown.properties, "unknown"));
+}
+
 // The built-in catalog's names and labels as a second, larger measure.
 TEST(OfflineRecognizer, BuiltinCatalogAccuracy) {
   if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
