@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <memory>
 #include <cstdio>
 #include <filesystem>
@@ -349,14 +348,12 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
   const CsvTable table = CsvTable::read_file(in);
   table.require_columns({"name", "length_cm", "width_cm", "height_cm"});
   auto examples = recognition::load_examples(recognition::default_examples());
-  std::function<recognition::Recognition(const recognition::ObjectDescription&)> label;
+  std::unique_ptr<recognition::Recognizer> recognizer;
   if (backend == "vlm") {
     if (vlm.cache_dir.empty()) vlm.cache_dir = catalog::data_home() / "cache" / "vlm";
-    auto recognizer = std::make_shared<recognition::VlmRecognizer>(vlm, std::move(examples));
-    label = [recognizer](const recognition::ObjectDescription& o) { return recognizer->recognize(o); };
+    recognizer = std::make_unique<recognition::VlmRecognizer>(vlm, std::move(examples));
   } else {
-    auto recognizer = std::make_shared<recognition::OfflineRecognizer>(std::move(examples), options);
-    label = [recognizer](const recognition::ObjectDescription& o) { return recognizer->recognize(o); };
+    recognizer = std::make_unique<recognition::OfflineRecognizer>(std::move(examples), options);
   }
   std::string csv = "name";
   for (const auto& c : catalog::property_columns()) csv += "," + c;
@@ -368,7 +365,7 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
     for (const auto& row : table.rows()) {
       recognition::ObjectDescription object{row.required("name"), row.number("length_cm"), row.number("width_cm"),
                                             row.number("height_cm")};
-      const auto r = label(object);
+      const auto r = recognizer->recognize(object);
       const auto& p = r.properties;
       csv += csv_escape(object.name);
       for (const auto& c : catalog::property_columns()) {

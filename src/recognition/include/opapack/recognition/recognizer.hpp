@@ -25,6 +25,14 @@ struct Recognition {
   std::string rationale;  ///< short, readable: "outer glass (word); glass -> fragile, level 3; ..."
 };
 
+/// The interface both backends implement (offline knowledge, VLM).
+class Recognizer {
+ public:
+  virtual ~Recognizer() = default;
+  /// Labels one object. Backends throw Error only for failures (a bad VLM answer, no answer).
+  virtual Recognition recognize(const ObjectDescription& object) const = 0;
+};
+
 struct LabelledExample {
   std::string name;
   properties::Properties properties;
@@ -41,11 +49,11 @@ struct OfflineOptions {
   bool materials_first = true;  ///< read fragility and density from the materials
 };
 
-class OfflineRecognizer {
+class OfflineRecognizer final : public Recognizer {
  public:
   OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options = {});
-  /// Deterministic: the same description gives the same answer.
-  Recognition recognize(const ObjectDescription& object) const;
+  /// Deterministic: the same description gives the same answer. Never throws.
+  Recognition recognize(const ObjectDescription& object) const override;
 
  private:
   struct Example {

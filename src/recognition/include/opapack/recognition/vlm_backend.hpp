@@ -25,14 +25,14 @@ struct VlmConfig {
   void validate() const;
 };
 
-class VlmRecognizer {
+class VlmRecognizer final : public Recognizer {
  public:
   /// `examples` are the labelled objects the prompt shows (the 3 nearest by name).
   VlmRecognizer(VlmConfig config, std::vector<LabelledExample> examples);
 
   /// @throws Error(kInput) "VLM answer for '<name>': ..." on a malformed or partial answer, and
   /// Error(kOutput) naming the endpoint when every attempt failed (status or timeout).
-  Recognition recognize(const ObjectDescription& object) const;
+  Recognition recognize(const ObjectDescription& object) const override;
 
   /// The chat messages sent for an object (for tests and --explain).
   std::string prompt(const ObjectDescription& object) const;
