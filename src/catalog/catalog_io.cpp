@@ -9,6 +9,7 @@
 #include "opapack/core/io.hpp"
 #include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mesh_io.hpp"
+#include "opapack/properties/properties_io.hpp"
 
 namespace opapack::catalog {
 namespace fs = std::filesystem;
@@ -16,26 +17,15 @@ using nlohmann::json;
 
 namespace {
 
-const char* const kFlagColumns[] = {"soft", "sharp", "fragile", "medicine", "edible", "household_chemical", "ignition", "flammable"};
-
-properties::Properties properties_from_row(const CsvRow& row) {
-  properties::Properties p;
-  for (const char* column : kFlagColumns) p.set(*properties::flag_from_name(column), row.boolean(column));
-  p.density_level = static_cast<int>(row.integer("density_level", 0, properties::kMaxDensityLevel));
-  p.outer_material = row.text_or("outer_material", "");
-  p.inner_material = row.text_or("inner_material", "");
-  properties::validate(p, row.where());
-  return p;
-}
-
 properties::Properties properties_from_json(const json& j, const std::string& source, const std::string& path) {
   properties::Properties p;
-  for (const char* column : kFlagColumns) {
+  for (auto flag : properties::kAllFlags) {
+    const std::string column(properties::flag_name(flag));
     const json& value = json_member(j, column, source, path);
     if (!value.is_boolean() && !(value.is_number_integer() && (value == 0 || value == 1))) {
       throw_input(source, "field '" + path + "." + column + "' value " + value.dump() + " is not a boolean");
     }
-    p.set(*properties::flag_from_name(column), value.is_boolean() ? value.get<bool>() : value.get<int>() == 1);
+    p.set(flag, value.is_boolean() ? value.get<bool>() : value.get<int>() == 1);
   }
   const json& level = json_member(j, "density_level", source, path);
   if (!level.is_number_integer() || level.get<int>() < 0 || level.get<int>() > properties::kMaxDensityLevel) {
@@ -69,12 +59,6 @@ void check_subset(const std::string& subset, const std::string& where) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& property_columns() {
-  static const std::vector<std::string> columns = {"soft",   "sharp",  "fragile",  "density_level", "medicine",
-                                                   "edible", "household_chemical", "ignition", "flammable"};
-  return columns;
-}
 
 Catalog load_catalog_file(const fs::path& path) {
   const std::string extension = path.extension().string();
@@ -136,7 +120,7 @@ Catalog load_catalog_csv(const fs::path& path) { return import_folder(path.paren
 Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_csv) {
   const CsvTable table = CsvTable::read_file(properties_csv.string());
   std::vector<std::string> required = {"id", "name", "category", "subset", "mesh"};
-  for (const auto& c : property_columns()) required.push_back(c);
+  for (const auto& c : properties::csv_columns()) required.push_back(c);
   table.require_columns(required);
   Catalog catalog;
   for (const CsvRow& row : table.rows()) {
@@ -146,7 +130,7 @@ Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_cs
     object.category = row.required("category");
     object.subset = row.required("subset");
     check_subset(object.subset, row.where() + ": column 'subset'");
-    object.properties = properties_from_row(row);
+    object.properties = properties::from_csv_row(row, false);
     const fs::path mesh_file = mesh_folder / row.required("mesh");
     object.source = mesh_file.string();
     object.mesh = geometry::load_mesh(mesh_file);
@@ -181,14 +165,10 @@ void save_catalog_json(const Catalog& catalog, const fs::path& path) {
       geometry::save_obj(o.convex_parts[k], folder / part);
       parts.push_back(part.generic_string());
     }
-    json props = {{"density_level", o.properties.density_level},
-                  {"outer_material", o.properties.outer_material},
-                  {"inner_material", o.properties.inner_material}};
-    for (auto flag : properties::kAllFlags) props[std::string(properties::flag_name(flag))] = o.properties.get(flag);
     json entry = {{"id", o.id},           {"name", o.name},   {"category", o.category},
                   {"subset", o.subset},   {"mesh", (relative / "mesh.obj").generic_string()},
                   {"parts", parts},       {"decomposition", to_string(o.decomposition)},
-                  {"properties", props}};
+                  {"properties", properties::to_json(o.properties)}};
     if (o.measured_mass_kg) entry["mass_kg"] = *o.measured_mass_kg;
     objects.push_back(entry);
   }
@@ -209,7 +189,7 @@ Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
   if (!index.is_array()) throw_input(index_file.string(), "expected a list of objects");
   const CsvTable table = CsvTable::read_file(properties_csv.string());
   std::vector<std::string> required = {"id", "name", "category"};
-  for (const auto& c : property_columns()) required.push_back(c);
+  for (const auto& c : properties::csv_columns()) required.push_back(c);
   table.require_columns(required);
   std::map<std::string, const CsvRow*> labels;
   for (const auto& row : table.rows()) labels[row.required("id")] = &row;
@@ -226,7 +206,7 @@ Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
     object.name = row.required("name");
     object.category = row.required("category");
     object.subset = "ycb";
-    object.properties = properties_from_row(row);
+    object.properties = properties::from_csv_row(row, false);
     const fs::path mesh_file = folder / id / "mesh.obj";
     object.source = mesh_file.string();
     object.mesh = geometry::load_mesh(mesh_file);

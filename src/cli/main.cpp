@@ -26,6 +26,7 @@
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
+#include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
@@ -93,16 +94,12 @@ std::string format_number(double v, int decimals = 3) {
 }
 
 json object_summary(const catalog::CatalogObject& o) {
-  json props = {{"density_level", o.properties.density_level},
-                {"outer_material", o.properties.outer_material},
-                {"inner_material", o.properties.inner_material}};
-  for (auto flag : properties::kAllFlags) props[std::string(properties::flag_name(flag))] = o.properties.get(flag);
   const auto extent = o.mesh.bounds().extents();
   return {{"id", o.id},
           {"name", o.name},
           {"category", o.category},
           {"subset", o.subset},
-          {"properties", props},
+          {"properties", properties::to_json(o.properties)},
           {"volume_m3", o.mass.volume_m3},
           {"weight_kg", o.weight_kg},
           {"extent_m", {extent.x(), extent.y(), extent.z()}}};
@@ -276,7 +273,7 @@ std::string label_meshes(const std::string& dir, const std::string& subset, cons
   if (meshes.empty()) throw_input(dir, "no mesh files (.obj, .stl, .ply, .gltf, .glb) to import");
   const recognition::OfflineRecognizer recognizer(recognition::load_examples(recognition::default_examples()));
   std::string csv = "id,name,category,subset,mesh";
-  for (const auto& c : catalog::property_columns()) csv += "," + c;
+  for (const auto& c : properties::csv_columns()) csv += "," + c;
   csv += ",outer_material,inner_material,confidence\n";
   for (const auto& mesh_file : meshes) {
     std::string name = mesh_file.stem().string();
@@ -287,10 +284,7 @@ std::string label_meshes(const std::string& dir, const std::string& subset, cons
     const std::string head = recognition::parse_name(name).head;
     csv += csv_escape(mesh_file.stem().string()) + "," + csv_escape(name) + "," + csv_escape(head.empty() ? "object" : head) + "," +
            subset + "," + csv_escape(mesh_file.filename().string());
-    for (const auto& c : catalog::property_columns()) {
-      csv += ",";
-      csv += c == "density_level" ? std::to_string(r.properties.density_level) : (r.properties.get(*properties::flag_from_name(c)) ? "1" : "0");
-    }
+    csv += "," + properties::to_csv_cells(r.properties);
     csv += "," + r.properties.outer_material + "," + r.properties.inner_material + "," + format_number(r.confidence, 2) + "\n";
   }
   fs::path labels = fs::path(out);
@@ -356,7 +350,7 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
     recognizer = std::make_unique<recognition::OfflineRecognizer>(std::move(examples), options);
   }
   std::string csv = "name";
-  for (const auto& c : catalog::property_columns()) csv += "," + c;
+  for (const auto& c : properties::csv_columns()) csv += "," + c;
   csv += ",outer_material,inner_material,confidence";
   if (explain) csv += ",rationale";
   csv += "\n";
@@ -368,10 +362,7 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
       const auto r = recognizer->recognize(object);
       const auto& p = r.properties;
       csv += csv_escape(object.name);
-      for (const auto& c : catalog::property_columns()) {
-        csv += ",";
-        csv += c == "density_level" ? std::to_string(p.density_level) : (p.get(*properties::flag_from_name(c)) ? "1" : "0");
-      }
+      csv += "," + properties::to_csv_cells(p);
       csv += "," + p.outer_material + "," + p.inner_material + "," + format_number(r.confidence, 2);
       if (explain) csv += "," + csv_escape(r.rationale);
       csv += "\n";

@@ -1,1 +1,1 @@
-opapack_module(properties SOURCES properties.cpp PUBLIC_DEPS opapack::core)
+opapack_module(properties SOURCES properties.cpp properties_io.cpp PUBLIC_DEPS opapack::core)

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "opapack/core/csv.hpp"
+#include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/wordnet.hpp"
 
@@ -184,20 +185,11 @@ double similarity(const Words& a_words, const Words& a_hyp, const Words& b_words
 
 std::vector<LabelledExample> load_examples(const std::filesystem::path& csv) {
   const CsvTable table = CsvTable::read_file(csv.string());
-  std::vector<std::string> required = {"name", "outer_material", "inner_material", "density_level"};
-  for (auto flag : properties::kAllFlags) required.emplace_back(properties::flag_name(flag));
+  std::vector<std::string> required = {"name", "outer_material", "inner_material"};
+  for (const auto& c : properties::csv_columns()) required.push_back(c);
   table.require_columns(required);
   std::vector<LabelledExample> out;
-  for (const auto& row : table.rows()) {
-    LabelledExample e;
-    e.name = row.required("name");
-    for (auto flag : properties::kAllFlags) e.properties.set(flag, row.boolean(std::string(properties::flag_name(flag))));
-    e.properties.density_level = static_cast<int>(row.integer("density_level", 0, properties::kMaxDensityLevel));
-    e.properties.outer_material = row.required("outer_material");
-    e.properties.inner_material = row.required("inner_material");
-    properties::validate(e.properties, row.where());
-    out.push_back(std::move(e));
-  }
+  for (const auto& row : table.rows()) out.push_back({row.required("name"), properties::from_csv_row(row, true)});
   return out;
 }
 

@@ -13,6 +13,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 
 namespace opapack::recognition {
@@ -42,12 +43,6 @@ const char* kInstructions =
     "catches fire readily (alcohol, aerosols, cooking oil, solvents, candles, matches). Answer with one JSON "
     "object with the keys reasoning, outer_material, inner_material, soft, sharp, fragile, density_level, "
     "medicine, edible, household_chemical, ignition, flammable (booleans as true/false, density_level 0-5).";
-
-json labels_json(const properties::Properties& p) {
-  json j = {{"outer_material", p.outer_material}, {"inner_material", p.inner_material}, {"density_level", p.density_level}};
-  for (auto flag : properties::kAllFlags) j[std::string(properties::flag_name(flag))] = p.get(flag);
-  return j;
-}
 
 }  // namespace
 
@@ -80,7 +75,7 @@ std::string VlmRecognizer::prompt(const ObjectDescription& object) const {
   messages.push_back({{"role", "system"}, {"content", kInstructions}});
   for (std::size_t k = 0; k < std::min<std::size_t>(3, ranked.size()); ++k) {
     messages.push_back({{"role", "user"}, {"content", "Object: " + ranked[k].second->name}});
-    messages.push_back({{"role", "assistant"}, {"content", labels_json(ranked[k].second->properties).dump()}});
+    messages.push_back({{"role", "assistant"}, {"content", properties::to_json(ranked[k].second->properties).dump()}});
   }
   std::ostringstream what;
   what << "Object: " << object.name;

@@ -8,6 +8,7 @@
 
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
+#include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/wordnet.hpp"
@@ -88,16 +89,6 @@ TEST(WordNet, HypernymChainsAndGlosses) {
 }
 
 
-properties::Properties labels_of(const CsvRow& row) {
-  properties::Properties p;
-  for (auto flag : properties::kAllFlags) p.set(flag, row.boolean(std::string(properties::flag_name(flag))));
-  p.density_level = static_cast<int>(row.integer("density_level", 0, 5));
-  p.outer_material = row.required("outer_material");
-  p.inner_material = row.required("inner_material");
-  properties::validate(p, row.where());
-  return p;
-}
-
 TEST(LabelledSets, ValidDisjointAndCoveringEveryProperty) {
   const std::string dir = std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/";
   const auto examples = CsvTable::read_file(dir + "examples.csv");
@@ -106,7 +97,7 @@ TEST(LabelledSets, ValidDisjointAndCoveringEveryProperty) {
   EXPECT_GE(dev.rows().size(), 80u);
   std::set<std::string> example_names;
   for (const auto& row : examples.rows()) {
-    labels_of(row);
+    properties::from_csv_row(row, true);
     EXPECT_FALSE(row.required("rationale").empty());
     EXPECT_TRUE(example_names.insert(row.required("name")).second) << row.where();
   }
@@ -114,7 +105,7 @@ TEST(LabelledSets, ValidDisjointAndCoveringEveryProperty) {
   int avoidance_pairs = 0;
   std::vector<properties::Properties> dev_labels;
   for (const auto& row : dev.rows()) {
-    const auto p = labels_of(row);
+    const auto p = properties::from_csv_row(row, true);
     EXPECT_EQ(example_names.count(row.required("name")), 0u) << row.where() << ": also an example";
     for (auto flag : properties::kAllFlags) positives[std::string(properties::flag_name(flag))] += p.get(flag) ? 1 : 0;
     for (const char* column : {"length_cm", "width_cm", "height_cm"}) EXPECT_GT(row.number(column), 0) << row.where();

@@ -22,9 +22,6 @@
 
 namespace opapack::catalog {
 
-/// The property columns every property CSV must have.
-const std::vector<std::string>& property_columns();
-
 /// Loads a catalog file by extension (.json or .csv).
 /// @throws Error(kInput) naming the file, the row or JSON path, the field and the value at fault.
 Catalog load_catalog_file(const std::filesystem::path& path);
