@@ -263,11 +263,7 @@ int cmd_catalog_stats(const CommonOptions& common) {
 std::string label_meshes(const std::string& dir, const std::string& subset, const std::string& out) {
   std::vector<fs::path> meshes;
   for (const auto& entry : fs::directory_iterator(dir)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (entry.is_regular_file() && (ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".gltf" || ext == ".glb")) {
-      meshes.push_back(entry.path());
-    }
+    if (entry.is_regular_file() && geometry::is_mesh_file(entry.path())) meshes.push_back(entry.path());
   }
   std::sort(meshes.begin(), meshes.end());
   if (meshes.empty()) throw_input(dir, "no mesh files (.obj, .stl, .ply, .gltf, .glb) to import");

@@ -39,15 +39,19 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  if (!std::filesystem::exists(path)) throw_input(name, "mesh file does not exist");
+bool is_mesh_file(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   static const char* const kFormats[] = {".obj", ".stl", ".ply", ".gltf", ".glb"};
-  if (std::find(std::begin(kFormats), std::end(kFormats), extension) == std::end(kFormats)) {
-    throw_input(name, "unsupported mesh format '" + extension + "' (use .obj, .stl, .ply, .gltf or .glb)");
+  return std::find(std::begin(kFormats), std::end(kFormats), extension) != std::end(kFormats);
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) throw_input(name, "mesh file does not exist");
+  if (!is_mesh_file(path)) {
+    throw_input(name, "unsupported mesh format '" + path.extension().string() + "' (use .obj, .stl, .ply, .gltf or .glb)");
   }
   Assimp::Importer importer;
   // Keep NaN and degenerate input as it is, so validation can name it instead of assimp hiding it.

@@ -148,13 +148,18 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   // The compound of the convex parts, re-centred on its principal axes.
   auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(object.convex_parts.size()));
   std::vector<btScalar> masses;
+  std::vector<geometry::MassProperties> part_masses;
   double total_volume = 0;
-  for (const auto& part : object.convex_parts) total_volume += geometry::surface_mass_properties(part).volume_m3;
+  for (const auto& part : object.convex_parts) {
+    part_masses.push_back(geometry::surface_mass_properties(part));
+    total_volume += part_masses.back().volume_m3;
+  }
   const double mass = std::max(model.object(placement.object).weight_kg, 1e-3);  // level 0 still has some mass
   // Each part is centred on its own centre of mass: Bullet combines the parts' masses at their
   // child origins, so the compound's centre of mass and inertia come out right.
-  for (const auto& part : object.convex_parts) {
-    const auto part_mass = geometry::surface_mass_properties(part);
+  for (std::size_t k = 0; k < object.convex_parts.size(); ++k) {
+    const auto& part = object.convex_parts[k];
+    const auto& part_mass = part_masses[k];
     auto hull = std::make_unique<btConvexHullShape>();
     for (const auto& v : part.vertices) hull->addPoint(to_bt(Eigen::Vector3d(v - part_mass.center_of_mass_m)), false);
     hull->recalcLocalAabb();

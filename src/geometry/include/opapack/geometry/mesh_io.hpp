@@ -8,6 +8,9 @@
 
 namespace opapack::geometry {
 
+/// Whether the file's extension is one load_mesh() reads (.obj, .stl, .ply, .gltf, .glb, any case).
+bool is_mesh_file(const std::filesystem::path& path);
+
 /// Reads an OBJ, STL, PLY, glTF or GLB file (through assimp), triangulated, with all of its
 /// sub-meshes merged and coincident vertices welded. It does not validate: see validate_mesh().
 /// @throws Error(kInput) naming the file when it is missing, of an unknown format, unreadable,
