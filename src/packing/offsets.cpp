@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "opapack/core/error.hpp"
+
 namespace opapack::packing {
 
 CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps) {
@@ -59,6 +61,88 @@ void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_
       }
     }
   }
+}
+
+void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& state) {
+  nx_ = model.config().nx();
+  ny_ = model.config().ny();
+  cells_ = model.config().cells();
+  const std::size_t per_entry = static_cast<std::size_t>(kMaxOrientations) * cells_;
+  entries_.resize(state.buffer().size() + 1);  // the buffer never grows past its first fill
+  for (auto& entry : entries_) {
+    entry.in_use = false;
+    entry.z.assign(per_entry, 0.0f);
+    if (with_covered_sum_) entry.covered_sum.assign(per_entry, 0.0f);
+  }
+  slot_entry_.assign(state.buffer().size(), 0);
+  seen_hc_ = state.heightmap();
+}
+
+void BufferOffsetMaps::update(const PackingModel& model, const PackingState& state) {
+  const auto& hc = state.heightmap();
+  const auto& buffer = state.buffer();
+  if (buffer.size() > slot_entry_.size()) throw_internal("offset maps: the buffer grew past its size at reset");
+  // What changed since the last update, and whether it only rose (no physics).
+  CellRect changed{nx_, ny_, 0, 0};
+  bool monotone = true;
+  for (int x = 0; x < nx_; ++x) {
+    for (int y = 0; y < ny_; ++y) {
+      const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y);
+      if (hc[k] == seen_hc_[k]) continue;
+      monotone = monotone && hc[k] > seen_hc_[k];
+      changed = {std::min(changed.x0, x), std::min(changed.y0, y), std::max(changed.x1, x + 1), std::max(changed.y1, y + 1)};
+    }
+  }
+  for (auto& entry : entries_) {
+    entry.in_use = entry.in_use && std::any_of(buffer.begin(), buffer.end(),
+                                               [&](const BufferEntry& e) { return e.serial == entry.serial; });
+  }
+  for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
+    std::size_t found = entries_.size();
+    for (std::size_t e = 0; e < entries_.size(); ++e) {
+      if (entries_[e].in_use && entries_[e].serial == buffer[slot].serial) found = e;
+    }
+    const bool fresh = found == entries_.size();
+    if (fresh) {
+      for (std::size_t e = 0; e < entries_.size() && found == entries_.size(); ++e) {
+        if (!entries_[e].in_use) found = e;
+      }
+      if (found == entries_.size()) throw_internal("offset maps: more buffered objects than entries");
+      entries_[found].in_use = true;
+      entries_[found].serial = buffer[slot].serial;
+    }
+    slot_entry_[slot] = found;
+    if (fresh || !changed.empty()) refresh(model.object(buffer[slot].object), entries_[found], fresh, hc, changed, monotone);
+  }
+  std::copy(hc.begin(), hc.end(), seen_hc_.begin());
+}
+
+void BufferOffsetMaps::refresh(const ObjectModel& object, Entry& entry, bool fresh, const std::vector<float>& hc,
+                               const CellRect& changed, bool monotone) {
+  for (std::size_t o = 0; o < object.orientations.size(); ++o) {
+    const CellRect all = offset_range(nx_, ny_, object.orientations[o].maps);
+    if (all.empty()) continue;
+    float* z = entry.z.data() + o * cells_;
+    float* covered = with_covered_sum_ ? entry.covered_sum.data() + o * cells_ : nullptr;
+    if (fresh) {
+      evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
+    } else if (monotone) {
+      update_offsets(hc, seen_hc_, ny_, object.footprints[o], all, changed, z, covered);
+    } else {
+      // A settled scene can also lower cells: recompute the offsets that see the change.
+      const CellRect affected = affected_offsets(nx_, ny_, object.orientations[o].maps, changed);
+      if (!affected.empty()) evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
+    }
+  }
+}
+
+const float* BufferOffsetMaps::z(std::size_t slot, std::size_t o) const {
+  return entries_[slot_entry_[slot]].z.data() + o * cells_;
+}
+
+const float* BufferOffsetMaps::covered_sum(std::size_t slot, std::size_t o) const {
+  if (!with_covered_sum_) return nullptr;
+  return entries_[slot_entry_[slot]].covered_sum.data() + o * cells_;
 }
 
 }  // namespace opapack::packing

@@ -7,6 +7,7 @@
 /// The loops run over the footprint's covered cells outside and the offsets' y inside, so the
 /// inner loop is an element-wise max/add over contiguous floats that the compiler vectorises.
 
+#include <cstdint>
 #include <vector>
 
 #include "opapack/packing/model.hpp"
@@ -36,5 +37,41 @@ void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells
 /// than offsets x covered cells. Allocates nothing.
 void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
                     const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum);
+
+/// The offset maps of every buffered object (placement height z and, optionally, the covered-height
+/// sum, per orientation, nx x ny each), kept across the decisions of one episode: after a
+/// placement only the cells that rose are folded in (update_offsets); when cells also dropped (a
+/// settled physics scene) only the offsets that see them are recomputed. Shared by the heuristics
+/// and the learned policies' object features. All memory is allocated in reset(), none in update().
+class BufferOffsetMaps {
+ public:
+  explicit BufferOffsetMaps(bool with_covered_sum) : with_covered_sum_(with_covered_sum) {}
+  /// Sizes the scratch for `state`'s buffer and forgets every cached object.
+  void reset(const PackingModel& model, const PackingState& state);
+  /// Brings the maps of every buffered object up to date with `state`'s heightmap.
+  /// @throws Error(kInternal) when the buffer grew past its size at reset().
+  void update(const PackingModel& model, const PackingState& state);
+  /// Raw placement heights of buffer slot `slot`'s orientation `o`, metres, index x * ny + y;
+  /// valid after update() for offsets within offset_range().
+  const float* z(std::size_t slot, std::size_t o) const;
+  /// Covered-height sums, same layout; nullptr when built without them.
+  const float* covered_sum(std::size_t slot, std::size_t o) const;
+
+ private:
+  struct Entry {
+    bool in_use = false;
+    std::uint64_t serial = 0;
+    std::vector<float> z, covered_sum;
+  };
+  void refresh(const ObjectModel& object, Entry& entry, bool fresh, const std::vector<float>& hc, const CellRect& changed,
+               bool monotone);
+
+  bool with_covered_sum_;
+  int nx_ = 0, ny_ = 0;
+  std::size_t cells_ = 0;
+  std::vector<Entry> entries_;
+  std::vector<std::size_t> slot_entry_;  ///< buffer slot -> entry, after update()
+  std::vector<float> seen_hc_;
+};
 
 }  // namespace opapack::packing
