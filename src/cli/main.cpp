@@ -27,6 +27,9 @@
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/properties/properties_io.hpp"
+#include "opapack/learning/config.hpp"
+#include "opapack/learning/policy.hpp"
+#include "opapack/learning/trainer.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
@@ -64,6 +67,8 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
   app.add_option("--close-cm", run.metrics.close_distance_m, "Close-pair distance d_close in cm")
       ->transform([](std::string s) { return std::to_string(std::stod(s) / 100.0); }, "", "")
       ->default_str("1");
+  app.add_option("--models", run.models_dir, "Folder of the learned methods' models (<dir>/<method>/model.pt)")
+      ->default_str(learning::default_models_dir().string());
 }
 
 void apply_container(const CommonOptions& common, eval::RunConfig& run) {
@@ -416,6 +421,37 @@ int cmd_eval(const CommonOptions& common, eval::EvalConfig config, const std::st
   return 0;
 }
 
+struct TrainOptions {
+  std::string method = "opa";
+  double theta = std::numeric_limits<double>::quiet_NaN(), lambda = theta, beta = theta;
+};
+
+int cmd_train(const CommonOptions& common, learning::TrainConfig config, const TrainOptions& options, int argc, char** argv) {
+  learning::TrainConfig preset = learning::make_train_config(options.method);
+  config.method = preset.method;
+  config.net = preset.net;
+  config.reward = preset.reward;
+  if (!std::isnan(options.theta)) config.reward.theta = options.theta;
+  if (!std::isnan(options.lambda)) config.reward.lambda = options.lambda;
+  if (!std::isnan(options.beta)) config.reward.beta = options.beta;
+  eval::RunConfig run;
+  apply_container(common, run);
+  config.container = run.container;
+  config.cache_dir = run.cache_dir;
+  for (int i = 0; i < argc; ++i) config.command += (i ? " " : "") + std::string(argv[i]);
+  const auto cat = load_catalog(common);
+  const auto summary = learning::train(cat, config);
+  std::printf("trained %s for %.1f min in total (this run %.1f min): %llu environment steps (%.1f/s), %llu learning steps "
+              "(%.2f/s), %llu episodes; last 100 episodes: return %.3f, compactness %.3f, avoidance ok %.1f%%\n",
+              config.method.c_str(), summary.elapsed_s / 60.0, summary.run_s / 60.0,
+              static_cast<unsigned long long>(summary.env_steps), summary.env_steps_per_s,
+              static_cast<unsigned long long>(summary.learn_steps), summary.learn_steps_per_s,
+              static_cast<unsigned long long>(summary.episodes), summary.recent_return, summary.recent_compactness,
+              100.0 * summary.recent_avoidance_ok);
+  std::printf("wrote %s\n", (config.out / "model.pt").string().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -429,7 +465,7 @@ int main(int argc, char** argv) {
   std::string pack_method = "hm", pack_out;
   auto* pack = app.add_subcommand("pack", "Pack one sequence with one method and write the placements");
   add_run_options(*pack, common, pack_run);
-  pack->add_option("--method", pack_method, "firstfit, dbl, minz or hm")->capture_default_str();
+  pack->add_option("--method", pack_method, "A heuristic (firstfit, dbl, minz, hm), a learned method (irbpp, opa, ...) or name=model.pt")->capture_default_str();
   pack->add_option("--out", pack_out, "Result JSON file");
 
   eval::EvalConfig eval_config;
@@ -440,6 +476,46 @@ int main(int argc, char** argv) {
   evaluate->add_option("--sequences", eval_config.sequences, "Number of sequences")->capture_default_str();
   evaluate->add_option("--workers", eval_config.workers, "Threads (0: one per core)")->capture_default_str();
   evaluate->add_option("--out", eval_out, "Report JSON file");
+
+  learning::TrainConfig train_config;
+  TrainOptions train_options;
+  std::string train_out;
+  auto* trainer = app.add_subcommand("train", "Train a learned method (DQN) and write its model, checkpoints and curves");
+  add_catalog_option(*trainer, common);
+  std::string learned_names;
+  for (const auto& m : learning::learned_methods()) learned_names += (learned_names.empty() ? "" : ", ") + m.name;
+  trainer->add_option("--method", train_options.method, learned_names)->capture_default_str();
+  trainer->add_option("--subset", train_config.subset, "Catalog subset the sequences are drawn from")->capture_default_str();
+  trainer->add_option("--hours", train_config.hours, "Total training time, resumed runs included")->capture_default_str();
+  trainer->add_option("--max-steps", train_config.max_env_steps, "Stop after this many environment steps (0: no limit)")
+      ->capture_default_str();
+  trainer->add_option("--out", train_config.out, "Output folder (model.pt, checkpoint.pt, metrics.csv, train.json)")->required();
+  trainer->add_flag("--resume", train_config.resume, "Continue the run in --out from its last checkpoint");
+  trainer->add_option("--seed", train_config.seed, "Seed of sequences, exploration and initial weights")->capture_default_str();
+  trainer->add_option("--physics", train_config.physics, "none (default, fast) or bullet")->capture_default_str();
+  trainer->add_option("--envs", train_config.envs, "Environments stepped in parallel")->capture_default_str();
+  trainer->add_option("--workers", train_config.workers, "Threads (0: one per core)")->capture_default_str();
+  trainer->add_option("--lr", train_config.learning_rate, "Adam learning rate")->capture_default_str();
+  trainer->add_option("--batch", train_config.batch_size, "Batch size")->capture_default_str();
+  trainer->add_option("--gamma", train_config.gamma, "Discount")->capture_default_str();
+  trainer->add_option("--n-step", train_config.n_step, "Steps of the n-step return")->capture_default_str();
+  trainer->add_option("--replay", train_config.replay_capacity, "Replay memory capacity (transitions)")->capture_default_str();
+  trainer->add_option("--warmup", train_config.warmup, "Transitions collected before learning")->capture_default_str();
+  trainer->add_option("--epsilon-decay", train_config.epsilon_decay_steps, "Environment steps of the epsilon decay")
+      ->capture_default_str();
+  trainer->add_option("--epsilon-end", train_config.epsilon_end, "Final epsilon")->capture_default_str();
+  trainer->add_option("--target-update", train_config.target_update, "Learning steps between target copies")->capture_default_str();
+  trainer->add_option("--learn-steps", train_config.learn_steps_per_iteration, "Learning steps per parallel environment step")
+      ->capture_default_str();
+  trainer->add_option("--checkpoint-minutes", train_config.checkpoint_minutes, "Minutes between checkpoints")->capture_default_str();
+  trainer->add_option("--log-seconds", train_config.log_seconds, "Seconds between metrics rows")->capture_default_str();
+  trainer->add_option("--theta", train_options.theta, "Reward weight of compactness (default: the method's)");
+  trainer->add_option("--lambda", train_options.lambda, "Reward weight of the fragility term (default: the method's)");
+  trainer->add_option("--beta", train_options.beta, "Reward weight of the avoidance term (default: the method's)");
+  trainer->add_option("--sequence-length", train_config.sequence_length, "Objects per sequence")->capture_default_str();
+  trainer->add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
+      ->delimiter(',')->expected(3)->capture_default_str();
+  trainer->add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
 
   auto* cat = app.add_subcommand("catalog", "List, inspect, import and export catalog objects");
   cat->require_subcommand(1);
@@ -495,6 +571,7 @@ int main(int argc, char** argv) {
     }
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
+    if (*trainer) return cmd_train(common, train_config, train_options, argc, argv);
     if (*list) return cmd_catalog_list(common, list_subset);
     if (*show) return cmd_catalog_show(common, show_id);
     if (*stats) return cmd_catalog_stats(common);

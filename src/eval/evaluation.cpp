@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,14 +14,34 @@
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/version.hpp"
+#include "opapack/learning/config.hpp"
+#include "opapack/learning/policy.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
 
 namespace opapack::eval {
 using nlohmann::json;
 
-std::vector<std::string> available_methods() { return packing::heuristic_names(); }
+std::vector<std::string> available_methods() {
+  auto names = packing::heuristic_names();
+  for (const auto& m : learning::learned_methods()) names.push_back(m.name);
+  return names;
+}
 
-std::unique_ptr<packing::Policy> make_policy(const std::string& method) { return packing::make_heuristic(method); }
+std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir) {
+  if (const auto eq = method.find('='); eq != std::string::npos) {
+    return learning::load_policy(method.substr(eq + 1), method.substr(0, eq));
+  }
+  const auto& heuristics = packing::heuristic_names();
+  if (std::find(heuristics.begin(), heuristics.end(), method) != heuristics.end()) return packing::make_heuristic(method);
+  for (const auto& m : learning::learned_methods()) {
+    if (m.name == method) {
+      return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method);
+    }
+  }
+  std::string known;
+  for (const auto& n : available_methods()) known += (known.empty() ? "" : ", ") + n;
+  throw_usage("unknown method '" + method + "' (known: " + known + ", or name=path/to/model.pt)");
+}
 
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const PhysicsParameters& parameters) {
   if (physics == "none") return std::make_unique<packing::NoPhysics>();
@@ -152,7 +173,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
-  for (const auto& m : config.methods) make_policy(m);  // reject unknown names before any work
+  for (const auto& m : config.methods) make_policy(m, config.run.models_dir);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
   const auto model = std::make_shared<packing::PackingModel>(
       catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir);
@@ -166,7 +187,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
   for (std::size_t w = 0; w < workers; ++w) {
-    for (const auto& m : config.methods) policies[w].push_back(make_policy(m));
+    for (const auto& m : config.methods) policies[w].push_back(make_policy(m, config.run.models_dir));
     simulators[w] = make_simulator(config.run.physics, config.run.physics_parameters);
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
@@ -275,7 +296,7 @@ std::string format_table(const EvalReport& report) {
 
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
   config.validate();
-  auto policy = make_policy(method);
+  auto policy = make_policy(method, config.models_dir);
   auto simulator = make_simulator(config.physics, config.physics_parameters);
   auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
                                                        config.cache_dir);

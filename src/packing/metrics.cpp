@@ -101,6 +101,21 @@ double aabb_gap(const geometry::Aabb& a, const geometry::Aabb& b) {
 
 }  // namespace
 
+double object_distance(const PackingModel& model, const PlacedObject& a, const PlacedObject& b, double cutoff_m) {
+  const ObjectModel& oa = model.object(a.placement.object);
+  const ObjectModel& ob = model.object(b.placement.object);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& pa : oa.part_shapes) {
+    const geometry::Aabb box_a = world_bounds(pa.bounds(), a.pose);
+    for (const auto& pb : ob.part_shapes) {
+      if (aabb_gap(box_a, world_bounds(pb.bounds(), b.pose)) > cutoff_m) continue;
+      best = std::min(best, geometry::convex_distance(pa, a.pose, pb, b.pose));
+      if (best <= 0) return 0;
+    }
+  }
+  return best;
+}
+
 std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<PlacedObject>& placed, double close_distance_m) {
   std::vector<ClosePair> out;
   const std::size_t n = placed.size();
@@ -112,22 +127,13 @@ std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<
   }
   for (std::size_t a = 0; a < n; ++a) {
     if (!placed[a].inside) continue;
-    const ObjectModel& oa = model.object(placed[a].placement.object);
     for (std::size_t b = a + 1; b < n; ++b) {
       if (!placed[b].inside || aabb_gap(boxes[a], boxes[b]) > close_distance_m) continue;
-      const ObjectModel& ob = model.object(placed[b].placement.object);
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& pa : oa.part_shapes) {
-        for (const auto& pb : ob.part_shapes) {
-          if (aabb_gap(world_bounds(pa.bounds(), placed[a].pose), world_bounds(pb.bounds(), placed[b].pose)) > close_distance_m) continue;
-          best = std::min(best, geometry::convex_distance(pa, placed[a].pose, pb, placed[b].pose));
-          if (best <= 0) break;
-        }
-        if (best <= 0) break;
-      }
-      if (best <= close_distance_m) {
-        out.push_back({static_cast<int>(a), static_cast<int>(b), best,
-                       properties::avoidance_mask(oa.object->properties, ob.object->properties)});
+      const double distance = object_distance(model, placed[a], placed[b], close_distance_m);
+      if (distance <= close_distance_m) {
+        out.push_back({static_cast<int>(a), static_cast<int>(b), std::max(0.0, distance),
+                       properties::avoidance_mask(model.object(placed[a].placement.object).object->properties,
+                                                  model.object(placed[b].placement.object).object->properties)});
       }
     }
   }

@@ -19,8 +19,11 @@ namespace opapack::eval {
 
 /// Method names this build can run, in the order of the method table.
 std::vector<std::string> available_methods();
-/// A fresh policy for a method name. @throws Error(kUsage) naming the method and the known ones.
-std::unique_ptr<packing::Policy> make_policy(const std::string& method);
+/// A fresh policy for a method: a heuristic, a learned method (its model is read from
+/// `<models_dir>/<method>/model.pt`), or `name=path/to/model.pt` for any model file.
+/// @throws Error(kUsage) naming the method and the known ones; Error(kInput) naming the model
+/// file when it is missing or not a model.
+std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir);
 /// Contact parameters of the physics mode (see docs/physics.md for the other defaults).
 struct PhysicsParameters {
   double friction = 0.6;
@@ -42,6 +45,8 @@ struct RunConfig {
   packing::MetricsConfig metrics;
   /// Where orientation maps are cached between runs; empty: no cache.
   std::filesystem::path cache_dir;
+  /// Where the learned methods' models are (learning::default_models_dir() by default).
+  std::filesystem::path models_dir;
   /// @throws Error(kUsage) naming the field and value when out of range.
   void validate() const;
 };

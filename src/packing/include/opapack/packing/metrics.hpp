@@ -54,6 +54,10 @@ struct ClosePair {
   unsigned avoidance_mask = 0; ///< bit r set when avoidance rule r relates them
 };
 
+/// Distance between two placed objects' convex parts, metres (0 when they touch or overlap), or
+/// +infinity when their bounding boxes are already farther apart than `cutoff_m`.
+double object_distance(const PackingModel& model, const PlacedObject& a, const PlacedObject& b, double cutoff_m);
+
 /// Pairs of placed objects (inside the container) within `close_distance_m`, by convex parts.
 std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                    double close_distance_m);

@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// What the learned policies observe, as flat float arrays with documented shapes (torch-free,
+/// so the features can be tested and stored in the replay memory without LibTorch).
+///
+/// Every height is divided by the container height H and every volume by the container volume
+/// V (times 10, so a typical object is near 0.1-1). Grids are nx x ny, row-major over x.
+///
+/// Per state (BufferObservation):
+///  - maps [kMaps, nx, ny]: H_C, H_G (highest packed fragile object), then one map per partner
+///    class (kPartnerFlags: highest packed object with that flag). The avoidance map of buffered
+///    object b is H_D^b = max over the classes b must avoid (its `partners` row) of those maps;
+///    this equals the definition because must_avoid() is an OR over rules.
+///  - per buffer slot (rows beyond the buffered objects are zero): the catalog object, whether
+///    any placement fits, and a fit summary [kSummary]: fits, lowest placement height / H,
+///    smallest heightmap increase / object volume / 4, share of orientations that fit,
+///    volume * 10 / V.
+/// Per object (ObjectTable, constant): kPoints surface points [points, 3] (object frame,
+///  centred on its bounding box, divided by the container's largest side), properties
+///  [kProps] = fragile, soft, sharp, density level / 5, volume * 10 / V, and partners
+///  [kPartnerFlags] (1 where b must avoid objects with that flag).
+/// Per candidate of the chosen object (CandidateObservation):
+///  - pose [kPose]: footprint x and y extent / container side, height / H, stable-pose
+///    probability, pose index / 4;
+///  - place [kPlace]: kGeometricPlace geometric features (footprint centre x, y / side, z / H,
+///    top / H, heightmap increase * 10 / V, increase minus object volume * 10 / V, share of
+///    covered cells in contact, mean gap under the object / H, walls touched / 4, on the
+///    floor), then the property features read from the maps (share of covered cells resting
+///    on a fragile top, share above any fragile object, whether and where within d_close
+///    (footprint grown by ceil(d_close / cell)) a must-avoid object reaches z - d_close, the
+///    same one cell farther, and the highest such excess / H).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "opapack/packing/model.hpp"
+#include "opapack/packing/offsets.hpp"
+#include "opapack/packing/state.hpp"
+#include "opapack/properties/properties.hpp"
+
+namespace opapack::learning {
+
+inline constexpr int kPartnerFlagCount = 7;
+/// The flags that take part in an avoidance rule, in the order of the partner maps.
+inline constexpr std::array<properties::Flag, kPartnerFlagCount> kPartnerFlags = {
+    properties::Flag::kSoft,   properties::Flag::kSharp,    properties::Flag::kMedicine,
+    properties::Flag::kEdible, properties::Flag::kHouseholdChemical, properties::Flag::kIgnition,
+    properties::Flag::kFlammable};
+inline constexpr int kMaps = 2 + kPartnerFlagCount;
+inline constexpr int kSummary = 5;
+inline constexpr int kProps = 5;
+inline constexpr int kPose = 5;
+inline constexpr int kGeometricPlace = 10;
+inline constexpr int kPlace = kGeometricPlace + 6;
+
+/// The constant per-object inputs, one row per object of the packing model.
+struct ObjectTable {
+  int points = 0;
+  std::vector<float> surface_points;  ///< [rows, points, 3]
+  std::vector<float> props;           ///< [rows, kProps]
+  std::vector<float> partners;        ///< [rows, kPartnerFlagCount]
+  std::vector<int> row_of;            ///< catalog index -> row, -1 when not in the model
+  std::size_t rows() const { return props.size() / kProps; }
+};
+
+/// Samples `points` surface points per object with a generator seeded from the catalog index,
+/// so the table is the same for every run and thread count.
+/// @throws Error(kUsage) when points < 1.
+ObjectTable build_object_table(const packing::PackingModel& model, int points);
+
+struct BufferObservation {
+  std::size_t slots = 0;           ///< buffer capacity k; arrays are sized for it
+  std::size_t count = 0;           ///< buffered objects, <= slots
+  std::vector<float> maps;         ///< [kMaps, nx, ny]
+  std::vector<int> object_rows;    ///< [slots], ObjectTable row or -1
+  std::vector<std::uint8_t> fits;  ///< [slots]
+  std::vector<float> summary;      ///< [slots, kSummary]
+  bool any_fits() const;
+};
+
+struct CandidateObservation {
+  std::vector<packing::Placement> placements;  ///< n, from packing::generate_candidates (the replay memory drops them)
+  std::vector<float> pose;                     ///< [n, kPose]
+  std::vector<float> place;                    ///< [n, kPlace]
+  std::size_t size() const { return pose.size() / kPose; }
+};
+
+struct ObserverOptions {
+  double close_distance_m = 0.01;      ///< d_close of the avoidance features
+  double contact_tolerance_m = 0.001;  ///< a bottom this close to H_C is in contact
+  std::size_t max_candidates = 500;
+};
+
+/// Builds observations for one episode at a time; keeps incremental offset maps between calls.
+class Observer {
+ public:
+  /// Keeps references to `model` and `table`, which must outlive it.
+  Observer(const packing::PackingModel& model, const ObjectTable& table, const ObserverOptions& options = {});
+  /// Starts an episode.
+  void reset(const packing::PackingState& state);
+  /// The state's maps and buffer features. Planned footprints give H_G and the partner maps
+  /// (in physics mode H_C is the settled one, the property maps stay planned).
+  void observe(const packing::PackingState& state, BufferObservation& out);
+  /// The candidate placements of buffer slot `slot` and their features; empty when none fits.
+  void observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
+                          CandidateObservation& out) const;
+
+ private:
+  const packing::PackingModel& model_;
+  const ObjectTable& table_;
+  ObserverOptions options_;
+  packing::BufferOffsetMaps offsets_{true};
+};
+
+}  // namespace opapack::learning

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Learned policies (`irbpp`, `opa`, the ablations) as packing::Policy, loaded from model files.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "opapack/packing/policy.hpp"
+
+namespace opapack::learning {
+
+/// The models directory: $OPAPACK_MODELS when set, else the `models/` folder of the source
+/// tree this build came from.
+std::filesystem::path default_models_dir();
+/// `<models_dir>/<method>/model.pt`.
+std::filesystem::path model_path(const std::filesystem::path& models_dir, const std::string& method);
+
+/// A model file's metadata: format, method, net and reward configuration, the grid it was
+/// trained on, training steps and time, and the command and commit that produced it.
+/// @throws Error(kInput) naming the file when it is missing or not an opapack model.
+nlohmann::json read_model_metadata(const std::filesystem::path& model_file);
+
+/// The policy of a model file, named `name` in reports. It picks the object with the highest
+/// object Q among those that fit, then the candidate placement with the highest placement Q;
+/// it masks no placement by rule. Inference runs with one intra-op thread (parallel evaluation
+/// runs one policy per worker) in inference mode.
+/// @throws Error(kInput) naming the file when it is missing or not an opapack model.
+std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name);
+
+}  // namespace opapack::learning

@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// DQN training of OPA-Net (docs/learning.md): double DQN with a target network, n-step
+/// returns, proportional prioritised replay, epsilon-greedy exploration, several environments
+/// stepped in parallel with their forward passes batched. Resumable: a checkpoint (network,
+/// target, optimiser, counters) is written every `checkpoint_minutes`; `resume` continues from
+/// it, losing at most one interval. The replay memory is not checkpointed (it is gigabytes); a
+/// resumed run refills it before learning again.
+///
+/// Output directory: model.pt (the online network, usable by `eval` at every checkpoint),
+/// checkpoint.pt, metrics.csv (one row per log interval) and train.json (configuration,
+/// command, commit, totals).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "opapack/catalog/catalog.hpp"
+#include "opapack/learning/config.hpp"
+#include "opapack/packing/container.hpp"
+#include "opapack/packing/metrics.hpp"
+
+namespace opapack::learning {
+
+struct TrainConfig {
+  std::string method = "opa";  ///< a learned method (learned_methods())
+  NetConfig net;               ///< set from the method by make_train_config()
+  RewardConfig reward;         ///< likewise; theta, lambda and beta can be overridden
+  std::string subset = "all";
+  std::filesystem::path out;   ///< output directory
+  bool resume = false;
+  std::uint64_t seed = 0;
+  double hours = 2.0;             ///< total training time over all resumed runs
+  std::uint64_t max_env_steps = 0;  ///< stop after this many environment steps in total; 0: no limit
+  std::string physics = "none";   ///< "none" or "bullet"
+  std::size_t envs = 8;           ///< environments stepped in parallel
+  std::size_t workers = 0;        ///< threads; 0: one per core
+  std::size_t sequence_length = 100;
+  std::size_t buffer_size = 10;
+  packing::ContainerConfig container;
+  packing::MetricsConfig metrics;
+  double learning_rate = 6e-5;
+  std::size_t batch_size = 64;
+  double gamma = 0.99;
+  int n_step = 3;
+  std::size_t replay_capacity = 40000;
+  std::size_t warmup = 2000;             ///< transitions in memory before learning starts
+  std::size_t learn_steps_per_iteration = 1;  ///< gradient steps per parallel environment step
+  double epsilon_start = 1.0, epsilon_end = 0.02;
+  std::uint64_t epsilon_decay_steps = 100000;  ///< environment steps of the linear decay
+  std::uint64_t target_update = 1000;          ///< learning steps between target copies
+  double priority_alpha = 0.6, priority_beta = 0.4;  ///< beta anneals to 1 over the budget
+  double checkpoint_minutes = 5.0;
+  double log_seconds = 30.0;
+  std::filesystem::path cache_dir;  ///< orientation cache
+  std::string command;              ///< recorded in train.json and the model
+  bool progress = true;             ///< status lines on stderr
+  /// @throws Error(kUsage) naming the field and value when out of range.
+  void validate() const;
+};
+
+/// A config for a method with its net and reward. @throws Error(kUsage) for an unknown method.
+TrainConfig make_train_config(const std::string& method);
+
+struct TrainSummary {
+  std::uint64_t env_steps = 0, learn_steps = 0, episodes = 0;
+  double elapsed_s = 0;       ///< total training time including resumed runs
+  double run_s = 0;           ///< this run's wall time
+  double env_steps_per_s = 0;  ///< this run
+  double learn_steps_per_s = 0;
+  double recent_return = 0;        ///< mean over the last 100 episodes
+  double recent_compactness = 0;
+  double recent_avoidance_ok = 0;  ///< share of the last 100 episodes with no avoidance penalty
+};
+
+/// Trains until the time budget or step limit is reached and writes the output directory.
+/// @throws Error(kUsage) for a bad config, Error(kInput) for a checkpoint that does not match
+/// it on resume, Error(kOutput) when the output directory cannot be written or `out` already
+/// holds a run and resume is off.
+TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config);
+
+}  // namespace opapack::learning

@@ -1,0 +1,61 @@
+#include "model_file.hpp"
+
+#include "opapack/core/error.hpp"
+
+namespace opapack::learning {
+
+void save_model(OpaNet& net, nlohmann::json metadata, const std::filesystem::path& path) {
+  metadata["format"] = kModelFormat;
+  metadata["format_version"] = kModelFormatVersion;
+  metadata["net"] = to_json(net->config());
+  metadata["grid"] = {{"nx", net->nx()}, {"ny", net->ny()}};
+  const auto tmp = path.string() + ".tmp";
+  try {
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    torch::serialize::OutputArchive archive;
+    net->save(archive);
+    archive.write("opapack_metadata", c10::IValue(metadata.dump()));
+    archive.save_to(tmp);
+    std::filesystem::rename(tmp, path);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw_output(path.string(), std::string("cannot write the model: ") + e.what());
+  }
+}
+
+LoadedModel load_model(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path)) throw_input(path.string(), "no model file here (train one with `opapack train`)");
+  torch::serialize::InputArchive archive;
+  c10::IValue meta;
+  try {
+    archive.load_from(path.string());
+    if (!archive.try_read("opapack_metadata", meta) || !meta.isString()) throw_input(path.string(), "not an opapack model (no metadata)");
+  } catch (const c10::Error& e) {
+    throw_input(path.string(), "not an opapack model: " + std::string(e.what_without_backtrace()).substr(0, 200));
+  }
+  LoadedModel out;
+  try {
+    out.metadata = nlohmann::json::parse(meta.toStringRef());
+  } catch (const nlohmann::json::exception& e) {
+    throw_input(path.string(), std::string("model metadata is not JSON: ") + e.what());
+  }
+  if (out.metadata.value("format", "") != kModelFormat) throw_input(path.string(), "not an opapack model (format field)");
+  if (out.metadata.value("format_version", 0) != kModelFormatVersion) {
+    throw_input(path.string(), "model format_version " + out.metadata.value("format_version", nlohmann::json()).dump() +
+                                   " is not " + std::to_string(kModelFormatVersion));
+  }
+  const NetConfig config = net_config_from_json(out.metadata.at("net"), path.string());
+  const int nx = out.metadata.at("grid").value("nx", 0), ny = out.metadata.at("grid").value("ny", 0);
+  out.net = OpaNet(config, nx, ny);
+  try {
+    out.net->load(archive);
+  } catch (const c10::Error& e) {
+    throw_input(path.string(), "model weights do not match its net configuration: " +
+                                   std::string(e.what_without_backtrace()).substr(0, 200));
+  }
+  out.net->eval();
+  return out;
+}
+
+}  // namespace opapack::learning

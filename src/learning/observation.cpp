@@ -1,0 +1,254 @@
+#include "opapack/learning/observation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/rng.hpp"
+#include "opapack/geometry/sampling.hpp"
+#include "opapack/packing/candidates.hpp"
+#include "opapack/packing/metrics.hpp"
+
+namespace opapack::learning {
+namespace {
+
+constexpr std::uint64_t kPointSeed = 0x0ba5e5eedULL;
+
+std::size_t cell_index(int x, int y, int ny) {
+  return static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
+}
+
+/// The partner classes of an object: flags of the objects it must avoid.
+std::array<bool, kPartnerFlagCount> partner_classes(const properties::Properties& p) {
+  std::array<bool, kPartnerFlagCount> out{};
+  for (const auto& rule : properties::avoidance_rules()) {
+    for (int f = 0; f < kPartnerFlagCount; ++f) {
+      const auto flag = kPartnerFlags[static_cast<std::size_t>(f)];
+      if ((p.get(rule.first) && flag == rule.second) || (p.get(rule.second) && flag == rule.first)) {
+        out[static_cast<std::size_t>(f)] = true;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ObjectTable build_object_table(const packing::PackingModel& model, int points) {
+  if (points < 1) throw_usage("object table: points " + std::to_string(points) + " must be at least 1");
+  ObjectTable table;
+  table.points = points;
+  const auto& config = model.config();
+  const double scale = 1.0 / std::max({config.width_m, config.length_m, config.height_m});
+  const double volume_scale = 10.0 / config.volume_m3();
+  std::size_t max_index = 0;
+  for (auto i : model.indices()) max_index = std::max(max_index, i);
+  table.row_of.assign(model.indices().empty() ? 0 : max_index + 1, -1);
+  for (const std::size_t index : model.indices()) {
+    const packing::ObjectModel& object = model.object(index);
+    table.row_of[index] = static_cast<int>(table.rows());
+    Rng rng(Rng::derive_seed(kPointSeed, index));
+    const auto samples = geometry::sample_surface({&object.object->mesh}, static_cast<std::size_t>(points), rng);
+    const geometry::Aabb box = object.object->mesh.bounds();
+    const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+    for (int k = 0; k < points; ++k) {
+      const Eigen::Vector3d p = (samples[static_cast<std::size_t>(k) % samples.size()] - centre) * scale;
+      for (int d = 0; d < 3; ++d) table.surface_points.push_back(static_cast<float>(p[d]));
+    }
+    const auto& props = object.object->properties;
+    table.props.insert(table.props.end(),
+                       {props.fragile ? 1.0f : 0.0f, props.soft ? 1.0f : 0.0f, props.sharp ? 1.0f : 0.0f,
+                        static_cast<float>(props.density_level) / static_cast<float>(properties::kMaxDensityLevel),
+                        static_cast<float>(object.volume_m3 * volume_scale)});
+    for (const bool partner : partner_classes(props)) table.partners.push_back(partner ? 1.0f : 0.0f);
+  }
+  return table;
+}
+
+bool BufferObservation::any_fits() const {
+  return std::any_of(fits.begin(), fits.end(), [](std::uint8_t f) { return f != 0; });
+}
+
+Observer::Observer(const packing::PackingModel& model, const ObjectTable& table, const ObserverOptions& options)
+    : model_(model), table_(table), options_(options) {}
+
+void Observer::reset(const packing::PackingState& state) { offsets_.reset(model_, state); }
+
+void Observer::observe(const packing::PackingState& state, BufferObservation& out) {
+  const auto& config = model_.config();
+  const int nx = config.nx(), ny = config.ny();
+  const std::size_t cells = config.cells();
+  const auto& buffer = state.buffer();
+  const float inv_h = static_cast<float>(1.0 / config.height_m);
+  const double cell_area = config.cell_m * config.cell_m;
+  if (out.slots < buffer.size()) out.slots = buffer.size();
+  out.count = buffer.size();
+  out.maps.assign(static_cast<std::size_t>(kMaps) * cells, 0.0f);
+  out.object_rows.assign(out.slots, -1);
+  out.fits.assign(out.slots, 0);
+  out.summary.assign(out.slots * kSummary, 0.0f);
+
+  const auto& hc = state.heightmap();
+  for (std::size_t k = 0; k < cells; ++k) out.maps[k] = hc[k] * inv_h;
+  const auto& placed = state.placed();
+  const auto footprints = packing::planned_footprints(model_, placed);
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    if (!placed[p].inside) continue;
+    const auto& props = model_.object(placed[p].placement.object).object->properties;
+    std::array<float*, kMaps - 1> targets{};
+    std::size_t n_targets = 0;
+    if (props.fragile) targets[n_targets++] = out.maps.data() + cells;
+    for (int f = 0; f < kPartnerFlagCount; ++f) {
+      if (props.get(kPartnerFlags[static_cast<std::size_t>(f)])) targets[n_targets++] = out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
+    }
+    if (n_targets == 0) continue;
+    const packing::GridFootprint& fp = footprints[p];
+    for (int i = 0; i < fp.nx; ++i) {
+      for (int j = 0; j < fp.ny; ++j) {
+        const int x = fp.x + i, y = fp.y + j;
+        if (x < 0 || y < 0 || x >= nx || y >= ny || !fp.maps->covers(i, j)) continue;
+        const float top = fp.top(i, j) * inv_h;
+        for (std::size_t t = 0; t < n_targets; ++t) {
+          float& cell = targets[t][cell_index(x, y, ny)];
+          cell = std::max(cell, top);
+        }
+      }
+    }
+  }
+
+  offsets_.update(model_, state);
+  for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
+    const packing::ObjectModel& object = model_.object(buffer[slot].object);
+    out.object_rows[slot] = table_.row_of.at(buffer[slot].object);
+    float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z;
+    int fitting_orientations = 0;
+    for (std::size_t o = 0; o < object.orientations.size(); ++o) {
+      const auto& maps = object.orientations[o].maps;
+      const float limit = packing::z_limit(config.height_m, maps);
+      const float n_cells = static_cast<float>(object.footprints[o].cells.size());
+      const float sum_top = object.footprints[o].sum_top;
+      const float* z = offsets_.z(slot, o);
+      const float* covered = offsets_.covered_sum(slot, o);
+      const packing::CellRect all = packing::offset_range(nx, ny, maps);
+      bool fits = false;
+      for (int x = all.x0; x < all.x1; ++x) {
+        for (int y = all.y0; y < all.y1; ++y) {
+          const std::size_t k = cell_index(x, y, ny);
+          if (z[k] > limit) continue;
+          fits = true;
+          best_z = std::min(best_z, z[k]);
+          best_increase = std::min(best_increase, n_cells * z[k] + sum_top - covered[k]);
+        }
+      }
+      fitting_orientations += fits ? 1 : 0;
+    }
+    float* s = out.summary.data() + slot * kSummary;
+    const double volume_ratio = object.volume_m3 * 10.0 / config.volume_m3();
+    s[4] = static_cast<float>(volume_ratio);
+    if (fitting_orientations == 0) continue;
+    out.fits[slot] = 1;
+    s[0] = 1.0f;
+    s[1] = best_z * inv_h;
+    s[2] = static_cast<float>(std::clamp(static_cast<double>(best_increase) * cell_area / std::max(object.volume_m3, 1e-9) / 4.0, 0.0, 1.0));
+    s[3] = static_cast<float>(fitting_orientations) / static_cast<float>(object.orientations.size());
+  }
+}
+
+void Observer::observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
+                                  CandidateObservation& out) const {
+  const auto& config = model_.config();
+  const int nx = config.nx(), ny = config.ny();
+  const std::size_t cells = config.cells();
+  const std::size_t object_index = state.buffer().at(slot).object;
+  packing::CandidateOptions candidate_options;
+  candidate_options.max_candidates = options_.max_candidates;
+  packing::generate_candidates(model_, state, object_index, out.placements, candidate_options);
+  const std::size_t n = out.placements.size();
+  out.pose.assign(n * kPose, 0.0f);
+  out.place.assign(n * kPlace, 0.0f);
+  if (n == 0) return;
+
+  const packing::ObjectModel& object = model_.object(object_index);
+  const auto& hc = state.heightmap();
+  const double h = config.height_m;
+  const auto tol = static_cast<float>(options_.contact_tolerance_m);
+  const auto close = static_cast<float>(options_.close_distance_m / h);  // in units of H, like the maps
+  const float inv_h = static_cast<float>(1.0 / h);
+  const double volume_scale = 10.0 / config.volume_m3();
+  const double cell_volume = config.cell_m * config.cell_m;
+  const int grow = static_cast<int>(std::ceil(options_.close_distance_m / config.cell_m - 1e-9));
+  const float* fragile_map = observation.maps.data() + cells;
+  // H_D^b for this object from the partner maps.
+  const int row = table_.row_of.at(object_index);
+  std::vector<float> avoid(cells, 0.0f);
+  for (int f = 0; f < kPartnerFlagCount; ++f) {
+    if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
+    const float* map = observation.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
+    for (std::size_t k = 0; k < cells; ++k) avoid[k] = std::max(avoid[k], map[k]);
+  }
+
+  for (std::size_t c = 0; c < n; ++c) {
+    const packing::Placement& p = out.placements[c];
+    const auto& orientation = object.orientations[static_cast<std::size_t>(p.orientation)];
+    const auto& maps = orientation.maps;
+    const auto& footprint = object.footprints[static_cast<std::size_t>(p.orientation)];
+    float* pose = out.pose.data() + c * kPose;
+    pose[0] = static_cast<float>(maps.nx * config.cell_m / config.width_m);
+    pose[1] = static_cast<float>(maps.ny * config.cell_m / config.length_m);
+    pose[2] = maps.height_m * inv_h;
+    pose[3] = static_cast<float>(orientation.probability);
+    pose[4] = static_cast<float>(orientation.pose) / 4.0f;
+
+    double increase = 0, gap = 0;
+    int contact = 0, fragile_contact = 0, fragile_below = 0;
+    for (const packing::FootprintCell& fc : footprint.cells) {
+      const std::size_t k = cell_index(p.x + fc.i, p.y + fc.j, ny);
+      const float bottom = p.z_m + fc.bottom;
+      increase += static_cast<double>(p.z_m + fc.top - hc[k]);
+      gap += static_cast<double>(bottom - hc[k]);
+      const bool touches = bottom - hc[k] <= tol;
+      contact += touches ? 1 : 0;
+      const bool fragile_top = fragile_map[k] > 0.0f && fragile_map[k] * static_cast<float>(h) >= hc[k] - tol;
+      fragile_contact += touches && fragile_top ? 1 : 0;
+      fragile_below += fragile_map[k] > 0.0f ? 1 : 0;
+    }
+    const auto covered = static_cast<double>(std::max<std::size_t>(footprint.cells.size(), 1));
+    float* f = out.place.data() + c * kPlace;
+    f[0] = static_cast<float>((p.x + 0.5 * maps.nx) / nx);
+    f[1] = static_cast<float>((p.y + 0.5 * maps.ny) / ny);
+    f[2] = p.z_m * inv_h;
+    f[3] = (p.z_m + maps.height_m) * inv_h;
+    f[4] = static_cast<float>(increase * cell_volume * volume_scale);
+    f[5] = static_cast<float>((increase * cell_volume - object.volume_m3) * volume_scale);
+    f[6] = static_cast<float>(contact / covered);
+    f[7] = static_cast<float>(gap / covered / h);
+    f[8] = static_cast<float>((p.x == 0) + (p.y == 0) + (p.x + maps.nx == nx) + (p.y + maps.ny == ny)) / 4.0f;
+    f[9] = p.z_m <= tol ? 1.0f : 0.0f;
+    f[10] = static_cast<float>(fragile_contact / covered);
+    f[11] = static_cast<float>(fragile_below / covered);
+    // Must-avoid objects near the footprint: any whose top reaches above z - d_close.
+    const float level = p.z_m * inv_h - close;
+    int near = 0, ring_cells = 0;
+    bool near_wide = false;
+    float excess = -1.0f;
+    for (int x = std::max(0, p.x - grow - 1); x < std::min(nx, p.x + maps.nx + grow + 1); ++x) {
+      for (int y = std::max(0, p.y - grow - 1); y < std::min(ny, p.y + maps.ny + grow + 1); ++y) {
+        const float a = avoid[cell_index(x, y, ny)];
+        const bool inner = x >= p.x - grow && x < p.x + maps.nx + grow && y >= p.y - grow && y < p.y + maps.ny + grow;
+        const bool hit = a > 0.0f && a > level;
+        if (inner) {
+          ++ring_cells;
+          near += hit ? 1 : 0;
+          if (a > 0.0f) excess = std::max(excess, std::clamp(a - p.z_m * inv_h, -1.0f, 1.0f));
+        }
+        near_wide = near_wide || hit;
+      }
+    }
+    f[12] = near > 0 ? 1.0f : 0.0f;
+    f[13] = ring_cells > 0 ? static_cast<float>(near) / static_cast<float>(ring_cells) : 0.0f;
+    f[14] = near_wide ? 1.0f : 0.0f;
+    f[15] = excess;
+  }
+}
+
+}  // namespace opapack::learning

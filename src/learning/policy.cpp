@@ -1,0 +1,84 @@
+#include "opapack/learning/policy.hpp"
+
+#include <cstdlib>
+
+#include "model_file.hpp"
+#include "threads.hpp"
+#include "opapack/core/error.hpp"
+
+namespace opapack::learning {
+namespace {
+
+class LearnedPolicy final : public packing::Policy {
+ public:
+  LearnedPolicy(LoadedModel model, std::string name, std::filesystem::path file)
+      : net_(std::move(model.net)), name_(std::move(name)), file_(std::move(file)) {}
+  std::string name() const override { return name_; }
+
+  void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
+    if (model_ != &model) {
+      table_ = build_object_table(model, net_->config().points);
+      ObserverOptions options;
+      observer_ = std::make_unique<Observer>(model, table_, options);
+      model_ = &model;
+    }
+    observer_->reset(state);
+  }
+
+  packing::Decision decide(const packing::PackingModel& model, const packing::PackingState& state) override {
+    packing::Decision decision;
+    observer_->observe(state, observation_);
+    if (!observation_.any_fits()) return decision;
+    c10::InferenceMode guard;
+    const int nx = model.config().nx(), ny = model.config().ny();
+    const ObjectOutput objects = net_->objects(make_object_batch(table_, {&observation_}, nx, ny));
+    const torch::Tensor q = objects.q[0].contiguous();
+    std::vector<float> object_q(q.data_ptr<float>(), q.data_ptr<float>() + q.numel());
+    for (;;) {
+      const int slot = argmax_valid(object_q.data(), observation_.count);
+      if (slot < 0) return decision;
+      observer_->observe_candidates(state, observation_, static_cast<std::size_t>(slot), candidates_);
+      if (candidates_.size() == 0) {
+        object_q[static_cast<std::size_t>(slot)] = kMaskedQ;
+        continue;
+      }
+      const torch::Tensor placement_q =
+          net_->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates_}))[0].contiguous();
+      const int best = argmax_valid(placement_q.data_ptr<float>(), candidates_.size());
+      decision.status = packing::DecisionStatus::kPlace;
+      decision.buffer_slot = static_cast<std::size_t>(slot);
+      decision.placement = candidates_.placements[static_cast<std::size_t>(best)];
+      return decision;
+    }
+  }
+
+ private:
+  OpaNet net_;
+  std::string name_;
+  std::filesystem::path file_;
+  const packing::PackingModel* model_ = nullptr;
+  ObjectTable table_;
+  std::unique_ptr<Observer> observer_;
+  BufferObservation observation_;
+  CandidateObservation candidates_;
+};
+
+}  // namespace
+
+std::filesystem::path default_models_dir() {
+  if (const char* env = std::getenv("OPAPACK_MODELS"); env != nullptr && *env != '\0') return env;
+  return OPAPACK_MODELS_DIR;
+}
+
+std::filesystem::path model_path(const std::filesystem::path& models_dir, const std::string& method) {
+  return models_dir / method / "model.pt";
+}
+
+nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata; }
+
+std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name) {
+  set_compute_threads(1);
+  return std::make_unique<LearnedPolicy>(load_model(model_file), name, model_file);
+}
+
+}  // namespace opapack::learning

@@ -1,0 +1,45 @@
+#include "opapack/learning/reward.hpp"
+
+#include "opapack/core/error.hpp"
+#include "opapack/packing/property_maps.hpp"
+
+namespace opapack::learning {
+
+namespace {
+constexpr double kWaterDensityKgM3 = 1000.0;
+}
+
+StepReward step_reward(const packing::PackingModel& model, const std::vector<packing::PlacedObject>& placed, std::size_t b,
+                       const std::optional<packing::SettledScene>& settled, const RewardConfig& reward,
+                       const packing::MetricsConfig& metrics) {
+  if (b >= placed.size()) throw_internal("step_reward: object " + std::to_string(b) + " is not placed");
+  StepReward out;
+  if (!placed[b].inside) return out;
+  const packing::ObjectModel& object = model.object(placed[b].placement.object);
+  const double container = model.config().volume_m3();
+  out.compactness = reward.theta * object.volume_m3 / container;
+
+  if (reward.lambda != 0.0) {
+    std::vector<double> weights;
+    weights.reserve(placed.size());
+    for (const auto& p : placed) weights.push_back(p.inside ? model.object(p.placement.object).weight_kg : 0.0);
+    const auto footprints = packing::final_footprints(model, placed, settled);
+    const auto graph = packing::support_graph(footprints, weights, metrics.contact_tolerance_m);
+    for (const int receiver : packing::load_receivers(graph, static_cast<int>(b))) {
+      const auto& r = placed[static_cast<std::size_t>(receiver)];
+      if (r.inside && model.object(r.placement.object).object->properties.fragile) ++out.fragile_loaded;
+    }
+    const double w_b = object.weight_kg / (container * kWaterDensityKgM3);
+    out.fragility = reward.lambda * out.fragile_loaded * w_b;
+  }
+
+  const auto& props = object.object->properties;
+  for (std::size_t j = 0; j < placed.size() && !out.close_to_avoided; ++j) {
+    if (j == b || !placed[j].inside || !properties::must_avoid(props, model.object(placed[j].placement.object).object->properties)) continue;
+    out.close_to_avoided = packing::object_distance(model, placed[b], placed[j], metrics.close_distance_m) <= metrics.close_distance_m;
+  }
+  if (out.close_to_avoided) out.avoidance = reward.beta;
+  return out;
+}
+
+}  // namespace opapack::learning

@@ -1,0 +1,11 @@
+#pragma once
+// Thread settings shared by inference and training (internal).
+
+namespace opapack::learning {
+
+/// Sets LibTorch's intra-op threads and pins OpenBLAS to one thread: Debian's LibTorch calls
+/// OpenBLAS, whose own pool otherwise competes with LibTorch's and runs the training step 4x
+/// slower on two cores. OpenBLAS is looked up at run time, so another BLAS works unchanged.
+void set_compute_threads(int threads);
+
+}  // namespace opapack::learning
