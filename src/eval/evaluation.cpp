@@ -207,7 +207,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   });
   bar.finish();
   for (std::size_t m = 0; m < config.methods.size(); ++m) {
-    report.methods.push_back(summarise(config.methods[m], std::move(rows[m])));
+    report.methods.push_back(summarise(policies[0][m]->name(), std::move(rows[m])));
     report.methods.back().settled_poses = std::move(poses[m]);
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
