@@ -38,3 +38,9 @@ opapack_test(recognition LIBS opapack::recognition opapack::core opapack::catalo
 opapack_test(eval LIBS opapack::eval)
 opapack_test(cli LIBS opapack::eval)
 add_dependencies(test_cli opapack)
+# The learning tests reach OPA-Net through the module's internal headers.
+opapack_test(learning LIBS opapack::learning opapack::catalog)
+find_package(Torch REQUIRED)
+target_include_directories(test_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_include_directories(test_learning PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)
+target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})

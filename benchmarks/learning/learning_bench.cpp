@@ -66,7 +66,7 @@ void BM_OpaDecision(benchmark::State& state) {
     const auto q = objects.q[0].contiguous();
     const int slot = argmax_valid(q.data_ptr<float>(), observation.count);
     observer.observe_candidates(filled, observation, static_cast<std::size_t>(slot), candidates);
-    const auto placement_q = net->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates}));
+    const auto placement_q = net->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates})).q;
     benchmark::DoNotOptimize(argmax_valid(placement_q.contiguous().data_ptr<float>(), candidates.size()));
     candidate_count += static_cast<double>(candidates.size());
   }
@@ -92,7 +92,7 @@ void BM_OpaForward500(benchmark::State& state) {
   for (auto _ : state) {
     c10::InferenceMode guard;
     const auto objects = net->objects(make_object_batch(table(), {&observation}, model.config().nx(), model.config().ny()));
-    const auto q = net->placements(objects.tokens[0][0].unsqueeze(0), make_placement_batch({&candidates}));
+    const auto q = net->placements(objects.tokens[0][0].unsqueeze(0), make_placement_batch({&candidates})).q;
     benchmark::DoNotOptimize(q.data_ptr<float>());
   }
   state.SetLabel("10 objects, 500 candidates, 1 thread");
@@ -132,7 +132,7 @@ void BM_TrainStep(benchmark::State& state) {
     const auto objects = net->objects(batch);
     const auto slot = torch::zeros({64}, torch::kLong);
     const auto token = objects.tokens.index({torch::arange(64), slot});
-    const auto q = net->placements(token, make_placement_batch(candidate_ptrs)).select(1, 0);
+    const auto q = net->placements(token, make_placement_batch(candidate_ptrs)).q.select(1, 0);
     const auto loss = (q - bootstrap).pow(2).mean() + (objects.q.select(1, 0) - bootstrap).pow(2).mean();
     optimizer.zero_grad();
     loss.backward();

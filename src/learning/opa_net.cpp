@@ -94,10 +94,10 @@ ObjectOutput OpaNetImpl::objects(const ObjectBatch& batch) {
   const auto tokens = object_mlp->forward(torch::cat(parts, 2));  // [B, K, H]
   const auto advantage = object_advantage->forward(tokens).squeeze(-1);
   const auto value = object_value->forward(masked_mean(tokens, batch.fits));
-  return {duel(value, advantage, batch.fits), tokens};
+  return {duel(value, advantage, batch.fits), tokens, value.squeeze(1)};
 }
 
-torch::Tensor OpaNetImpl::placements(const torch::Tensor& token, const PlacementBatch& batch) {
+PlacementOutput OpaNetImpl::placements(const torch::Tensor& token, const PlacementBatch& batch) {
   const auto b = batch.pose.size(0), n = batch.pose.size(1);
   TORCH_CHECK(token.dim() == 2 && token.size(0) == b, "token must be [B, H], got ", token.sizes());
   TORCH_CHECK(batch.pose.dim() == 3 && batch.pose.size(2) == kPose, "pose must be [B, N, ", kPose, "], got ", batch.pose.sizes());
@@ -110,7 +110,7 @@ torch::Tensor OpaNetImpl::placements(const torch::Tensor& token, const Placement
       candidate_mlp->forward(torch::cat({projected.unsqueeze(1).expand({b, n, kHead}), pose_mlp->forward(batch.pose), place}, 2));
   const auto advantage = placement_advantage->forward(hidden).squeeze(-1);
   const auto value = placement_value->forward(torch::cat({projected, masked_mean(hidden, batch.mask)}, 1));
-  return duel(value, advantage, batch.mask);
+  return {duel(value, advantage, batch.mask), value.squeeze(1)};
 }
 
 ObjectBatch make_object_batch(const ObjectTable& table, const std::vector<const BufferObservation*>& observations, int nx,

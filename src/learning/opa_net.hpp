@@ -7,6 +7,7 @@
 //                 -> q [B, K] (slots that do not fit hold kMaskedQ), tokens [B, K, H]
 //   placements(): token [B, H], pose [B, N, kPose], place [B, N, kPlace], mask [B, N] bool
 //                 -> q [B, N] (masked candidates hold kMaskedQ)
+// Each output also carries the dueling value V [B].
 // Both heads are dueling: Q = V + A - mean(A), the mean over the valid entries only.
 
 #include <torch/torch.h>
@@ -25,7 +26,11 @@ struct ObjectBatch {
 };
 
 struct ObjectOutput {
-  torch::Tensor q, tokens;
+  torch::Tensor q, tokens, value;  ///< value [B]: the dueling V
+};
+
+struct PlacementOutput {
+  torch::Tensor q, value;  ///< q [B, N], value [B]
 };
 
 struct PlacementBatch {
@@ -37,7 +42,7 @@ class OpaNetImpl : public torch::nn::Module {
   /// @throws Error(kUsage) for a grid smaller than 4 x 4.
   OpaNetImpl(const NetConfig& config, int nx, int ny);
   ObjectOutput objects(const ObjectBatch& batch);
-  torch::Tensor placements(const torch::Tensor& token, const PlacementBatch& batch);
+  PlacementOutput placements(const torch::Tensor& token, const PlacementBatch& batch);
   const NetConfig& config() const { return config_; }
   int nx() const { return nx_; }
   int ny() const { return ny_; }

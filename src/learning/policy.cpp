@@ -43,7 +43,7 @@ class LearnedPolicy final : public packing::Policy {
         continue;
       }
       const torch::Tensor placement_q =
-          net_->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates_}))[0].contiguous();
+          net_->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates_})).q[0].contiguous();
       const int best = argmax_valid(placement_q.data_ptr<float>(), candidates_.size());
       decision.status = packing::DecisionStatus::kPlace;
       decision.buffer_slot = static_cast<std::size_t>(slot);

@@ -354,7 +354,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     const auto q_object = objects.q.gather(1, slot_t.unsqueeze(1)).squeeze(1);
     const auto token = objects.tokens.index({torch::arange(b), slot_t});
     const auto q_place = online->placements(token, make_placement_batch(candidate_ptr))
-                             .gather(1, torch::tensor(action_index, torch::kLong).unsqueeze(1))
+                             .q.gather(1, torch::tensor(action_index, torch::kLong).unsqueeze(1))
                              .squeeze(1);
     const auto w = torch::tensor(std::vector<float>(weights.begin(), weights.end()));
     const auto huber = [&](const torch::Tensor& q) {
@@ -413,7 +413,8 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
                                      {"envs", config.envs}, {"epsilon_start", config.epsilon_start},
                                      {"epsilon_end", config.epsilon_end}, {"epsilon_decay_steps", config.epsilon_decay_steps},
                                      {"target_update", config.target_update}, {"priority_alpha", config.priority_alpha},
-                                     {"priority_beta", config.priority_beta}, {"physics", config.physics},
+                                     {"priority_beta", config.priority_beta},
+                                     {"priority_beta_steps", config.priority_beta_steps}, {"physics", config.physics},
                                      {"hours", config.hours}, {"sequence_length", config.sequence_length},
                                      {"buffer_size", config.buffer_size}};
     train_json["machine"] = {{"threads", workers}};
@@ -503,7 +504,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       std::vector<std::int64_t> chosen;
       for (const auto& env : envs) chosen.push_back(static_cast<std::int64_t>(env.slot));
       const auto token = tokens.index({torch::arange(static_cast<std::int64_t>(envs.size())), torch::tensor(chosen, torch::kLong)});
-      place_q = online->placements(token, make_placement_batch(candidate_ptr)).contiguous();
+      place_q = online->placements(token, make_placement_batch(candidate_ptr)).q.contiguous();
     }
     const auto n = place_q.size(1);
     // 4. Each environment executes its placement, earns its reward and observes the next state.
@@ -542,7 +543,8 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     }
     // 6. Learning.
     if (replay.size() >= config.warmup) {
-      const double progress = std::min(1.0, elapsed_total() / budget_s);
+      const double progress =
+          std::min(1.0, static_cast<double>(summary.env_steps) / static_cast<double>(std::max<std::uint64_t>(config.priority_beta_steps, 1)));
       const double beta = config.priority_beta + progress * (1.0 - config.priority_beta);
       for (std::size_t i = 0; i < config.learn_steps_per_iteration; ++i) learn(beta);
     }

@@ -49,7 +49,8 @@ struct TrainConfig {
   double epsilon_start = 1.0, epsilon_end = 0.02;
   std::uint64_t epsilon_decay_steps = 100000;  ///< environment steps of the linear decay
   std::uint64_t target_update = 1000;          ///< learning steps between target copies
-  double priority_alpha = 0.6, priority_beta = 0.4;  ///< beta anneals to 1 over the budget
+  double priority_alpha = 0.6, priority_beta = 0.4;  ///< beta anneals to 1 over priority_beta_steps
+  std::uint64_t priority_beta_steps = 300000;        ///< environment steps (not time: runs stay reproducible)
   double checkpoint_minutes = 5.0;
   double log_seconds = 30.0;
   std::filesystem::path cache_dir;  ///< orientation cache

@@ -1,0 +1,442 @@
+// The learning module: network shapes and dueling identities, observations, the OPA reward on
+// hand-built scenes, prioritised replay, model files, deterministic inference and a tiny
+// training run that must learn.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <map>
+
+#include "model_file.hpp"
+#include "opa_net.hpp"
+#include "opapack/core/error.hpp"
+#include "opapack/core/rng.hpp"
+#include "opapack/learning/observation.hpp"
+#include "opapack/learning/policy.hpp"
+#include "opapack/learning/replay.hpp"
+#include "opapack/learning/reward.hpp"
+#include "opapack/learning/trainer.hpp"
+#include "opapack/packing/runner.hpp"
+#include "test_support.hpp"
+
+namespace opapack::learning {
+namespace {
+
+using Eigen::Vector3d;
+
+// A random batch of B states with K slots and N candidates per state (n_valid valid).
+struct RandomInputs {
+  ObjectBatch objects;
+  PlacementBatch placements;
+};
+
+RandomInputs random_inputs(std::int64_t b, std::int64_t k, std::int64_t n, int nx, int ny, std::uint64_t seed) {
+  torch::manual_seed(seed);
+  RandomInputs r;
+  r.objects.maps = torch::rand({b, kMaps, nx, ny});
+  r.objects.points = torch::randn({b, k, 8, 3}) * 0.1;
+  r.objects.props = torch::rand({b, k, kProps});
+  r.objects.partners = (torch::rand({b, k, kPartnerFlagCount}) > 0.5).to(torch::kFloat);
+  r.objects.summary = torch::rand({b, k, kSummary});
+  r.objects.fits = torch::rand({b, k}) > 0.3;
+  r.objects.fits.select(1, 0).fill_(true);  // every state has an object that fits
+  r.placements.pose = torch::rand({b, n, kPose});
+  r.placements.place = torch::rand({b, n, kPlace});
+  r.placements.mask = torch::rand({b, n}) > 0.2;
+  r.placements.mask.select(1, 0).fill_(true);
+  return r;
+}
+
+RC_GTEST_PROP(OpaNet, OutputShapesForAnyBufferAndCandidateCount, ()) {
+  const auto b = *rc::gen::inRange<std::int64_t>(1, 4);
+  const auto k = *rc::gen::inRange<std::int64_t>(1, 11);
+  const auto n = *rc::gen::inRange<std::int64_t>(1, 501);
+  const int nx = *rc::gen::inRange(4, 40), ny = *rc::gen::inRange(4, 40);
+  const bool props = *rc::gen::arbitrary<bool>(), maps = *rc::gen::arbitrary<bool>();
+  NetConfig config;
+  config.property_embedding = props;
+  config.map_encoders = maps;
+  OpaNet net(config, nx, ny);
+  torch::NoGradGuard guard;
+  const auto in = random_inputs(b, k, n, nx, ny, *rc::gen::arbitrary<std::uint32_t>());
+  const auto objects = net->objects(in.objects);
+  RC_ASSERT(objects.q.sizes() == torch::IntArrayRef({b, k}));
+  RC_ASSERT(objects.tokens.sizes() == torch::IntArrayRef({b, k, config.hidden}));
+  const auto placements = net->placements(objects.tokens.select(1, 0), in.placements);
+  RC_ASSERT(placements.q.sizes() == torch::IntArrayRef({b, n}));
+  RC_ASSERT(placements.value.sizes() == torch::IntArrayRef({b}));
+  // Masked entries hold the masked value, valid ones are finite.
+  RC_ASSERT(torch::all(objects.q.masked_select(in.objects.fits.logical_not()) == kMaskedQ).item<bool>());
+  RC_ASSERT(torch::all(torch::isfinite(objects.q.masked_select(in.objects.fits))).item<bool>());
+  RC_ASSERT(torch::all(placements.q.masked_select(in.placements.mask.logical_not()) == kMaskedQ).item<bool>());
+}
+
+TEST(OpaNet, RejectsInputsOfTheWrongShape) {
+  OpaNet net(NetConfig{}, 8, 8);
+  auto in = random_inputs(2, 3, 5, 8, 8, 1);
+  in.objects.maps = torch::rand({2, kMaps, 9, 8});
+  EXPECT_THROW(net->objects(in.objects), c10::Error);
+  in = random_inputs(2, 3, 5, 8, 8, 1);
+  in.placements.place = torch::rand({2, 5, kPlace - 1});
+  torch::NoGradGuard guard;
+  EXPECT_THROW(net->placements(torch::rand({2, NetConfig{}.hidden}), in.placements), c10::Error);
+  EXPECT_THROW(OpaNet(NetConfig{}, 3, 8), Error);
+}
+
+TEST(OpaNet, DuelingHeadsAverageToTheirValueOverValidEntries) {
+  OpaNet net(NetConfig{}, 10, 12);
+  torch::NoGradGuard guard;
+  const auto in = random_inputs(3, 10, 50, 10, 12, 7);
+  const auto objects = net->objects(in.objects);
+  const auto placements = net->placements(objects.tokens.select(1, 0), in.placements);
+  for (std::int64_t i = 0; i < 3; ++i) {
+    const auto object_mean = objects.q[i].masked_select(in.objects.fits[i]).mean().item<float>();
+    EXPECT_NEAR(object_mean, objects.value[i].item<float>(), 1e-4);
+    const auto placement_mean = placements.q[i].masked_select(in.placements.mask[i]).mean().item<float>();
+    EXPECT_NEAR(placement_mean, placements.value[i].item<float>(), 1e-4);
+  }
+}
+
+TEST(OpaNet, MaskedCandidatesDoNotChangeTheValidOnes) {
+  OpaNet net(NetConfig{}, 8, 8);
+  torch::NoGradGuard guard;
+  auto in = random_inputs(1, 4, 20, 8, 8, 3);
+  const auto token = torch::rand({1, NetConfig{}.hidden});
+  const auto before = net->placements(token, in.placements).q;
+  in.placements.place.masked_fill_(in.placements.mask.logical_not().unsqueeze(-1), 123.0);
+  const auto after = net->placements(token, in.placements).q;
+  EXPECT_TRUE(torch::allclose(before, after));
+}
+
+TEST(OpaNet, GeometryOnlyNetIgnoresPropertyInputs) {
+  NetConfig geometry;
+  geometry.property_embedding = false;
+  geometry.map_encoders = false;
+  OpaNet net(geometry, 8, 8);
+  torch::NoGradGuard guard;
+  auto in = random_inputs(2, 5, 30, 8, 8, 11);
+  const auto objects = net->objects(in.objects);
+  const auto before = net->placements(objects.tokens.select(1, 1), in.placements).q;
+  in.objects.props = torch::rand({2, 5, kProps});
+  in.objects.partners = torch::rand({2, 5, kPartnerFlagCount});
+  in.objects.maps.slice(1, 1, kMaps).uniform_();
+  in.placements.place.slice(2, kGeometricPlace, kPlace).uniform_();
+  const auto objects2 = net->objects(in.objects);
+  EXPECT_TRUE(torch::allclose(objects.q, objects2.q));
+  EXPECT_TRUE(torch::allclose(before, net->placements(objects2.tokens.select(1, 1), in.placements).q));
+}
+
+// --- Scenes of boxes ---------------------------------------------------------------------
+
+properties::Properties with(std::initializer_list<properties::Flag> flags, int density = 2) {
+  properties::Properties p;
+  for (auto f : flags) p.set(f, true);
+  p.density_level = density;
+  return p;
+}
+
+struct Scene {
+  catalog::Catalog catalog;
+  std::unique_ptr<packing::PackingModel> model;
+  std::unique_ptr<packing::PackingState> state;
+  void finish(double side_m = 0.10, double height_m = 0.10) {
+    packing::ContainerConfig c;
+    c.width_m = c.length_m = side_m;
+    c.height_m = height_m;
+    model = std::make_unique<packing::PackingModel>(catalog, c, std::vector<std::size_t>{}, 1);
+    std::vector<std::size_t> sequence;
+    for (std::size_t i = 0; i < catalog.size(); ++i) sequence.push_back(i);
+    state = std::make_unique<packing::PackingState>(*model, sequence, catalog.size());
+  }
+  // Places object `index` in its flat orientation (height = its z size) at cell (x, y).
+  void place(std::size_t index, int x, int y) {
+    const auto& om = model->object(index);
+    int orientation = 0;
+    for (std::size_t o = 0; o < om.orientations.size(); ++o) {
+      if (std::abs(om.orientations[o].maps.height_m - static_cast<float>(catalog.objects()[index].mesh.bounds().extents().z())) < 1e-6f &&
+          om.orientations[o].yaw == 0) {
+        orientation = static_cast<int>(o);
+        break;
+      }
+    }
+    const auto& maps = om.orientations[static_cast<std::size_t>(orientation)].maps;
+    packing::Placement p{index, orientation, x, y, packing::placement_height(state->heightmap(), state->ny(), maps, x, y)};
+    ASSERT_TRUE(state->is_valid(*model, p));
+    state->apply(*model, p);
+  }
+};
+
+TEST(Reward, CompactnessTermIsThetaTimesTheVolumeShare) {
+  Scene s;
+  s.catalog.add(test::box_object("box", {0.04, 0.05, 0.02}));
+  s.finish();
+  s.place(0, 0, 0);
+  const auto r = step_reward(*s.model, s.state->placed(), 0, std::nullopt, RewardConfig{});
+  EXPECT_NEAR(r.compactness, 10.0 * 0.04 * 0.05 * 0.02 / 0.001, 1e-9);
+  EXPECT_EQ(r.fragile_loaded, 0);
+  EXPECT_FALSE(r.close_to_avoided);
+  EXPECT_NEAR(r.total(), r.compactness, 1e-12);
+}
+
+TEST(Reward, WeightOnAFragileObjectCostsLambdaTimesTheNormalisedWeight) {
+  Scene s;
+  s.catalog.add(test::box_object("glass", {0.04, 0.04, 0.02}, with({properties::Flag::kFragile}, 3)));
+  s.catalog.add(test::box_object("plate", {0.04, 0.04, 0.01}));  // not fragile, between
+  s.catalog.add(test::box_object("steel", {0.04, 0.04, 0.02}, with({}, 5)));
+  s.finish();
+  s.place(0, 0, 0);
+  s.place(1, 0, 0);
+  s.place(2, 0, 0);
+  const RewardConfig reward;
+  const auto r = step_reward(*s.model, s.state->placed(), 2, std::nullopt, reward);
+  EXPECT_EQ(r.fragile_loaded, 1);  // through the plate
+  const double w = s.model->object(2).weight_kg / (0.001 * 1000.0);
+  EXPECT_NEAR(r.fragility, 20.0 * w, 1e-9);
+  EXPECT_NEAR(s.model->object(2).weight_kg, 0.04 * 0.04 * 0.02 * 7800.0, 1e-9);
+  // The plate rests directly on the glass; switching lambda off removes the term.
+  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 1, std::nullopt, reward).fragile_loaded, 1);
+  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 2, std::nullopt, {10, 0, 0.2}).fragility, 0.0);
+}
+
+TEST(Reward, AvoidanceTermNeedsAnAvoidedObjectWithinDClose) {
+  Scene s;
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("towel_far", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("cup", {0.03, 0.03, 0.02}));
+  s.finish();
+  s.place(0, 0, 0);  // knife at x 0-3 cm
+  s.place(3, 3, 0);  // cup touching the knife: no rule relates them
+  s.place(1, 0, 3);  // towel touching the knife along y
+  s.place(2, 5, 5);  // towel 2 cm from the knife diagonally and more
+  const RewardConfig reward;
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 1, std::nullopt, reward).close_to_avoided);
+  const auto near = step_reward(*s.model, s.state->placed(), 2, std::nullopt, reward);
+  EXPECT_TRUE(near.close_to_avoided);
+  EXPECT_NEAR(near.avoidance, 0.2, 1e-12);
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 3, std::nullopt, reward).close_to_avoided);
+  EXPECT_THROW(step_reward(*s.model, s.state->placed(), 4, std::nullopt, reward), Error);
+}
+
+TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
+  Scene s;
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("egg", {0.05, 0.05, 0.03}, with({properties::Flag::kFragile})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, with({properties::Flag::kSoft})));
+  s.finish();
+  const ObjectTable table = build_object_table(*s.model, 8);
+  Observer observer(*s.model, table);
+  observer.reset(*s.state);
+  s.place(0, 0, 0);
+  s.place(1, 5, 5);
+  s.state->consume(0);
+  s.state->consume(0);
+  BufferObservation o;
+  observer.observe(*s.state, o);
+  const int ny = s.model->config().ny();
+  const std::size_t cells = s.model->config().cells();
+  ASSERT_EQ(o.maps.size(), kMaps * cells);
+  EXPECT_NEAR(o.maps[0], 0.02 / 0.10, 1e-6);                         // H_C over the knife
+  EXPECT_NEAR(o.maps[cells + static_cast<std::size_t>(6 * ny + 6)], 0.03 / 0.10, 1e-6);        // H_G over the egg
+  EXPECT_NEAR(o.maps[2 * cells + 1 * cells], 0.02 / 0.10, 1e-6);     // the sharp map over the knife
+  EXPECT_EQ(o.maps[2 * cells], 0.0f);                                // no soft object packed
+  ASSERT_EQ(o.count, 1u);                                            // the towel
+  EXPECT_EQ(o.fits[0], 1);
+  EXPECT_EQ(table.partners[static_cast<std::size_t>(o.object_rows[0]) * kPartnerFlagCount + 1], 1.0f);  // towel avoids sharp
+  CandidateObservation c;
+  observer.observe_candidates(*s.state, o, 0, c);
+  ASSERT_GT(c.size(), 0u);
+  bool saw_near = false, saw_far = false, saw_on_fragile = false;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const auto& p = c.placements[i];
+    const float* f = c.place.data() + i * kPlace;
+    const bool next_to_knife = p.x <= 3 && p.y <= 3 && p.z_m < 0.005f;  // on the floor within one cell of the knife
+    if (next_to_knife) {
+      EXPECT_EQ(f[12], 1.0f) << p.x << "," << p.y;
+    }
+    saw_near = saw_near || f[12] == 1.0f;
+    saw_far = saw_far || f[12] == 0.0f;
+    if (p.x >= 5 && p.x <= 7 && p.y >= 5 && p.y <= 7 && std::abs(p.z_m - 0.03f) < 1e-5f) {
+      EXPECT_NEAR(f[10], 1.0f, 1e-6);  // the towel's whole footprint rests on the egg's top
+      saw_on_fragile = true;
+    }
+    if (p.z_m < 1e-6f) {
+      EXPECT_EQ(f[10], 0.0f);
+    }
+    EXPECT_NEAR(f[2], p.z_m / 0.10f, 1e-6);
+  }
+  EXPECT_TRUE(saw_near);
+  EXPECT_TRUE(saw_far);
+  EXPECT_TRUE(saw_on_fragile);
+}
+
+// --- Replay --------------------------------------------------------------------------------
+
+TEST(Replay, SamplesInProportionToPriorityAndWeighsTheRareOnesMost) {
+  PrioritizedReplay replay(4, 1.0);
+  for (int i = 0; i < 4; ++i) replay.push();
+  replay.update(0, 1.0 - 1e-3);
+  replay.update(1, 2.0 - 1e-3);
+  replay.update(2, 3.0 - 1e-3);
+  replay.update(3, 4.0 - 1e-3);
+  EXPECT_NEAR(replay.probability(3), 0.4, 1e-9);
+  Rng rng(5);
+  std::map<std::size_t, int> counts;
+  std::vector<std::size_t> slots;
+  std::vector<double> weights;
+  for (int round = 0; round < 5000; ++round) {
+    replay.sample(8, 1.0, rng, slots, weights);
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      ++counts[slots[i]];
+      EXPECT_LE(weights[i], 1.0 + 1e-12);
+      if (slots[i] == 0) {
+        EXPECT_NEAR(weights[i], 1.0, 1e-12);  // the rarest slot weighs most
+      }
+    }
+  }
+  const double total = 40000;
+  for (std::size_t s = 0; s < 4; ++s) EXPECT_NEAR(counts[s] / total, static_cast<double>(s + 1) / 10.0, 0.01) << s;
+}
+
+TEST(Replay, OverwritesTheOldestAndStartsNewEntriesAtTheHighestPriority) {
+  PrioritizedReplay replay(3, 0.6);
+  EXPECT_EQ(replay.push(), 0u);
+  EXPECT_EQ(replay.push(), 1u);
+  replay.update(0, 10.0);
+  EXPECT_EQ(replay.push(), 2u);
+  EXPECT_EQ(replay.push(), 0u);  // wrapped
+  EXPECT_EQ(replay.size(), 3u);
+  EXPECT_NEAR(replay.probability(0), replay.probability(2), 1e-12);  // both at the max priority
+  Rng rng(1);
+  std::vector<std::size_t> slots;
+  std::vector<double> weights;
+  PrioritizedReplay empty(2);
+  EXPECT_THROW(empty.sample(1, 0.4, rng, slots, weights), Error);
+  EXPECT_THROW(PrioritizedReplay(0), Error);
+  EXPECT_THROW(PrioritizedReplay(2, 1.5), Error);
+}
+
+// --- Model files, inference ------------------------------------------------------------------
+
+TEST(ModelFile, RoundTripKeepsOutputsAndMetadata) {
+  test::TempDir dir;
+  NetConfig config;
+  config.map_encoders = false;
+  OpaNet net(config, 8, 8);
+  save_model(net, {{"method", "opa-prop"}, {"command", "opapack train ..."}}, dir / "m.pt");
+  auto loaded = load_model(dir / "m.pt");
+  EXPECT_EQ(loaded.metadata.at("method"), "opa-prop");
+  EXPECT_EQ(net_config_from_json(loaded.metadata.at("net"), "m.pt"), config);
+  torch::NoGradGuard guard;
+  net->eval();
+  const auto in = random_inputs(2, 4, 9, 8, 8, 2);
+  EXPECT_TRUE(torch::equal(net->objects(in.objects).q, loaded.net->objects(in.objects).q));
+}
+
+TEST(ModelFile, BadFilesAreInputErrorsNamingTheFile) {
+  test::TempDir dir;
+  test::write_file(dir / "junk.pt", "not a model");
+  try {
+    load_model(dir / "junk.pt");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("junk.pt"), std::string::npos);
+  }
+  EXPECT_THROW(load_model(dir / "missing.pt"), Error);
+  EXPECT_THROW(load_policy(dir / "missing.pt", "opa"), Error);
+}
+
+// --- Training ----------------------------------------------------------------------------
+
+// One object fits in the container per episode: a 5 cm cube or a 3 cm one in a 6 cm box. The
+// reward is the packed volume, so the only thing to learn is to pick the big cube.
+struct TinyProblem {
+  catalog::Catalog catalog;
+  TrainConfig config;
+  explicit TinyProblem(const std::filesystem::path& out) {
+    catalog.add(test::box_object("big", {0.05, 0.05, 0.05}));
+    catalog.add(test::box_object("small", {0.03, 0.03, 0.03}));
+    config = make_train_config("irbpp");
+    config.subset = "kitchen";
+    config.out = out;
+    config.container.width_m = config.container.length_m = config.container.height_m = 0.06;
+    config.sequence_length = 2;
+    config.buffer_size = 2;
+    config.envs = 4;
+    config.workers = 1;
+    config.batch_size = 16;
+    config.warmup = 64;
+    config.replay_capacity = 2000;
+    config.learning_rate = 1e-3;
+    config.epsilon_decay_steps = 600;
+    config.target_update = 50;
+    config.max_env_steps = 1500;
+    config.progress = false;
+    config.seed = 3;
+  }
+};
+
+// Share of sequences starting with one big and one small cube where the policy packs the big one.
+double big_cube_rate(const catalog::Catalog& catalog, const TrainConfig& config, packing::Policy& policy) {
+  const packing::PackingModel model(catalog, config.container, {}, 1);
+  packing::NoPhysics physics;
+  int big = 0, total = 0;
+  for (const auto& sequence : {std::vector<std::size_t>{0, 1}, std::vector<std::size_t>{1, 0}}) {
+    for (int repeat = 0; repeat < 5; ++repeat) {
+      const auto episode = packing::run_episode(model, sequence, policy, physics, {2});
+      big += episode.placements.front().object == 0 ? 1 : 0;
+      ++total;
+    }
+  }
+  return static_cast<double>(big) / total;
+}
+
+TEST(Training, LearnsToPackTheBigCube) {
+  test::TempDir dir;
+  TinyProblem tiny(dir.path());
+  const auto summary = train(tiny.catalog, tiny.config);
+  EXPECT_GE(summary.env_steps, 1500u);
+  EXPECT_GT(summary.learn_steps, 100u);
+  auto policy = load_policy(dir / "model.pt", "irbpp");
+  EXPECT_EQ(big_cube_rate(tiny.catalog, tiny.config, *policy), 1.0);
+  // The curve was written: a header and at least one row with the step counts.
+  const auto csv = test::read_file(dir / "metrics.csv");
+  EXPECT_EQ(csv.rfind("elapsed_s,env_steps,learn_steps", 0), 0u);
+  EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 2);
+  // A second run into the same folder without --resume would lose it.
+  EXPECT_THROW(train(tiny.catalog, tiny.config), Error);
+}
+
+TEST(Training, SameSeedSameModel) {
+  test::TempDir a, b;
+  TinyProblem first(a.path()), second(b.path());
+  first.config.max_env_steps = second.config.max_env_steps = 300;
+  train(first.catalog, first.config);
+  train(second.catalog, second.config);
+  auto ma = load_model(a / "model.pt"), mb = load_model(b / "model.pt");
+  const auto pa = ma.net->parameters(), pb = mb.net->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+}
+
+TEST(Inference, SameModelSameDecisions) {
+  test::TempDir dir;
+  TinyProblem tiny(dir.path());
+  tiny.config.max_env_steps = 100;
+  train(tiny.catalog, tiny.config);
+  auto p1 = load_policy(dir / "model.pt", "irbpp");
+  auto p2 = load_policy(dir / "model.pt", "irbpp");
+  const packing::PackingModel model(tiny.catalog, tiny.config.container, {}, 1);
+  packing::NoPhysics physics;
+  const auto e1 = packing::run_episode(model, {1, 0, 1}, *p1, physics, {2});
+  const auto e2 = packing::run_episode(model, {1, 0, 1}, *p2, physics, {2});
+  EXPECT_EQ(e1.placements, e2.placements);
+  const auto e3 = packing::run_episode(model, {1, 0, 1}, *p1, physics, {2});  // a reused policy too
+  EXPECT_EQ(e1.placements, e3.placements);
+}
+
+}  // namespace
+}  // namespace opapack::learning
