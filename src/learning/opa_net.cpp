@@ -9,8 +9,8 @@ namespace {
 
 namespace nn = torch::nn;
 
-constexpr int kShape = 64, kProperty = 16, kSummaryWidth = 32, kMapWidth = 64, kPoseWidth = 32, kPlaceWidth = 64,
-              kHead = 64;
+constexpr int kShape = 64, kProperty = 16, kSummaryWidth = 32, kMapWidth = 64, kAvoidWidth = 32, kPoseWidth = 32,
+              kPlaceWidth = 64, kHead = 64;
 
 nn::Sequential mlp(std::initializer_list<int> widths, bool relu_last = true) {
   nn::Sequential s;
@@ -45,15 +45,26 @@ OpaNetImpl::OpaNetImpl(const NetConfig& config, int nx, int ny) : config_(config
   point_mlp = register_module("point_mlp", mlp({3, 32, kShape}));
   if (config.property_embedding) property_mlp = register_module("property_mlp", mlp({kProps, kProperty, kProperty}));
   summary_mlp = register_module("summary_mlp", mlp({kSummary, kSummaryWidth}));
-  const int channels = config.map_encoders ? 3 : 1;
+  // H_C (and H_G) once per state; H_D^b, which differs per buffered object, by a lighter CNN per slot.
+  const int shared_channels = config.map_encoders ? 2 : 1;
   map_cnn = register_module(
       "map_cnn",
-      nn::Sequential(nn::Conv2d(nn::Conv2dOptions(channels, 8, 3).stride(2).padding(1)), nn::ReLU(),
+      nn::Sequential(nn::Conv2d(nn::Conv2dOptions(shared_channels, 8, 3).stride(2).padding(1)), nn::ReLU(),
                      nn::Conv2d(nn::Conv2dOptions(8, 16, 3).stride(2).padding(1)), nn::ReLU(),
                      nn::Conv2d(nn::Conv2dOptions(16, 16, 3).stride(2).padding(1)), nn::ReLU(),
                      nn::AdaptiveAvgPool2d(nn::AdaptiveAvgPool2dOptions({4, 4})), nn::Flatten(), nn::Linear(16 * 16, kMapWidth),
                      nn::ReLU()));
-  const int token_in = kShape + (config.property_embedding ? kProperty : 0) + kSummaryWidth + kMapWidth;
+  if (config.map_encoders) {
+    avoid_cnn = register_module(
+        "avoid_cnn",
+        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(1, 4, 3).stride(2).padding(1)), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(4, 8, 3).stride(2).padding(1)), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(8, 8, 3).stride(2).padding(1)), nn::ReLU(),
+                       nn::AdaptiveAvgPool2d(nn::AdaptiveAvgPool2dOptions({4, 4})), nn::Flatten(), nn::Linear(8 * 16, kAvoidWidth),
+                       nn::ReLU()));
+  }
+  const int token_in = kShape + (config.property_embedding ? kProperty : 0) + kSummaryWidth + kMapWidth +
+                       (config.map_encoders ? kAvoidWidth : 0);
   object_mlp = register_module("object_mlp", mlp({token_in, h, h}));
   object_advantage = register_module("object_advantage", mlp({h, kHead, 1}, false));
   object_value = register_module("object_value", mlp({h, kHead, 1}, false));
@@ -68,14 +79,13 @@ OpaNetImpl::OpaNetImpl(const NetConfig& config, int nx, int ny) : config_(config
 torch::Tensor OpaNetImpl::encode_maps(const ObjectBatch& batch) {
   const auto b = batch.maps.size(0);
   const auto k = batch.fits.size(1);
-  const auto hc = batch.maps.slice(1, 0, 1);  // [B, 1, nx, ny]
-  if (!config_.map_encoders) return map_cnn->forward(hc).unsqueeze(1).expand({b, k, kMapWidth});
+  const auto shared = map_cnn->forward(batch.maps.slice(1, 0, config_.map_encoders ? 2 : 1)).unsqueeze(1).expand({b, k, kMapWidth});
+  if (!config_.map_encoders) return shared;
   // H_D^b per slot: the highest partner map among the classes slot b must avoid.
   const auto partner_maps = batch.maps.slice(1, 2, kMaps);  // [B, F, nx, ny]
   const auto avoid = (partner_maps.unsqueeze(1) * batch.partners.unsqueeze(-1).unsqueeze(-1)).amax(2);  // [B, K, nx, ny]
-  const auto shared = batch.maps.slice(1, 0, 2).unsqueeze(1).expand({b, k, 2, nx_, ny_});
-  const auto input = torch::cat({shared, avoid.unsqueeze(2)}, 2).reshape({b * k, 3, nx_, ny_});
-  return map_cnn->forward(input).reshape({b, k, kMapWidth});
+  const auto per_slot = avoid_cnn->forward(avoid.reshape({b * k, 1, nx_, ny_})).reshape({b, k, kAvoidWidth});
+  return torch::cat({shared, per_slot}, 2);
 }
 
 ObjectOutput OpaNetImpl::objects(const ObjectBatch& batch) {

@@ -51,7 +51,7 @@ class OpaNetImpl : public torch::nn::Module {
   torch::Tensor encode_maps(const ObjectBatch& batch);
   NetConfig config_;
   int nx_, ny_;
-  torch::nn::Sequential point_mlp{nullptr}, property_mlp{nullptr}, summary_mlp{nullptr}, map_cnn{nullptr},
+  torch::nn::Sequential point_mlp{nullptr}, property_mlp{nullptr}, summary_mlp{nullptr}, map_cnn{nullptr}, avoid_cnn{nullptr},
       object_mlp{nullptr}, object_advantage{nullptr}, object_value{nullptr}, token_projection{nullptr}, pose_mlp{nullptr},
       place_mlp{nullptr}, candidate_mlp{nullptr}, placement_advantage{nullptr}, placement_value{nullptr};
 };
