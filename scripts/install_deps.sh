@@ -11,6 +11,7 @@ packages=(
   libopencv-dev
   wordnet-base wordnet-dev
   libcpp-httplib-dev libssl-dev
+  libtorch-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
 )
 

@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <sstream>
+
 #include "opapack/geometry/mesh_io.hpp"
 #include "test_support.hpp"
 
@@ -102,8 +105,71 @@ TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
   expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
 }
 
+// Small enough to checkpoint within seconds.
+const char* kTinyTraining =
+    "train --method opa --subset kitchen --sequence-length 20 --envs 2 --batch 8 --warmup 16 --replay 200 --workers 1 "
+    "--checkpoint-minutes 0.02 --log-seconds 1 --hours 1 --seed 4";
+
+TEST_F(Cli, TrainingKilledMidRunResumesFromItsCheckpoint) {
+  const auto out = home / "run";
+  const std::string train = std::string(kTinyTraining) + " --out '" + out.string() + "'";
+  // Start, wait for the first checkpoint and a little more, then kill -9.
+  const std::string script = "OPAPACK_HOME='" + home.path().string() + "' '" OPAPACK_BINARY "' " + train +
+                             " > /dev/null 2>&1 & pid=$!; for i in $(seq 600); do [ -f '" + (out / "train.json").string() +
+                             "' ] && break; sleep 0.1; done; sleep 2; kill -9 $pid; wait $pid 2>/dev/null; exit 0";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(out / "checkpoint.pt"));
+  const auto before = json::parse(test::read_file(out / "train.json"));
+  const auto steps = before.at("env_steps").get<std::uint64_t>();
+  ASSERT_GT(steps, 0u);
+
+  const auto again = run(train);  // without --resume the run is not overwritten
+  EXPECT_EQ(again.exit_code, 4) << again.err;
+  EXPECT_NE(again.err.find("pass --resume"), std::string::npos) << again.err;
+
+  const auto resumed = run(train + " --resume --max-steps " + std::to_string(steps + 40));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto after = json::parse(test::read_file(out / "train.json"));
+  EXPECT_GE(after.at("env_steps").get<std::uint64_t>(), steps + 40);
+  EXPECT_GE(after.at("learn_steps").get<std::uint64_t>(), before.at("learn_steps").get<std::uint64_t>());
+  EXPECT_GT(after.at("elapsed_s").get<double>(), before.at("elapsed_s").get<double>());
+  // The curve stays one increasing series across the kill.
+  std::istringstream csv(test::read_file(out / "metrics.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("elapsed_s,env_steps,", 0), 0u);
+  double last_elapsed = -1;
+  long long last_steps = -1;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const double elapsed = std::stod(line.substr(0, line.find(',')));
+    const long long env_steps = std::stoll(line.substr(line.find(',') + 1));
+    EXPECT_GE(elapsed, last_elapsed) << line;
+    EXPECT_GE(env_steps, last_steps) << line;
+    last_elapsed = elapsed;
+    last_steps = env_steps;
+    ++rows;
+  }
+  EXPECT_GE(rows, 2);
+
+  // The model evaluates under any name, and a method's default model is read from --models.
+  const auto report_path = home / "report.json";
+  const auto r = run("eval --subset kitchen --sequences 2 --sequence-length 20 --methods hm,mine='" + (out / "model.pt").string() +
+                     "' --out '" + report_path.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = json::parse(test::read_file(report_path));
+  EXPECT_GT(report.at("methods").at("mine").at("compactness").get<double>(), 0.0);
+  std::filesystem::create_directories(home / "models" / "opa");
+  std::filesystem::copy_file(out / "model.pt", home / "models" / "opa" / "model.pt");
+  EXPECT_EQ(run("pack --subset kitchen --sequence-length 20 --method opa --models '" + (home / "models").string() + "'").exit_code, 0);
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
-  expect_one_line_error(run("pack --method teleport"), 2, "unknown method 'teleport' (known: firstfit, dbl, minz, hm)");
+  expect_one_line_error(run("pack --method teleport"), 2,
+                        "unknown method 'teleport' (known: firstfit, dbl, minz, hm, irbpp, irbpp-rf, irbpp-rf-ra, opa-prop, opa");
+  expect_one_line_error(run("train --method teleport --out x"), 2, "unknown learned method 'teleport'");
+  expect_one_line_error(run("train --method opa --out x --hours 0"), 2, "--hours 0.000000 must be positive");
+  expect_one_line_error(run("pack --method opa --models '" + home.path().string() + "'"), 3, "opa/model.pt: no model file here");
   expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");
   expect_one_line_error(run("pack --subset garden"), 2, "unknown or empty subset 'garden'");
   expect_one_line_error(run("pack --container-cm 3,3,3"), 2, "container 3.0 x 3.0 x 3.0 cm is too small for every object");
