@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 add_executable(opapack main.cpp)
-target_link_libraries(opapack PRIVATE opapack::eval opapack::learning opapack::catalog opapack::recognition CLI11::CLI11)
+target_link_libraries(opapack PRIVATE opapack::eval opapack::learning opapack::viz opapack::catalog opapack::recognition CLI11::CLI11)
 opapack_set_warnings(opapack)
 set_target_properties(opapack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

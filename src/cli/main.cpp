@@ -30,6 +30,7 @@
 #include "opapack/learning/config.hpp"
 #include "opapack/learning/policy.hpp"
 #include "opapack/learning/trainer.hpp"
+#include "opapack/viz/svg_plot.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
@@ -452,6 +453,21 @@ int cmd_train(const CommonOptions& common, learning::TrainConfig config, const T
   return 0;
 }
 
+int cmd_plot_training(const std::vector<std::string>& runs, const std::string& out) {
+  std::vector<std::pair<std::string, fs::path>> labelled;
+  for (const auto& run : runs) {
+    const auto eq = run.find('=');
+    if (eq != std::string::npos) {
+      labelled.emplace_back(run.substr(0, eq), run.substr(eq + 1));
+    } else {
+      labelled.emplace_back(fs::path(run).filename().string(), run);
+    }
+  }
+  write_text_file_atomic(out, viz::svg_panels(viz::training_panels(labelled), 2, "Training curves"));
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -517,6 +533,12 @@ int main(int argc, char** argv) {
       ->delimiter(',')->expected(3)->capture_default_str();
   trainer->add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
 
+  std::vector<std::string> plot_runs;
+  std::string plot_out;
+  auto* plot_training = app.add_subcommand("plot-training", "Plot training curves (metrics.csv of train folders) as SVG");
+  plot_training->add_option("runs", plot_runs, "Train folders, optionally label=folder")->required();
+  plot_training->add_option("--out", plot_out, "SVG file to write")->required();
+
   auto* cat = app.add_subcommand("catalog", "List, inspect, import and export catalog objects");
   cat->require_subcommand(1);
   std::string list_subset, show_id, export_id, export_out, export_format = "obj";
@@ -572,6 +594,7 @@ int main(int argc, char** argv) {
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
     if (*trainer) return cmd_train(common, train_config, train_options, argc, argv);
+    if (*plot_training) return cmd_plot_training(plot_runs, plot_out);
     if (*list) return cmd_catalog_list(common, list_subset);
     if (*show) return cmd_catalog_show(common, show_id);
     if (*stats) return cmd_catalog_stats(common);

@@ -1,0 +1,1 @@
+opapack_module(viz SOURCES svg_plot.cpp PUBLIC_DEPS opapack::core)

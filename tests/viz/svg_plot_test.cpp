@@ -1,0 +1,58 @@
+// SVG line charts: structure, scaling of points into the panel, escaping, training curves.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "opapack/core/error.hpp"
+#include "opapack/viz/svg_plot.hpp"
+#include "test_support.hpp"
+
+namespace opapack::viz {
+namespace {
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(SvgPlot, OnePolylinePerSeriesWithPointsInsideThePanel) {
+  Panel a{"first <panel>", "steps", "value", {{"run & one", {0, 1, 2}, {0, 10, 5}}, {"two", {0, 2}, {3, 3}}}};
+  Panel b{"second", "x", "y", {{"three", {5, 6}, {1, std::nan("")}}}};
+  const std::string svg = svg_panels({a, b}, 2, "Curves");
+  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_EQ(count(svg, "<polyline"), 3);
+  EXPECT_NE(svg.find("first &lt;panel&gt;"), std::string::npos);
+  EXPECT_NE(svg.find("run &amp; one"), std::string::npos);
+  // The first series spans the first panel: x 62..404, y 290..70 (left, right, bottom, top margins).
+  EXPECT_NE(svg.find("points=\"62.0,290.0 233.0,70.0 404.0,180.0\""), std::string::npos) << svg;
+  // A non-finite point is skipped, not drawn at NaN.
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+}
+
+TEST(SvgPlot, RejectsMismatchedSeries) {
+  EXPECT_THROW(svg_panels({{"p", "x", "y", {{"s", {1, 2}, {1}}}}}, 1, "t"), Error);
+  EXPECT_THROW(svg_panels({}, 0, "t"), Error);
+}
+
+TEST(SvgPlot, TrainingPanelsReadMetricsFiles) {
+  test::TempDir dir;
+  test::write_file(dir / "metrics.csv",
+                   "elapsed_s,env_steps,learn_steps,episodes,epsilon,return,compactness,avoidance_ok,fragile_loaded,loss,q_mean,"
+                   "env_steps_per_s,learn_steps_per_s\n1,100,0,3,1,0.5,0.3,0.1,2,0,0,10,0\n2,200,5,6,0.9,0.7,0.35,0.2,1.5,0.1,0.2,10,1\n");
+  const auto panels = training_panels({{"opa", dir.path()}});
+  ASSERT_EQ(panels.size(), 4u);
+  EXPECT_EQ(panels[1].series.at(0).y, (std::vector<double>{0.3, 0.35}));
+  EXPECT_EQ(panels[0].series.at(0).x, (std::vector<double>{100, 200}));
+  test::write_file(dir / "metrics.csv", "elapsed_s,env_steps\n1,100\n");
+  try {
+    training_panels({{"opa", dir.path()}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("return"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace opapack::viz
