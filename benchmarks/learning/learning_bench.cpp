@@ -47,9 +47,12 @@ packing::PackingState partly_filled(int steps, std::uint64_t seed) {
   return state;
 }
 
-// One decision as LearnedPolicy makes it, on a box after 8 placements.
-void BM_OpaDecision(benchmark::State& state) {
+// One decision as LearnedPolicy makes it, on a box after 8 placements. `cold` recomputes every
+// buffered object's offset maps (an episode's first decision, the worst case); warm keeps them,
+// as within an episode (there the last placement's cells are folded in, about 0.3 ms more).
+void opa_decision(benchmark::State& state, bool cold) {
   set_compute_threads(1);
+  torch::manual_seed(bench::kSeed);
   const auto& model = builtin_model();
   const packing::PackingState filled = partly_filled(8, bench::kSeed);
   OpaNet net(NetConfig{}, model.config().nx(), model.config().ny());
@@ -58,8 +61,9 @@ void BM_OpaDecision(benchmark::State& state) {
   BufferObservation observation;
   CandidateObservation candidates;
   double candidate_count = 0;
+  observer.reset(filled);
   for (auto _ : state) {
-    observer.reset(filled);  // cold offset maps: the worst case
+    if (cold) observer.reset(filled);
     observer.observe(filled, observation);
     c10::InferenceMode guard;
     const auto objects = net->objects(make_object_batch(table(), {&observation}, model.config().nx(), model.config().ny()));
@@ -71,13 +75,17 @@ void BM_OpaDecision(benchmark::State& state) {
     candidate_count += static_cast<double>(candidates.size());
   }
   state.counters["candidates"] = candidate_count / static_cast<double>(state.iterations());
-  state.SetLabel("ms per decision, 1 thread");
+  state.SetLabel(cold ? "cold offset maps, 1 thread" : "warm offset maps, 1 thread");
 }
-BENCHMARK(BM_OpaDecision)->Unit(benchmark::kMillisecond);
+void BM_OpaDecisionCold(benchmark::State& state) { opa_decision(state, true); }
+void BM_OpaDecisionWarm(benchmark::State& state) { opa_decision(state, false); }
+BENCHMARK(BM_OpaDecisionCold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpaDecisionWarm)->Unit(benchmark::kMillisecond);
 
 // The network alone at the worst case: 10 objects and 500 candidates.
 void BM_OpaForward500(benchmark::State& state) {
   set_compute_threads(1);
+  torch::manual_seed(bench::kSeed);
   const auto& model = builtin_model();
   const packing::PackingState filled = partly_filled(8, bench::kSeed);
   OpaNet net(NetConfig{}, model.config().nx(), model.config().ny());
@@ -104,6 +112,7 @@ BENCHMARK(BM_OpaForward500)->Unit(benchmark::kMillisecond);
 void BM_TrainStep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   set_compute_threads(threads);
+  torch::manual_seed(bench::kSeed);
   const auto& model = builtin_model();
   const int nx = model.config().nx(), ny = model.config().ny();
   OpaNet net(NetConfig{}, nx, ny), target(NetConfig{}, nx, ny);
