@@ -410,6 +410,19 @@ TEST(Training, LearnsToPackTheBigCube) {
   EXPECT_THROW(train(tiny.catalog, tiny.config), Error);
 }
 
+TEST(Training, RunsWithPhysics) {
+  test::TempDir dir;
+  TinyProblem tiny(dir.path());
+  tiny.config.physics = "bullet";
+  tiny.config.max_env_steps = 80;
+  const auto summary = train(tiny.catalog, tiny.config);
+  EXPECT_GE(summary.env_steps, 80u);
+  EXPECT_GT(summary.learn_steps, 0u);
+  // One cube per episode, resting on the floor: every episode earns its cube's volume.
+  EXPECT_GT(summary.recent_compactness, 0.1);
+  EXPECT_EQ(summary.recent_avoidance_ok, 1.0);
+}
+
 TEST(Training, SameSeedSameModel) {
   test::TempDir a, b;
   TinyProblem first(a.path()), second(b.path());
