@@ -112,6 +112,7 @@ BENCHMARK(BM_OpaForward500)->Unit(benchmark::kMillisecond);
 void BM_TrainStep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   set_compute_threads(threads);
+  keep_freed_memory();
   torch::manual_seed(bench::kSeed);
   const auto& model = builtin_model();
   const int nx = model.config().nx(), ny = model.config().ny();

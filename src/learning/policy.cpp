@@ -78,6 +78,7 @@ nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { re
 
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name) {
   set_compute_threads(1);
+  keep_freed_memory();
   return std::make_unique<LearnedPolicy>(load_model(model_file), name, model_file);
 }
 

@@ -8,4 +8,9 @@ namespace opapack::learning {
 /// slower on two cores. OpenBLAS is looked up at run time, so another BLAS works unchanged.
 void set_compute_threads(int threads);
 
+/// Keeps freed memory in the process instead of returning it to the kernel: a training step
+/// allocates and frees tensors of megabytes, and glibc's default serves those with mmap, so every
+/// step page-faulted and zeroed them afresh (half the step's time on two cores).
+void keep_freed_memory();
+
 }  // namespace opapack::learning

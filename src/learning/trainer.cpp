@@ -174,6 +174,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   torch::manual_seed(config.seed);
   const std::size_t workers = std::min(resolve_workers(config.workers), config.envs);
   set_compute_threads(static_cast<int>(workers));
+  keep_freed_memory();
 
   const auto pool = catalog.subset_indices(config.subset);
   const packing::PackingModel model(catalog, config.container, pool, workers, config.cache_dir);
