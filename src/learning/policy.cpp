@@ -11,15 +11,13 @@ namespace {
 
 class LearnedPolicy final : public packing::Policy {
  public:
-  LearnedPolicy(LoadedModel model, std::string name, std::filesystem::path file)
-      : net_(std::move(model.net)), name_(std::move(name)), file_(std::move(file)) {}
+  LearnedPolicy(LoadedModel model, std::string name) : net_(std::move(model.net)), name_(std::move(name)) {}
   std::string name() const override { return name_; }
 
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
     if (model_ != &model) {
       table_ = build_object_table(model, net_->config().points);
-      ObserverOptions options;
-      observer_ = std::make_unique<Observer>(model, table_, options);
+      observer_ = std::make_unique<Observer>(model, table_);
       model_ = &model;
     }
     observer_->reset(state);
@@ -55,7 +53,6 @@ class LearnedPolicy final : public packing::Policy {
  private:
   OpaNet net_;
   std::string name_;
-  std::filesystem::path file_;
   const packing::PackingModel* model_ = nullptr;
   ObjectTable table_;
   std::unique_ptr<Observer> observer_;
@@ -79,7 +76,7 @@ nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { re
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name) {
   set_compute_threads(1);
   keep_freed_memory();
-  return std::make_unique<LearnedPolicy>(load_model(model_file), name, model_file);
+  return std::make_unique<LearnedPolicy>(load_model(model_file), name);
 }
 
 }  // namespace opapack::learning

@@ -11,7 +11,6 @@
 
 #include "model_file.hpp"
 #include "threads.hpp"
-#include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/core/parallel.hpp"
