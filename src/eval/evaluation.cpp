@@ -44,14 +44,10 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method, const st
 }
 
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const PhysicsParameters& parameters) {
-  if (physics == "none") return std::make_unique<packing::NoPhysics>();
-  if (physics == "bullet") {
-    sim::BulletConfig config;
-    config.friction = parameters.friction;
-    config.restitution = parameters.restitution;
-    return std::make_unique<sim::BulletSimulator>(config);
-  }
-  throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
+  sim::BulletConfig config;
+  config.friction = parameters.friction;
+  config.restitution = parameters.restitution;
+  return sim::make_simulator(physics, config);
 }
 
 void RunConfig::validate() const {

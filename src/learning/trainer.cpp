@@ -104,11 +104,6 @@ struct Env {
   bool done = false;
 };
 
-std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics) {
-  if (physics == "bullet") return std::make_unique<sim::BulletSimulator>(sim::BulletConfig{});
-  return std::make_unique<packing::NoPhysics>();
-}
-
 double epsilon_at(const TrainConfig& c, std::uint64_t steps) {
   if (c.epsilon_decay_steps == 0) return c.epsilon_end;
   const double t = std::min(1.0, static_cast<double>(steps) / static_cast<double>(c.epsilon_decay_steps));
@@ -139,7 +134,7 @@ void TrainConfig::validate() const {
   learned_method(method);
   if (out.empty()) throw_usage("train: --out is required");
   if (!(hours > 0) || !std::isfinite(hours)) throw_usage("train: --hours " + std::to_string(hours) + " must be positive");
-  if (physics != "none" && physics != "bullet") throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
+  sim::make_simulator(physics);  // rejects an unknown mode before any work
   if (envs == 0 || envs > 256) throw_usage("train: envs " + std::to_string(envs) + " is outside 1..256");
   if (batch_size == 0) throw_usage("train: batch size must be at least 1");
   if (!(learning_rate > 0 && learning_rate < 1)) throw_usage("train: learning rate " + std::to_string(learning_rate) + " is outside (0, 1)");
@@ -252,7 +247,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
     env.state = std::make_unique<packing::PackingState>(model, packing::make_sequence(pool, config.sequence_length, sequence_rng),
                                                         config.buffer_size);
-    if (!env.simulator) env.simulator = make_simulator(config.physics);
+    if (!env.simulator) env.simulator = sim::make_simulator(config.physics);
     if (!env.observer) env.observer = std::make_unique<Observer>(model, table, observer_options);
     env.simulator->reset(model, *env.state);
     env.observer->reset(*env.state);

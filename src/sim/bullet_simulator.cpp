@@ -293,4 +293,10 @@ std::optional<packing::SettledScene> BulletSimulator::settled_scene(const packin
   return scene;
 }
 
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const BulletConfig& config) {
+  if (physics == "none") return std::make_unique<packing::NoPhysics>();
+  if (physics == "bullet") return std::make_unique<BulletSimulator>(config);
+  throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
+}
+
 }  // namespace opapack::sim

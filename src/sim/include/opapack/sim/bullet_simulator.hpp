@@ -60,4 +60,8 @@ class BulletSimulator final : public packing::Simulator {
   std::unique_ptr<World> world_;
 };
 
+/// A simulator by physics mode: "none" (planned poses are final) or "bullet" with `config`.
+/// @throws Error(kUsage) "unknown physics mode 'X' (known: none, bullet)", or a config field out of range.
+std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const BulletConfig& config = {});
+
 }  // namespace opapack::sim
