@@ -162,7 +162,9 @@ void Observer::observe_candidates(const packing::PackingState& state, const Buff
   const std::size_t object_index = state.buffer().at(slot).object;
   packing::CandidateOptions candidate_options;
   candidate_options.max_candidates = options_.max_candidates;
-  packing::generate_candidates(model_, state, object_index, out.placements, candidate_options);
+  // The offset maps observe() brought up to date already hold every orientation's heights.
+  packing::generate_candidates(
+      model_, state, object_index, [&](std::size_t o) { return offsets_.z(slot, o); }, out.placements, candidate_options);
   const std::size_t n = out.placements.size();
   out.pose.assign(n * kPose, 0.0f);
   out.place.assign(n * kPlace, 0.0f);

@@ -37,11 +37,23 @@ void convex_vertices(const std::vector<cv::Point>& polygon, std::vector<cv::Poin
 
 void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
                          std::vector<Placement>& out, const CandidateOptions& options) {
+  const ObjectModel& om = model.object(object);
+  std::vector<float> z(state.heightmap().size(), 0.0f);
+  const auto evaluate = [&](std::size_t o) {
+    evaluate_offsets(state.heightmap(), state.ny(), om.footprints[o], offset_range(state.nx(), state.ny(), om.orientations[o].maps),
+                     z.data(), nullptr);
+    return static_cast<const float*>(z.data());
+  };
+  generate_candidates(model, state, object, evaluate, out, options);
+}
+
+void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                         const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
+                         const CandidateOptions& options) {
   out.clear();
   const int nx = state.nx(), ny = state.ny();
   const double step = model.config().z_step();
-  std::vector<float> z(state.heightmap().size(), 0.0f);
-  std::vector<int> level(z.size());
+  std::vector<int> level(state.heightmap().size());
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Point> simplified, vertices;
   std::vector<CellRect> boxes(64);
@@ -51,7 +63,7 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
     const auto& maps = om.orientations[o].maps;
     const CellRect range = offset_range(nx, ny, maps);
     if (range.empty()) continue;
-    evaluate_offsets(state.heightmap(), ny, om.footprints[o], range, z.data(), nullptr);
+    const float* z = z_of(o);
     const float limit = z_limit(model.config().height_m, maps);
     // Quantise, and keep each level's bounding box so its contours are traced on that window only.
     std::fill(boxes.begin(), boxes.end(), CellRect{nx, ny, 0, 0});

@@ -18,6 +18,7 @@
 #include "opapack/learning/replay.hpp"
 #include "opapack/learning/reward.hpp"
 #include "opapack/learning/trainer.hpp"
+#include "opapack/packing/candidates.hpp"
 #include "opapack/packing/runner.hpp"
 #include "test_support.hpp"
 
@@ -248,6 +249,9 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   CandidateObservation c;
   observer.observe_candidates(*s.state, o, 0, c);
   ASSERT_GT(c.size(), 0u);
+  std::vector<packing::Placement> from_scratch;  // the observer reuses its offset maps: same candidates
+  packing::generate_candidates(*s.model, *s.state, s.state->buffer()[0].object, from_scratch);
+  EXPECT_EQ(c.placements, from_scratch);
   bool saw_near = false, saw_far = false, saw_on_fragile = false;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const auto& p = c.placements[i];

@@ -103,6 +103,7 @@ class Observer {
   /// (in physics mode H_C is the settled one, the property maps stay planned).
   void observe(const packing::PackingState& state, BufferObservation& out);
   /// The candidate placements of buffer slot `slot` and their features; empty when none fits.
+  /// `observation` must come from observe() of the same state (its offset maps are reused).
   void observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
                           CandidateObservation& out) const;
 

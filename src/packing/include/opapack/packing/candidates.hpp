@@ -8,6 +8,7 @@
 /// convex vertices become candidates at their exact placement height. All orientations are
 /// merged, duplicates removed, and at most `max_candidates` kept, lowest z first.
 
+#include <functional>
 #include <vector>
 
 #include "opapack/packing/state.hpp"
@@ -24,5 +25,12 @@ struct CandidateOptions {
 /// sorted by (z, orientation, x, y).
 void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
                          std::vector<Placement>& out, const CandidateOptions& options = {});
+
+/// The same candidates from placement heights already computed: `z_of(o)` returns orientation
+/// o's raw placement heights (nx x ny, index x * ny + y, valid over offset_range()), as
+/// BufferOffsetMaps keeps them, so no offset is evaluated twice.
+void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                         const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
+                         const CandidateOptions& options = {});
 
 }  // namespace opapack::packing
