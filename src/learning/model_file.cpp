@@ -4,24 +4,28 @@
 
 namespace opapack::learning {
 
-void save_model(OpaNet& net, nlohmann::json metadata, const std::filesystem::path& path) {
-  metadata["format"] = kModelFormat;
-  metadata["format_version"] = kModelFormatVersion;
-  metadata["net"] = to_json(net->config());
-  metadata["grid"] = {{"nx", net->nx()}, {"ny", net->ny()}};
+void save_archive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
   const auto tmp = path.string() + ".tmp";
   try {
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    torch::serialize::OutputArchive archive;
-    net->save(archive);
-    archive.write("opapack_metadata", c10::IValue(metadata.dump()));
     archive.save_to(tmp);
     std::filesystem::rename(tmp, path);
   } catch (const std::exception& e) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    throw_output(path.string(), std::string("cannot write the model: ") + e.what());
+    throw_output(path.string(), std::string("cannot write: ") + e.what());
   }
+}
+
+void save_model(OpaNet& net, nlohmann::json metadata, const std::filesystem::path& path) {
+  metadata["format"] = kModelFormat;
+  metadata["format_version"] = kModelFormatVersion;
+  metadata["net"] = to_json(net->config());
+  metadata["grid"] = {{"nx", net->nx()}, {"ny", net->ny()}};
+  torch::serialize::OutputArchive archive;
+  net->save(archive);
+  archive.write("opapack_metadata", c10::IValue(metadata.dump()));
+  save_archive(archive, path);
 }
 
 LoadedModel load_model(const std::filesystem::path& path) {

@@ -242,20 +242,20 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   auto start_episode = [&](Env& env) {
     // A sequence whose whole first buffer fits nowhere teaches nothing: draw the next one.
     for (int attempt = 0; attempt < 1000; ++attempt) {
-    const std::uint64_t episode = next_episode++;
-    Rng sequence_rng(Rng::derive_seed(config.seed, kSequenceStream + episode));
-    env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
-    env.state = std::make_unique<packing::PackingState>(model, packing::make_sequence(pool, config.sequence_length, sequence_rng),
-                                                        config.buffer_size);
-    if (!env.simulator) env.simulator = sim::make_simulator(config.physics);
-    if (!env.observer) env.observer = std::make_unique<Observer>(model, table, observer_options);
-    env.simulator->reset(model, *env.state);
-    env.observer->reset(*env.state);
-    env.observer->observe(*env.state, env.observation);
-    env.stats = {};
-    env.pending.clear();
-    env.done = !env.observation.any_fits();
-    if (!env.done) return;
+      const std::uint64_t episode = next_episode++;
+      Rng sequence_rng(Rng::derive_seed(config.seed, kSequenceStream + episode));
+      env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
+      env.state = std::make_unique<packing::PackingState>(model, packing::make_sequence(pool, config.sequence_length, sequence_rng),
+                                                          config.buffer_size);
+      if (!env.simulator) env.simulator = sim::make_simulator(config.physics);
+      if (!env.observer) env.observer = std::make_unique<Observer>(model, table, observer_options);
+      env.simulator->reset(model, *env.state);
+      env.observer->reset(*env.state);
+      env.observer->observe(*env.state, env.observation);
+      env.stats = {};
+      env.pending.clear();
+      env.done = !env.observation.any_fits();
+      if (!env.done) return;
     }
     throw_usage("train: no object of subset '" + config.subset + "' fits the container in 1000 sequences");
   };
@@ -385,10 +385,11 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   };
   auto write_outputs = [&] {
     summary.elapsed_s = elapsed_total();
-    auto meta = metadata();
-    meta["next_episode"] = next_episode;
-    meta["net"] = to_json(config.net);
-    save_model(online, metadata(), model_file);
+    const auto meta = metadata();
+    save_model(online, meta, model_file);
+    auto checkpoint_meta = meta;
+    checkpoint_meta["next_episode"] = next_episode;
+    checkpoint_meta["net"] = to_json(config.net);
     torch::serialize::OutputArchive archive, online_archive, target_archive, optimizer_archive;
     online->save(online_archive);
     target->save(target_archive);
@@ -396,11 +397,9 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     archive.write("online", online_archive);
     archive.write("target", target_archive);
     archive.write("optimizer", optimizer_archive);
-    archive.write("opapack_checkpoint", c10::IValue(meta.dump()));
-    const auto tmp = checkpoint_path.string() + ".tmp";
-    archive.save_to(tmp);
-    std::filesystem::rename(tmp, checkpoint_path);
-    auto train_json = metadata();
+    archive.write("opapack_checkpoint", c10::IValue(checkpoint_meta.dump()));
+    save_archive(archive, checkpoint_path);
+    auto train_json = meta;
     train_json["net"] = to_json(config.net);
     train_json["hyperparameters"] = {{"learning_rate", config.learning_rate}, {"batch_size", config.batch_size},
                                      {"gamma", config.gamma}, {"n_step", config.n_step},
