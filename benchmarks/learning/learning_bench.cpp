@@ -7,11 +7,18 @@
 #include <torch/torch.h>
 
 #include "bench_context.hpp"
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "model_file.hpp"
 #include "opa_net.hpp"
 #include "threads.hpp"
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/learning/observation.hpp"
+#include "opapack/learning/policy.hpp"
+#include "opapack/packing/candidates.hpp"
 #include "opapack/packing/policy.hpp"
 
 namespace opapack::learning {
@@ -47,34 +54,34 @@ packing::PackingState partly_filled(int steps, std::uint64_t seed) {
   return state;
 }
 
-// One decision as LearnedPolicy makes it, on a box after 8 placements. `cold` recomputes every
-// buffered object's offset maps (an episode's first decision, the worst case); warm keeps them,
+// One decision of the shipped policy class (load_policy on a freshly initialised opa model), on
+// a box after 8 placements. `cold` resets the policy first, so every buffered object's offset
+// maps are computed from scratch (an episode's first decision, the worst case); warm keeps them,
 // as within an episode (there the last placement's cells are folded in, about 0.3 ms more).
+// With the clearance summary this includes every buffered object's candidates.
 void opa_decision(benchmark::State& state, bool cold) {
   set_compute_threads(1);
   torch::manual_seed(bench::kSeed);
   const auto& model = builtin_model();
   const packing::PackingState filled = partly_filled(8, bench::kSeed);
-  OpaNet net(NetConfig{}, model.config().nx(), model.config().ny());
-  net->eval();
-  Observer observer(model, table());
-  BufferObservation observation;
-  CandidateObservation candidates;
-  double candidate_count = 0;
-  observer.reset(filled);
-  for (auto _ : state) {
-    if (cold) observer.reset(filled);
-    observer.observe(filled, observation);
-    c10::InferenceMode guard;
-    const auto objects = net->objects(make_object_batch(table(), {&observation}, model.config().nx(), model.config().ny()));
-    const auto q = objects.q[0].contiguous();
-    const int slot = argmax_valid(q.data_ptr<float>(), observation.count);
-    observer.observe_candidates(filled, observation, static_cast<std::size_t>(slot), candidates);
-    const auto placement_q = net->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates})).q;
-    benchmark::DoNotOptimize(argmax_valid(placement_q.contiguous().data_ptr<float>(), candidates.size()));
-    candidate_count += static_cast<double>(candidates.size());
+  const auto model_file = std::filesystem::temp_directory_path() / ("opapack_bench_opa_" + std::to_string(getpid()) + ".pt");
+  {
+    OpaNet net(NetConfig{}, model.config().nx(), model.config().ny());
+    save_model(net, {{"method", "opa"}}, model_file);
   }
-  state.counters["candidates"] = candidate_count / static_cast<double>(state.iterations());
+  const auto policy = load_policy(model_file, "opa");
+  std::filesystem::remove(model_file);
+  policy->reset(model, filled);
+  packing::Decision decision;
+  for (auto _ : state) {
+    if (cold) policy->reset(model, filled);
+    decision = policy->decide(model, filled);
+    benchmark::DoNotOptimize(decision);
+  }
+  std::vector<packing::Placement> candidates;
+  packing::generate_candidates(model, filled, decision.placement.object, candidates);
+  state.counters["candidates"] = static_cast<double>(candidates.size());
+  state.counters["buffered"] = static_cast<double>(filled.buffer().size());
   state.SetLabel(cold ? "cold offset maps, 1 thread" : "warm offset maps, 1 thread");
 }
 void BM_OpaDecisionCold(benchmark::State& state) { opa_decision(state, true); }

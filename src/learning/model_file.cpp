@@ -52,11 +52,23 @@ LoadedModel load_model(const std::filesystem::path& path) {
   const NetConfig config = net_config_from_json(out.metadata.at("net"), path.string());
   const int nx = out.metadata.at("grid").value("nx", 0), ny = out.metadata.at("grid").value("ny", 0);
   out.net = OpaNet(config, nx, ny);
+  // LibTorch's load takes the archive's tensors whatever their shapes, so a model from an older
+  // layout would only fail deep inside a forward pass: compare against the net built here.
+  std::vector<std::pair<std::string, std::vector<std::int64_t>>> expected;
+  for (const auto& p : out.net->named_parameters()) expected.emplace_back(p.key(), p.value().sizes().vec());
   try {
     out.net->load(archive);
   } catch (const c10::Error& e) {
     throw_input(path.string(), "model weights do not match its net configuration: " +
                                    std::string(e.what_without_backtrace()).substr(0, 200));
+  }
+  const auto loaded = out.net->named_parameters();
+  for (const auto& [name, sizes] : expected) {
+    const auto actual = loaded[name].sizes().vec();
+    if (actual != sizes) {
+      throw_input(path.string(), "parameter '" + name + "' has shape " + c10::str(c10::IntArrayRef(actual)) + ", this opapack's " +
+                                     "net expects " + c10::str(c10::IntArrayRef(sizes)) + " (a model of an older layout: retrain it)");
+    }
   }
   out.net->eval();
   return out;

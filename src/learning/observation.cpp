@@ -32,6 +32,47 @@ std::array<bool, kPartnerFlagCount> partner_classes(const properties::Properties
   return out;
 }
 
+/// Cells a footprint grows by for the close test: a must-avoid object within d_close of the
+/// footprint has a covered cell this near.
+int close_grow_cells(double close_distance_m, double cell_m) {
+  return static_cast<int>(std::ceil(close_distance_m / cell_m - 1e-9));
+}
+
+/// Sliding maximum along one line of `n` values `stride` apart: out[i * out_stride] = max of
+/// the `w` values from i, for i in [0, n - w]. Prefix and suffix maxima within blocks of w
+/// (van Herk / Gil-Werman) make it O(n) whatever w. `scratch` holds 2n floats.
+void sliding_max(const float* in, std::ptrdiff_t stride, int n, int w, float* out, std::ptrdiff_t out_stride, float* scratch) {
+  float* prefix = scratch;
+  float* suffix = scratch + n;
+  for (int i = 0; i < n; ++i) prefix[i] = i % w == 0 ? in[i * stride] : std::max(prefix[i - 1], in[i * stride]);
+  for (int i = n - 1; i >= 0; --i) suffix[i] = i == n - 1 || (i + 1) % w == 0 ? in[i * stride] : std::max(suffix[i + 1], in[i * stride]);
+  for (int i = 0; i + w <= n; ++i) out[i * out_stride] = std::max(suffix[i], prefix[i + w - 1]);
+}
+
+/// out = max of `in` (nx x ny) over [x - r, x + r] x [y - r, y + r], clipped to the grid.
+void dilate(const float* in, int nx, int ny, int r, float* rows, float* out) {
+  for (int x = 0; x < nx; ++x) {
+    for (int y = 0; y < ny; ++y) {
+      float m = 0.0f;
+      for (int v = std::max(0, y - r); v <= std::min(ny - 1, y + r); ++v) m = std::max(m, in[cell_index(x, v, ny)]);
+      rows[cell_index(x, y, ny)] = m;
+    }
+  }
+  for (int x = 0; x < nx; ++x) {
+    for (int y = 0; y < ny; ++y) {
+      float m = 0.0f;
+      for (int u = std::max(0, x - r); u <= std::min(nx - 1, x + r); ++u) m = std::max(m, rows[cell_index(u, y, ny)]);
+      out[cell_index(x, y, ny)] = m;
+    }
+  }
+}
+
+/// out[x, y] = max of `in` over the fx x fy window from (x, y), for x <= nx - fx, y <= ny - fy.
+void window_max(const float* in, int nx, int ny, int fx, int fy, float* scratch, float* rows, float* out) {
+  for (int x = 0; x < nx; ++x) sliding_max(in + cell_index(x, 0, ny), 1, ny, fy, rows + cell_index(x, 0, ny), 1, scratch);
+  for (int y = 0; y + fy <= ny; ++y) sliding_max(rows + y, ny, nx, fx, out + y, ny, scratch);
+}
+
 }  // namespace
 
 ObjectTable build_object_table(const packing::PackingModel& model, int points) {
@@ -117,11 +158,34 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
   }
 
   offsets_.update(model_, state);
+  const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
+  const float close = static_cast<float>(options_.close_distance_m) * inv_h;
+  avoid_.resize(cells);
+  dilated_.resize(cells);
+  window_rows_.resize(cells);
+  window_.resize(cells);
+  line_scratch_.resize(2 * static_cast<std::size_t>(std::max(nx, ny)));
   for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
     const packing::ObjectModel& object = model_.object(buffer[slot].object);
-    out.object_rows[slot] = table_.row_of.at(buffer[slot].object);
-    float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z;
+    const int row = table_.row_of.at(buffer[slot].object);
+    out.object_rows[slot] = row;
+    // H_D^b dilated by the close distance, so a window max over a footprint's cells answers the
+    // place-feature test "a must-avoid top within d_close of this footprint".
+    std::fill(avoid_.begin(), avoid_.end(), 0.0f);
+    bool any_avoided = false;
+    for (int f = 0; f < kPartnerFlagCount; ++f) {
+      if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
+      const float* map = out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
+      for (std::size_t k = 0; k < cells; ++k) {
+        avoid_[k] = std::max(avoid_[k], map[k]);
+        any_avoided = any_avoided || map[k] > 0.0f;
+      }
+    }
+    if (any_avoided) dilate(avoid_.data(), nx, ny, grow, window_rows_.data(), dilated_.data());
+
+    float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z, best_clear_increase = best_z;
     int fitting_orientations = 0;
+    std::size_t fitting_offsets = 0, clear_offsets = 0;
     for (std::size_t o = 0; o < object.orientations.size(); ++o) {
       const auto& maps = object.orientations[o].maps;
       const float limit = packing::z_limit(config.height_m, maps);
@@ -130,14 +194,20 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
       const packing::CellRect all = packing::offset_range(nx, ny, maps);
+      if (any_avoided && !all.empty()) window_max(dilated_.data(), nx, ny, maps.nx, maps.ny, line_scratch_.data(), window_rows_.data(), window_.data());
       bool fits = false;
       for (int x = all.x0; x < all.x1; ++x) {
         for (int y = all.y0; y < all.y1; ++y) {
           const std::size_t k = cell_index(x, y, ny);
           if (z[k] > limit) continue;
           fits = true;
+          ++fitting_offsets;
+          const float increase = n_cells * z[k] + sum_top - covered[k];
           best_z = std::min(best_z, z[k]);
-          best_increase = std::min(best_increase, n_cells * z[k] + sum_top - covered[k]);
+          best_increase = std::min(best_increase, increase);
+          if (any_avoided && window_[k] > std::max(z[k] * inv_h - close, 0.0f)) continue;
+          ++clear_offsets;
+          best_clear_increase = std::min(best_clear_increase, increase);
         }
       }
       fitting_orientations += fits ? 1 : 0;
@@ -145,12 +215,20 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     float* s = out.summary.data() + slot * kSummary;
     const double volume_ratio = object.volume_m3 * 10.0 / config.volume_m3();
     s[4] = static_cast<float>(volume_ratio);
+    s[kGeometricSummary + 2] = 1.0f;
     if (fitting_orientations == 0) continue;
+    const auto increase_share = [&](float increase) {
+      return static_cast<float>(std::clamp(static_cast<double>(increase) * cell_area / std::max(object.volume_m3, 1e-9) / 4.0, 0.0, 1.0));
+    };
     out.fits[slot] = 1;
     s[0] = 1.0f;
     s[1] = best_z * inv_h;
-    s[2] = static_cast<float>(std::clamp(static_cast<double>(best_increase) * cell_area / std::max(object.volume_m3, 1e-9) / 4.0, 0.0, 1.0));
+    s[2] = increase_share(best_increase);
     s[3] = static_cast<float>(fitting_orientations) / static_cast<float>(object.orientations.size());
+    if (clear_offsets == 0) continue;
+    s[kGeometricSummary] = 1.0f;
+    s[kGeometricSummary + 1] = static_cast<float>(clear_offsets) / static_cast<float>(fitting_offsets);
+    s[kGeometricSummary + 2] = increase_share(best_clear_increase);
   }
 }
 
@@ -178,7 +256,7 @@ void Observer::observe_candidates(const packing::PackingState& state, const Buff
   const float inv_h = static_cast<float>(1.0 / h);
   const double volume_scale = 10.0 / config.volume_m3();
   const double cell_volume = config.cell_m * config.cell_m;
-  const int grow = static_cast<int>(std::ceil(options_.close_distance_m / config.cell_m - 1e-9));
+  const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
   const float* fragile_map = observation.maps.data() + cells;
   // H_D^b for this object from the partner maps.
   const int row = table_.row_of.at(object_index);

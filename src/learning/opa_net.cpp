@@ -23,6 +23,7 @@ nn::Sequential mlp(std::initializer_list<int> widths, bool relu_last = true) {
 }
 
 int place_columns(const NetConfig& c) { return c.map_encoders ? kPlace : kGeometricPlace; }
+int summary_columns(const NetConfig& c) { return c.map_encoders ? kSummary : kGeometricSummary; }
 
 /// Mean over the valid entries of dimension 1: x [B, M, C], mask [B, M] -> [B, C].
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask) {
@@ -44,7 +45,7 @@ OpaNetImpl::OpaNetImpl(const NetConfig& config, int nx, int ny) : config_(config
   const int h = config.hidden;
   point_mlp = register_module("point_mlp", mlp({3, 32, kShape}));
   if (config.property_embedding) property_mlp = register_module("property_mlp", mlp({kProps, kProperty, kProperty}));
-  summary_mlp = register_module("summary_mlp", mlp({kSummary, kSummaryWidth}));
+  summary_mlp = register_module("summary_mlp", mlp({summary_columns(config), kSummaryWidth}));
   // H_C (and H_G) once per state; H_D^b, which differs per buffered object, by a lighter CNN per slot.
   const int shared_channels = config.map_encoders ? 2 : 1;
   map_cnn = register_module(
@@ -99,7 +100,7 @@ ObjectOutput OpaNetImpl::objects(const ObjectBatch& batch) {
   std::vector<torch::Tensor> parts;
   parts.push_back(std::get<0>(point_mlp->forward(batch.points.reshape({b * k * p, 3})).reshape({b, k, p, kShape}).max(2)));
   if (config_.property_embedding) parts.push_back(property_mlp->forward(batch.props));
-  parts.push_back(summary_mlp->forward(batch.summary));
+  parts.push_back(summary_mlp->forward(batch.summary.slice(2, 0, summary_columns(config_))));
   parts.push_back(encode_maps(batch));
   const auto tokens = object_mlp->forward(torch::cat(parts, 2));  // [B, K, H]
   const auto advantage = object_advantage->forward(tokens).squeeze(-1);

@@ -124,6 +124,7 @@ TEST(OpaNet, GeometryOnlyNetIgnoresPropertyInputs) {
   in.objects.partners = torch::rand({2, 5, kPartnerFlagCount});
   in.objects.maps.slice(1, 1, kMaps).uniform_();
   in.placements.place.slice(2, kGeometricPlace, kPlace).uniform_();
+  in.objects.summary.slice(2, kGeometricSummary, kSummary).uniform_();
   const auto objects2 = net->objects(in.objects);
   EXPECT_TRUE(torch::allclose(objects.q, objects2.q));
   EXPECT_TRUE(torch::allclose(before, net->placements(objects2.tokens.select(1, 1), in.placements).q));
@@ -274,6 +275,89 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   EXPECT_TRUE(saw_near);
   EXPECT_TRUE(saw_far);
   EXPECT_TRUE(saw_on_fragile);
+
+  EXPECT_LT(o.summary[kGeometricSummary + 1], 1.0f);  // the spots beside the knife are not clear
+  EXPECT_GT(o.summary[kGeometricSummary + 1], 0.0f);
+}
+
+// The clearance summary, brute force: every orientation and offset, the place-feature test on the
+// grown footprint, against the observer's windowed maxima.
+TEST(Observation, ClearanceSummaryMatchesABruteForceOverEveryOffset) {
+  Scene s;
+  s.catalog.add(test::box_object("knife", {0.03, 0.01, 0.02}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("scissors", {0.02, 0.02, 0.04}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("plate", {0.04, 0.03, 0.01}, with({})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.02, 0.01}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("sponge", {0.02, 0.01, 0.02}, with({properties::Flag::kSoft})));
+  s.finish(0.09, 0.08);
+  const ObjectTable table = build_object_table(*s.model, 8);
+  Observer observer(*s.model, table);
+  observer.reset(*s.state);
+  s.place(0, 1, 0);
+  s.place(1, 6, 3);
+  s.place(2, 0, 4);
+  for (int i = 0; i < 3; ++i) s.state->consume(0);
+  BufferObservation o;
+  observer.observe(*s.state, o);
+  const auto& config = s.model->config();
+  const int nx = config.nx(), ny = config.ny();
+  const double h = config.height_m;
+  ASSERT_EQ(o.count, 2u);
+  for (std::size_t slot = 0; slot < o.count; ++slot) {
+    const auto& object = s.model->object(s.state->buffer()[slot].object);
+    std::size_t fitting = 0, clear = 0;
+    double best_clear = 1e9;
+    for (std::size_t r = 0; r < object.orientations.size(); ++r) {
+      const auto& maps = object.orientations[r].maps;
+      for (int x = 0; x + maps.nx <= nx; ++x) {
+        for (int y = 0; y + maps.ny <= ny; ++y) {
+          const float z = packing::placement_height(s.state->heightmap(), ny, maps, x, y);
+          if (!s.state->is_valid(*s.model, {object.catalog_index, static_cast<int>(r), x, y, z})) continue;
+          ++fitting;
+          bool near = false;
+          for (int u = std::max(0, x - 1); u < std::min(nx, x + maps.nx + 1); ++u) {
+            for (int v = std::max(0, y - 1); v < std::min(ny, y + maps.ny + 1); ++v) {
+              const float sharp_top = o.maps[(2 + 1) * config.cells() + static_cast<std::size_t>(u * ny + v)];
+              near = near || (sharp_top > 0.0f && sharp_top > static_cast<float>((static_cast<double>(z) - 0.01) / h));
+            }
+          }
+          if (near) continue;
+          ++clear;
+          double increase = 0;
+          for (const auto& cell : object.footprints[r].cells) {
+            increase += static_cast<double>(z + cell.top - s.state->heightmap()[static_cast<std::size_t>((x + cell.i) * ny + y + cell.j)]);
+          }
+          best_clear = std::min(best_clear, increase * config.cell_m * config.cell_m / object.volume_m3 / 4.0);
+        }
+      }
+    }
+    const float* summary = o.summary.data() + slot * kSummary;
+    ASSERT_GT(fitting, 0u);
+    ASSERT_GT(clear, 0u);
+    ASSERT_LT(clear, fitting);  // the scene has both kinds
+    EXPECT_EQ(summary[kGeometricSummary], 1.0f) << slot;
+    EXPECT_NEAR(summary[kGeometricSummary + 1], static_cast<double>(clear) / static_cast<double>(fitting), 1e-6) << slot;
+    EXPECT_NEAR(summary[kGeometricSummary + 2], std::min(best_clear, 1.0), 1e-4) << slot;
+  }
+}
+
+TEST(Observation, ClearanceSummaryIsZeroWhenEverySpotIsNearAnAvoidedObject) {
+  Scene s;
+  // A 4 x 4 cm box with a knife along one side: every spot left for the towel is 0.5 cm from it
+  // or on it.
+  s.catalog.add(test::box_object("knife", {0.04, 0.025, 0.02}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.02, 0.02, 0.01}, with({properties::Flag::kSoft})));
+  s.finish(0.04, 0.04);
+  const ObjectTable table = build_object_table(*s.model, 8);
+  Observer observer(*s.model, table);
+  observer.reset(*s.state);
+  s.place(0, 0, 0);
+  s.state->consume(0);
+  BufferObservation o;
+  observer.observe(*s.state, o);
+  ASSERT_EQ(o.fits[0], 1);
+  EXPECT_EQ(o.summary[kGeometricSummary + 1], 0.0f);
+  EXPECT_EQ(o.summary[kGeometricSummary + 2], 1.0f);
 }
 
 // --- Replay --------------------------------------------------------------------------------
@@ -351,6 +435,27 @@ TEST(ModelFile, BadFilesAreInputErrorsNamingTheFile) {
   }
   EXPECT_THROW(load_model(dir / "missing.pt"), Error);
   EXPECT_THROW(load_policy(dir / "missing.pt", "opa"), Error);
+
+  // Weights of one layout under metadata of another (as a model from an older opapack): an input
+  // error naming the parameter, not a failure inside the first forward pass.
+  NetConfig narrow;
+  narrow.hidden = 32;
+  OpaNet net(narrow, 8, 8);
+  torch::serialize::OutputArchive archive;
+  net->save(archive);
+  NetConfig full;
+  const nlohmann::json meta = {{"format", kModelFormat}, {"format_version", kModelFormatVersion}, {"net", to_json(full)},
+                               {"grid", {{"nx", 8}, {"ny", 8}}}};
+  archive.write("opapack_metadata", c10::IValue(meta.dump()));
+  archive.save_to((dir / "old.pt").string());
+  try {
+    load_model(dir / "old.pt");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("old.pt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("parameter '"), std::string::npos) << e.what();
+  }
 }
 
 // --- Training ----------------------------------------------------------------------------

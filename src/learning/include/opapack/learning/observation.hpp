@@ -14,7 +14,11 @@
 ///  - per buffer slot (rows beyond the buffered objects are zero): the catalog object, whether
 ///    any placement fits, and a fit summary [kSummary]: fits, lowest placement height / H,
 ///    smallest heightmap increase / object volume / 4, share of orientations that fit,
-///    volume * 10 / V.
+///    volume * 10 / V (kGeometricSummary columns); then its clearance from what it must avoid,
+///    over every fitting offset of every orientation, with the test of place feature 12 (a
+///    must-avoid top above z - d_close within the footprint grown by ceil(d_close / cell)):
+///    whether any offset is clear, the share of clear offsets, and the smallest heightmap
+///    increase of a clear offset / object volume / 4 (1 when none is clear).
 /// Per object (ObjectTable, constant): kPoints surface points [points, 3] (object frame,
 ///  centred on its bounding box, divided by the container's largest side), properties
 ///  [kProps] = fragile, soft, sharp, density level / 5, volume * 10 / V, and partners
@@ -48,7 +52,8 @@ inline constexpr std::array<properties::Flag, kPartnerFlagCount> kPartnerFlags =
     properties::Flag::kEdible, properties::Flag::kHouseholdChemical, properties::Flag::kIgnition,
     properties::Flag::kFlammable};
 inline constexpr int kMaps = 2 + kPartnerFlagCount;
-inline constexpr int kSummary = 5;
+inline constexpr int kGeometricSummary = 5;
+inline constexpr int kSummary = kGeometricSummary + 3;
 inline constexpr int kProps = 5;
 inline constexpr int kPose = 5;
 inline constexpr int kGeometricPlace = 10;
@@ -112,6 +117,8 @@ class Observer {
   const ObjectTable& table_;
   ObserverOptions options_;
   packing::BufferOffsetMaps offsets_{true};
+  std::vector<float> avoid_, dilated_, window_rows_, window_;  ///< clearance scratch, nx x ny each
+  std::vector<float> line_scratch_;
 };
 
 }  // namespace opapack::learning
