@@ -161,8 +161,17 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   const auto checkpoint_path = config.out / "checkpoint.pt";
   const auto model_file = config.out / "model.pt";
   const auto metrics_path = config.out / "metrics.csv";
-  if (!config.resume && std::filesystem::exists(checkpoint_path)) {
-    throw_output(config.out.string(), "already holds a training run (checkpoint.pt); pass --resume to continue it or choose another --out");
+  // Nothing a user trained is overwritten: a fresh run needs a folder without a run in it, and a
+  // resume needs the checkpoint (a shipped model folder has model.pt but no checkpoint).
+  if (!config.resume) {
+    for (const auto& existing : {checkpoint_path, model_file, metrics_path}) {
+      if (std::filesystem::exists(existing)) {
+        throw_output(config.out.string(), "already holds a training run (" + existing.filename().string() +
+                                              "); pass --resume to continue it or choose another --out");
+      }
+    }
+  } else if (!std::filesystem::exists(checkpoint_path) && std::filesystem::exists(model_file)) {
+    throw_output(config.out.string(), "has model.pt but no checkpoint.pt to resume from; choose another --out to train anew");
   }
   std::filesystem::create_directories(config.out);
   torch::manual_seed(config.seed);
@@ -179,6 +188,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   torch::optim::Adam optimizer(online->parameters(), torch::optim::AdamOptions(config.learning_rate));
   TrainSummary summary;
   std::uint64_t next_episode = 0;
+  nlohmann::json runs = nlohmann::json::array();  // every run that trained this model, resumed ones included
   if (config.resume && std::filesystem::exists(checkpoint_path)) {
     torch::serialize::InputArchive archive;
     c10::IValue meta_value;
@@ -188,25 +198,46 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     } catch (const c10::Error& e) {
       throw_input(checkpoint_path.string(), "not a training checkpoint: " + std::string(e.what_without_backtrace()).substr(0, 200));
     }
-    const auto meta = nlohmann::json::parse(meta_value.toStringRef());
-    if (meta.value("method", "") != config.method) {
-      throw_input(checkpoint_path.string(), "method '" + meta.value("method", "") + "' differs from --method '" + config.method + "'");
+    nlohmann::json meta;
+    try {
+      meta = nlohmann::json::parse(meta_value.toStringRef());
+    } catch (const nlohmann::json::exception& e) {
+      throw_input(checkpoint_path.string(), std::string("checkpoint metadata is not JSON: ") + e.what());
     }
-    if (net_config_from_json(meta.at("net"), checkpoint_path.string()) != config.net) {
-      throw_input(checkpoint_path.string(), "net configuration differs from this run's");
+    const std::string source = checkpoint_path.string();
+    const auto field = [&](const std::string& key) -> const nlohmann::json& { return json_member(meta, key, source, "checkpoint"); };
+    const auto counter = [&](const std::string& key) {
+      const auto& v = field(key);
+      if (!v.is_number_unsigned()) throw_input(source, "field 'checkpoint." + key + "' is not a count: " + v.dump());
+      return v.get<std::uint64_t>();
+    };
+    if (field("method") != config.method) {
+      throw_input(source, "method " + field("method").dump() + " differs from --method '" + config.method + "'");
     }
+    if (net_config_from_json(field("net"), source) != config.net) throw_input(source, "net configuration differs from this run's");
     torch::serialize::InputArchive online_archive, target_archive, optimizer_archive;
-    archive.read("online", online_archive);
-    archive.read("target", target_archive);
-    archive.read("optimizer", optimizer_archive);
-    online->load(online_archive);
-    target->load(target_archive);
-    optimizer.load(optimizer_archive);
-    summary.env_steps = meta.at("env_steps").get<std::uint64_t>();
-    summary.learn_steps = meta.at("learn_steps").get<std::uint64_t>();
-    summary.episodes = meta.at("episodes").get<std::uint64_t>();
-    summary.elapsed_s = meta.at("elapsed_s").get<double>();
-    next_episode = meta.at("next_episode").get<std::uint64_t>();
+    try {
+      archive.read("online", online_archive);
+      archive.read("target", target_archive);
+      archive.read("optimizer", optimizer_archive);
+      online->load(online_archive);
+      target->load(target_archive);
+      optimizer.load(optimizer_archive);
+    } catch (const c10::Error& e) {
+      throw_input(source, "checkpoint weights do not load: " + std::string(e.what_without_backtrace()).substr(0, 200));
+    }
+    summary.env_steps = counter("env_steps");
+    summary.learn_steps = counter("learn_steps");
+    summary.episodes = counter("episodes");
+    next_episode = counter("next_episode");
+    if (!field("elapsed_s").is_number()) throw_input(source, "field 'checkpoint.elapsed_s' is not a number");
+    summary.elapsed_s = field("elapsed_s").get<double>();
+    if (meta.contains("runs") && meta["runs"].is_array()) {
+      runs = meta["runs"];
+    } else {  // a checkpoint from before runs were recorded: its last command stands for them
+      runs.push_back({{"command", meta.value("command", "")}, {"commit", meta.value("commit", "")}, {"from_elapsed_s", 0.0},
+                      {"from_env_steps", 0}});
+    }
     // Rows logged after the checkpoint describe training that is now lost.
     if (std::filesystem::exists(metrics_path)) {
       std::istringstream in(read_text_file(metrics_path));
@@ -221,6 +252,8 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     write_text_file_atomic(metrics_path, std::string(kMetricsHeader) + "\n");
   }
   target->eval();
+  runs.push_back({{"command", config.command}, {"commit", git_commit()}, {"from_elapsed_s", summary.elapsed_s},
+                  {"from_env_steps", summary.env_steps}});
 
   const double budget_s = config.hours * 3600.0;
   const std::size_t state_capacity = config.replay_capacity + config.envs * static_cast<std::size_t>(config.n_step + 2);
@@ -380,6 +413,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
                           {"elapsed_s", summary.elapsed_s},
                           {"command", config.command},
                           {"commit", git_commit()},
+                          {"runs", runs},
                           {"container", {{"width_m", config.container.width_m}, {"length_m", config.container.length_m},
                                          {"height_m", config.container.height_m}, {"cell_m", config.container.cell_m}}}};
   };

@@ -133,6 +133,10 @@ TEST_F(Cli, TrainingKilledMidRunResumesFromItsCheckpoint) {
   EXPECT_GE(after.at("env_steps").get<std::uint64_t>(), steps + 40);
   EXPECT_GE(after.at("learn_steps").get<std::uint64_t>(), before.at("learn_steps").get<std::uint64_t>());
   EXPECT_GT(after.at("elapsed_s").get<double>(), before.at("elapsed_s").get<double>());
+  ASSERT_EQ(after.at("runs").size(), 2u);  // both commands that trained it
+  EXPECT_LE(after.at("runs")[1].at("from_env_steps").get<std::uint64_t>(), steps);  // from the checkpoint, at most where it was killed
+  EXPECT_GT(after.at("runs")[1].at("from_elapsed_s").get<double>(), 0.0);
+  EXPECT_NE(after.at("runs")[1].at("command").get<std::string>().find("--resume"), std::string::npos);
   // The curve stays one increasing series across the kill.
   std::istringstream csv(test::read_file(out / "metrics.csv"));
   std::string line;
@@ -162,6 +166,14 @@ TEST_F(Cli, TrainingKilledMidRunResumesFromItsCheckpoint) {
   std::filesystem::create_directories(home / "models" / "opa");
   std::filesystem::copy_file(out / "model.pt", home / "models" / "opa" / "model.pt");
   EXPECT_EQ(run("pack --subset kitchen --sequence-length 20 --method opa --models '" + (home / "models").string() + "'").exit_code, 0);
+
+  // A folder holding a model but no checkpoint (as the shipped ones in a clone) is never trained over.
+  const auto shipped = home / "models" / "opa";
+  const std::string model_bytes = test::read_file(shipped / "model.pt");
+  const std::string over = std::string(kTinyTraining) + " --out '" + shipped.string() + "'";
+  expect_one_line_error(run(over), 4, "already holds a training run (model.pt)");
+  expect_one_line_error(run(over + " --resume"), 4, "has model.pt but no checkpoint.pt to resume from");
+  EXPECT_EQ(test::read_file(shipped / "model.pt"), model_bytes);
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {
