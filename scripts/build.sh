@@ -2,7 +2,7 @@
 # Configures and builds opapack in build/ (Release, Ninja, ccache). Extra arguments go to CMake.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
+bash scripts/install_deps.sh ${OPAPACK_INSTALL_FLAGS:-}
 export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j "$(nproc)"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages opapack builds and tests with. Installs only what is missing,
-# so it is quick on a machine that already has them.
+# so it is quick on a machine that already has them. --browser adds Chromium, which the viewer's
+# browser test drives (the test job passes it).
 set -euo pipefail
 
 packages=(
@@ -13,12 +14,19 @@ packages=(
   libcpp-httplib-dev libssl-dev
   libtorch-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  nodejs
 )
+if [ "${1:-}" = "--browser" ]; then
+  packages+=(chromium)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm bundles three.js into the viewer at build time. Some nodejs builds carry npm themselves
+# (and conflict with Debian's npm package), so look for the command.
+command -v npm > /dev/null || missing+=(npm)
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi

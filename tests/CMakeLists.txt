@@ -36,7 +36,9 @@ find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 find_package(OpenSSL REQUIRED)
 opapack_test(recognition LIBS opapack::recognition opapack::core opapack::catalog ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto)
 opapack_test(eval LIBS opapack::eval)
-opapack_test(viz LIBS opapack::viz)
+# The browser test reads the viewer's screenshot with OpenCV.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc)
 opapack_test(cli LIBS opapack::eval)
 add_dependencies(test_cli opapack)
 # The learning tests reach OPA-Net through the module's internal headers.

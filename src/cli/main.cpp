@@ -31,6 +31,7 @@
 #include "opapack/learning/policy.hpp"
 #include "opapack/learning/trainer.hpp"
 #include "opapack/viz/svg_plot.hpp"
+#include "opapack/viz/viewer.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
@@ -380,12 +381,25 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
   return 0;
 }
 
-int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const std::string& out) {
+struct PackOutputs {
+  std::string json, html;
+};
+
+int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const PackOutputs& outputs) {
   apply_container(common, run);
-  check_output(out, common.catalogs);
+  check_output(outputs.json, common.catalogs);
+  check_output(outputs.html, common.catalogs);
   const auto cat = load_catalog(common);
   const auto result = eval::run_pack(cat, run, method);
+  const std::string& out = outputs.json;
   if (!out.empty()) write_json_file(out, eval::pack_json(cat, result));
+  if (!outputs.html.empty()) {
+    const std::string title = method + " on " + run.subset + ", seed " + std::to_string(run.seed) + " (" +
+                              (run.physics == "none" ? std::string("no physics") : run.physics) + ")";
+    viz::write_viewer_html(viz::viewer_scene(*result.model, result.episode, run.metrics, eval::metrics_json(result.metrics),
+                                             method, title),
+                           outputs.html);
+  }
   const auto& m = result.metrics;
   std::printf("%s on %s (seed %llu): packed %d of %d, compactness %.3f, avoidance %s (%d close pairs), "
               "pressure on fragile %s kg, %.3f ms per decision\n",
@@ -398,6 +412,7 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
                 std::isnan(m.pressure_fragile_contact_kg) ? "n/a" : format_number(m.pressure_fragile_contact_kg, 2).c_str());
   }
   if (!out.empty()) std::printf("wrote %s\n", out.c_str());
+  if (!outputs.html.empty()) std::printf("wrote %s\n", outputs.html.c_str());
   return 0;
 }
 
@@ -478,11 +493,13 @@ int main(int argc, char** argv) {
   CommonOptions common;
 
   eval::RunConfig pack_run;
-  std::string pack_method = "hm", pack_out;
+  std::string pack_method = "hm";
+  PackOutputs pack_outputs;
   auto* pack = app.add_subcommand("pack", "Pack one sequence with one method and write the placements");
   add_run_options(*pack, common, pack_run);
   pack->add_option("--method", pack_method, "A heuristic (firstfit, dbl, minz, hm), a learned method (irbpp, opa, ...) or name=model.pt")->capture_default_str();
-  pack->add_option("--out", pack_out, "Result JSON file");
+  pack->add_option("--out", pack_outputs.json, "Result JSON file");
+  pack->add_option("--html", pack_outputs.html, "Viewer page: one self-contained HTML file (docs/viewer.md)");
 
   eval::EvalConfig eval_config;
   std::string eval_methods = "firstfit,dbl,minz,hm", eval_out;
@@ -591,7 +608,7 @@ int main(int argc, char** argv) {
     if (*recognize) {
       return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first}, vlm);
     }
-    if (*pack) return cmd_pack(common, pack_run, pack_method, pack_out);
+    if (*pack) return cmd_pack(common, pack_run, pack_method, pack_outputs);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
     if (*trainer) return cmd_train(common, train_config, train_options, argc, argv);
     if (*plot_training) return cmd_plot_training(plot_runs, plot_out);

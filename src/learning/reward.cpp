@@ -1,7 +1,7 @@
 #include "opapack/learning/reward.hpp"
 
 #include "opapack/core/error.hpp"
-#include "opapack/packing/property_maps.hpp"
+#include "opapack/packing/metrics.hpp"
 
 namespace opapack::learning {
 
@@ -20,11 +20,7 @@ StepReward step_reward(const packing::PackingModel& model, const std::vector<pac
   out.compactness = reward.theta * object.volume_m3 / container;
 
   if (reward.lambda != 0.0) {
-    std::vector<double> weights;
-    weights.reserve(placed.size());
-    for (const auto& p : placed) weights.push_back(p.inside ? model.object(p.placement.object).weight_kg : 0.0);
-    const auto footprints = packing::final_footprints(model, placed, settled);
-    const auto graph = packing::support_graph(footprints, weights, metrics.contact_tolerance_m);
+    const auto graph = packing::final_support_graph(model, placed, settled, metrics.contact_tolerance_m);
     for (const int receiver : packing::load_receivers(graph, static_cast<int>(b))) {
       const auto& r = placed[static_cast<std::size_t>(receiver)];
       if (r.inside && model.object(r.placement.object).object->properties.fragile) ++out.fragile_loaded;

@@ -66,6 +66,14 @@ SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std:
   return graph;
 }
 
+SupportGraph final_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                 const std::optional<SettledScene>& settled, double contact_tolerance_m) {
+  std::vector<double> weights;
+  weights.reserve(placed.size());
+  for (const auto& p : placed) weights.push_back(p.inside ? model.object(p.placement.object).weight_kg : 0.0);
+  return support_graph(final_footprints(model, placed, settled), weights, contact_tolerance_m);
+}
+
 std::vector<int> load_receivers(const SupportGraph& graph, int b) {
   std::vector<int> out, stack{b};
   std::vector<char> seen(graph.support.size(), 0);
@@ -155,10 +163,8 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
   const auto& placed = episode.final_state.placed();
   m.sequence_length = static_cast<int>(episode.final_state.sequence().size());
   double volume = 0;
-  std::vector<double> weights;
   for (const auto& p : placed) {
     const ObjectModel& object = model.object(p.placement.object);
-    weights.push_back(object.weight_kg);
     if (!p.inside) continue;
     volume += object.volume_m3;
     ++m.objects_packed;
@@ -169,13 +175,7 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
     if (pair.avoidance_mask != 0) ++m.close_avoidance_pairs;
   }
   m.avoidance_ok = m.close_avoidance_pairs == 0;
-  // The support graph comes from the final poses: the settled scene in physics mode (objects
-  // that fell out carry nothing and rest on nothing), else the planned placements.
-  const std::vector<GridFootprint> footprints = final_footprints(model, placed, episode.settled);
-  for (std::size_t i = 0; i < placed.size(); ++i) {
-    if (!placed[i].inside) weights[i] = 0;
-  }
-  const SupportGraph graph = support_graph(footprints, weights, config.contact_tolerance_m);
+  const SupportGraph graph = final_support_graph(model, placed, episode.settled, config.contact_tolerance_m);
   double fragile_load = 0, fragile_contact = 0;
   for (std::size_t i = 0; i < placed.size(); ++i) {
     if (!placed[i].inside || !model.object(placed[i].placement.object).object->properties.fragile) continue;

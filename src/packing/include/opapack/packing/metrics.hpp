@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "opapack/packing/runner.hpp"
@@ -43,6 +44,11 @@ struct SupportGraph {
 /// Builds the support graph and the loads of `objects` (weights in kg, same order).
 SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std::vector<double>& weights_kg,
                            double contact_tolerance_m);
+
+/// The support graph of the final scene: the settled footprints when `settled` holds a physics
+/// scene, else the planned ones; objects that fell out weigh nothing and rest on nothing.
+SupportGraph final_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                 const std::optional<SettledScene>& settled, double contact_tolerance_m);
 
 /// Indices of the objects that receive any part of object `b`'s weight, directly or through
 /// the objects below it (for the N_frag term of the reward).

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The packing viewer: one self-contained HTML page (three.js is bundled into it when opapack
+/// is built, so opening it needs no network) showing the container and the packed objects,
+/// coloured by property, with a placement slider, the avoidance pairs that ended within
+/// d_close, a hover card per object, a legend and the sequence's metrics. docs/viewer.md has
+/// the page's scene format.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "opapack/packing/metrics.hpp"
+
+namespace opapack::viz {
+
+/// The scene of one packed sequence, as the page reads it. Container frame: x along the width,
+/// y along the length, z up, metres; poses map the object frame to the container frame.
+///  - container.size_m [W, L, H];
+///  - meshes: one per distinct catalog object, object frame: positions (float32 x, y, z) and
+///    indices (uint32, three per triangle), little-endian, base64;
+///  - objects, in placement order: id, name, mesh (index), properties (flag names), weight_kg,
+///    load_kg (the weight it carries in the final scene), inside, planned_pose and, when the
+///    episode was simulated, settled_pose ({translation_m [3], quaternion_wxyz [4]});
+///  - close_pairs: [a, b, distance_m] for the avoidance pairs within d_close at the end;
+///  - metrics: `metrics` as given; method and title.
+nlohmann::json viewer_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
+                            const packing::MetricsConfig& config, const nlohmann::json& metrics, const std::string& method,
+                            const std::string& title);
+
+/// The page: the viewer template with `scene` and the bundled script inlined.
+std::string viewer_html(const nlohmann::json& scene);
+
+/// Writes viewer_html(scene) atomically.
+/// @throws Error(kOutput) naming the file when it cannot be written.
+void write_viewer_html(const nlohmann::json& scene, const std::filesystem::path& path);
+
+}  // namespace opapack::viz

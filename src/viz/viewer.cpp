@@ -1,0 +1,134 @@
+#include "opapack/viz/viewer.hpp"
+
+#include <bit>
+#include <map>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/packing/property_maps.hpp"
+
+namespace opapack::viz {
+namespace detail {
+extern const char* const kViewerTemplate;
+extern const char* const kViewerBundle;
+}  // namespace detail
+
+namespace {
+
+std::string base64(const void* data, std::size_t size) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  for (std::size_t i = 0; i < size; i += 3) {
+    const unsigned b0 = bytes[i];
+    const unsigned b1 = i + 1 < size ? bytes[i + 1] : 0u;
+    const unsigned b2 = i + 2 < size ? bytes[i + 2] : 0u;
+    const unsigned triple = (b0 << 16) | (b1 << 8) | b2;
+    out += kAlphabet[(triple >> 18) & 63];
+    out += kAlphabet[(triple >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(triple >> 6) & 63] : '=';
+    out += i + 2 < size ? kAlphabet[triple & 63] : '=';
+  }
+  return out;
+}
+
+// The page decodes with typed arrays, which use the machine's byte order: the format is
+// little-endian, as every machine opapack targets.
+static_assert(std::endian::native == std::endian::little, "the viewer's mesh encoding assumes a little-endian host");
+
+nlohmann::json mesh_json(const geometry::TriangleMesh& mesh) {
+  std::vector<float> positions;
+  positions.reserve(mesh.vertices.size() * 3);
+  for (const auto& v : mesh.vertices) {
+    for (int d = 0; d < 3; ++d) positions.push_back(static_cast<float>(v[d]));
+  }
+  std::vector<std::uint32_t> indices;
+  indices.reserve(mesh.faces.size() * 3);
+  for (const auto& f : mesh.faces) {
+    for (const int i : f) indices.push_back(static_cast<std::uint32_t>(i));
+  }
+  return {{"positions", base64(positions.data(), positions.size() * sizeof(float))},
+          {"indices", base64(indices.data(), indices.size() * sizeof(std::uint32_t))}};
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d t = pose.translation();
+  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+// JSON inside a <script> element: "</" would end the element early.
+std::string script_safe(std::string text) {
+  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.replace(at, 2, "<\\/");
+  return text;
+}
+
+
+}  // namespace
+
+nlohmann::json viewer_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
+                            const packing::MetricsConfig& config, const nlohmann::json& metrics, const std::string& method,
+                            const std::string& title) {
+  const auto& placed = episode.final_state.placed();
+  const auto graph = packing::final_support_graph(model, placed, episode.settled, config.contact_tolerance_m);
+  const auto& container = model.config();
+  nlohmann::json meshes = nlohmann::json::array(), objects = nlohmann::json::array();
+  std::map<std::size_t, std::size_t> mesh_of;  // catalog index -> mesh
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const auto& p = placed[i];
+    const packing::ObjectModel& om = model.object(p.placement.object);
+    const catalog::CatalogObject& object = *om.object;
+    auto [slot, added] = mesh_of.try_emplace(p.placement.object, meshes.size());
+    if (added) meshes.push_back(mesh_json(object.mesh));
+    nlohmann::json flags = nlohmann::json::array();
+    for (const auto flag : properties::kAllFlags) {
+      if (object.properties.get(flag)) flags.push_back(std::string(properties::flag_name(flag)));
+    }
+    nlohmann::json entry = {{"id", object.id},
+                            {"name", object.name},
+                            {"mesh", slot->second},
+                            {"properties", flags},
+                            {"weight_kg", om.weight_kg},
+                            {"load_kg", graph.load_kg[i]},
+                            {"inside", p.inside},
+                            {"planned_pose", pose_json(packing::placement_pose(model, p.placement))},
+                            {"settled_pose", nullptr}};
+    if (episode.settled) entry["settled_pose"] = pose_json(p.pose);
+    objects.push_back(std::move(entry));
+  }
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& pair : packing::close_pairs(model, placed, config.close_distance_m)) {
+    if (pair.avoidance_mask != 0) pairs.push_back({pair.a, pair.b, pair.distance_m});
+  }
+  return {{"format", "opapack-viewer-scene"},
+          {"version", 1},
+          {"title", title},
+          {"method", method},
+          {"container", {{"size_m", {container.width_m, container.length_m, container.height_m}}}},
+          {"meshes", meshes},
+          {"objects", objects},
+          {"close_pairs", pairs},
+          {"metrics", metrics}};
+}
+
+std::string viewer_html(const nlohmann::json& scene) {
+  // Cut the template at its two markers first, so text inside the scene is never taken for one.
+  const std::string page = detail::kViewerTemplate;
+  const std::string scene_marker = "/*OPAPACK_SCENE*/", bundle_marker = "/*OPAPACK_BUNDLE*/";
+  const auto scene_at = page.find(scene_marker), bundle_at = page.find(bundle_marker);
+  if (scene_at == std::string::npos || bundle_at == std::string::npos || bundle_at < scene_at) {
+    throw_internal("the viewer template lacks its scene or bundle marker");
+  }
+  const std::string bundle = detail::kViewerBundle;
+  return page.substr(0, scene_at) +
+         script_safe(scene.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) +
+         page.substr(scene_at + scene_marker.size(), bundle_at - scene_at - scene_marker.size()) + bundle +
+         page.substr(bundle_at + bundle_marker.size());
+}
+
+void write_viewer_html(const nlohmann::json& scene, const std::filesystem::path& path) {
+  write_text_file_atomic(path, viewer_html(scene));
+}
+
+}  // namespace opapack::viz
