@@ -36,9 +36,10 @@ find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 find_package(OpenSSL REQUIRED)
 opapack_test(recognition LIBS opapack::recognition opapack::core opapack::catalog ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto)
 opapack_test(eval LIBS opapack::eval)
-# The browser test reads the viewer's screenshot with OpenCV.
+# The viz tests read screenshots and renderings with OpenCV and glTF files with tinygltf's reader.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc)
+find_package(TinyGLTF REQUIRED)
+opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc TinyGLTF::TinyGLTF)
 opapack_test(cli LIBS opapack::eval)
 add_dependencies(test_cli opapack)
 # The learning tests reach OPA-Net through the module's internal headers.

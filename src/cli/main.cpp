@@ -31,6 +31,8 @@
 #include "opapack/learning/policy.hpp"
 #include "opapack/learning/trainer.hpp"
 #include "opapack/viz/svg_plot.hpp"
+#include "opapack/viz/gltf.hpp"
+#include "opapack/viz/render.hpp"
 #include "opapack/viz/viewer.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
@@ -382,24 +384,25 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
 }
 
 struct PackOutputs {
-  std::string json, html;
+  std::string json, html, gltf, png;
 };
 
 int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const PackOutputs& outputs) {
   apply_container(common, run);
   check_output(outputs.json, common.catalogs);
-  check_output(outputs.html, common.catalogs);
+  for (const auto* file : {&outputs.html, &outputs.gltf, &outputs.png}) check_output(*file, common.catalogs);
   const auto cat = load_catalog(common);
   const auto result = eval::run_pack(cat, run, method);
   const std::string& out = outputs.json;
   if (!out.empty()) write_json_file(out, eval::pack_json(cat, result));
+  const auto scene = viz::packed_scene(*result.model, result.episode, run.metrics);
   if (!outputs.html.empty()) {
     const std::string title = method + " on " + run.subset + ", seed " + std::to_string(run.seed) + " (" +
                               (run.physics == "none" ? std::string("no physics") : run.physics) + ")";
-    viz::write_viewer_html(viz::viewer_scene(*result.model, result.episode, run.metrics, eval::metrics_json(result.metrics),
-                                             method, title),
-                           outputs.html);
+    viz::write_viewer_html(viz::viewer_scene(scene, eval::metrics_json(result.metrics), method, title), outputs.html);
   }
+  if (!outputs.gltf.empty()) viz::write_glb(scene, method, eval::metrics_json(result.metrics), outputs.gltf);
+  if (!outputs.png.empty()) viz::write_png(scene, outputs.png);
   const auto& m = result.metrics;
   std::printf("%s on %s (seed %llu): packed %d of %d, compactness %.3f, avoidance %s (%d close pairs), "
               "pressure on fragile %s kg, %.3f ms per decision\n",
@@ -412,7 +415,9 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
                 std::isnan(m.pressure_fragile_contact_kg) ? "n/a" : format_number(m.pressure_fragile_contact_kg, 2).c_str());
   }
   if (!out.empty()) std::printf("wrote %s\n", out.c_str());
-  if (!outputs.html.empty()) std::printf("wrote %s\n", outputs.html.c_str());
+  for (const auto* file : {&outputs.html, &outputs.gltf, &outputs.png}) {
+    if (!file->empty()) std::printf("wrote %s\n", file->c_str());
+  }
   return 0;
 }
 
@@ -500,6 +505,8 @@ int main(int argc, char** argv) {
   pack->add_option("--method", pack_method, "A heuristic (firstfit, dbl, minz, hm), a learned method (irbpp, opa, ...) or name=model.pt")->capture_default_str();
   pack->add_option("--out", pack_outputs.json, "Result JSON file");
   pack->add_option("--html", pack_outputs.html, "Viewer page: one self-contained HTML file (docs/viewer.md)");
+  pack->add_option("--gltf", pack_outputs.gltf, "The packed scene as binary glTF (.glb), names and properties in extras");
+  pack->add_option("--png", pack_outputs.png, "An offscreen rendering of the packed scene (PNG, 1200 x 900)");
 
   eval::EvalConfig eval_config;
   std::string eval_methods = "firstfit,dbl,minz,hm", eval_out;

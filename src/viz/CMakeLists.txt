@@ -31,6 +31,13 @@ add_custom_command(
   DEPENDS ${web_source}/viewer.html ${web_build}/viewer.bundle.js ${PROJECT_SOURCE_DIR}/cmake/EmbedViewer.cmake
   VERBATIM)
 
+# glTF export with tinygltf; offscreen rendering with Mesa's OSMesa, written as PNG by OpenCV.
+find_package(TinyGLTF REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 opapack_module(viz
-  SOURCES svg_plot.cpp viewer.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
-  PUBLIC_DEPS opapack::packing)
+  SOURCES svg_plot.cpp scene.cpp viewer.cpp gltf.cpp render.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+  PUBLIC_DEPS opapack::packing
+  PRIVATE_DEPS TinyGLTF::TinyGLTF ${OSMESA_LIBRARY} opencv_imgcodecs opencv_imgproc)
+target_include_directories(opapack_viz SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})

@@ -1,11 +1,9 @@
 #include "opapack/viz/viewer.hpp"
 
 #include <bit>
-#include <map>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
-#include "opapack/packing/property_maps.hpp"
 
 namespace opapack::viz {
 namespace detail {
@@ -67,45 +65,27 @@ std::string script_safe(std::string text) {
 
 }  // namespace
 
-nlohmann::json viewer_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
-                            const packing::MetricsConfig& config, const nlohmann::json& metrics, const std::string& method,
+nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metrics, const std::string& method,
                             const std::string& title) {
-  const auto& placed = episode.final_state.placed();
-  const auto graph = packing::final_support_graph(model, placed, episode.settled, config.contact_tolerance_m);
-  const auto& container = model.config();
-  nlohmann::json meshes = nlohmann::json::array(), objects = nlohmann::json::array();
-  std::map<std::size_t, std::size_t> mesh_of;  // catalog index -> mesh
-  for (std::size_t i = 0; i < placed.size(); ++i) {
-    const auto& p = placed[i];
-    const packing::ObjectModel& om = model.object(p.placement.object);
-    const catalog::CatalogObject& object = *om.object;
-    auto [slot, added] = mesh_of.try_emplace(p.placement.object, meshes.size());
-    if (added) meshes.push_back(mesh_json(object.mesh));
-    nlohmann::json flags = nlohmann::json::array();
-    for (const auto flag : properties::kAllFlags) {
-      if (object.properties.get(flag)) flags.push_back(std::string(properties::flag_name(flag)));
-    }
-    nlohmann::json entry = {{"id", object.id},
-                            {"name", object.name},
-                            {"mesh", slot->second},
-                            {"properties", flags},
-                            {"weight_kg", om.weight_kg},
-                            {"load_kg", graph.load_kg[i]},
-                            {"inside", p.inside},
-                            {"planned_pose", pose_json(packing::placement_pose(model, p.placement))},
-                            {"settled_pose", nullptr}};
-    if (episode.settled) entry["settled_pose"] = pose_json(p.pose);
-    objects.push_back(std::move(entry));
+  nlohmann::json meshes = nlohmann::json::array(), objects = nlohmann::json::array(), pairs = nlohmann::json::array();
+  for (const auto* mesh : scene.meshes) meshes.push_back(mesh_json(*mesh));
+  for (const auto& o : scene.objects) {
+    objects.push_back({{"id", o.id},
+                       {"name", o.name},
+                       {"mesh", o.mesh},
+                       {"properties", o.properties},
+                       {"weight_kg", o.weight_kg},
+                       {"load_kg", o.load_kg},
+                       {"inside", o.inside},
+                       {"planned_pose", pose_json(o.planned_pose)},
+                       {"settled_pose", o.settled_pose ? pose_json(*o.settled_pose) : nlohmann::json(nullptr)}});
   }
-  nlohmann::json pairs = nlohmann::json::array();
-  for (const auto& pair : packing::close_pairs(model, placed, config.close_distance_m)) {
-    if (pair.avoidance_mask != 0) pairs.push_back({pair.a, pair.b, pair.distance_m});
-  }
+  for (const auto& pair : scene.close_avoidance_pairs) pairs.push_back({pair.a, pair.b, pair.distance_m});
   return {{"format", "opapack-viewer-scene"},
           {"version", 1},
           {"title", title},
           {"method", method},
-          {"container", {{"size_m", {container.width_m, container.length_m, container.height_m}}}},
+          {"container", {{"size_m", scene.container_m}}},
           {"meshes", meshes},
           {"objects", objects},
           {"close_pairs", pairs},

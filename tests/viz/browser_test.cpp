@@ -44,7 +44,7 @@ TEST(Browser, ViewerPageRendersAPackingWithoutErrors) {
   const auto episode = packing::run_episode(model, packing::make_sequence(pool, 40, rng), *policy, simulator);
   ASSERT_GT(episode.final_state.placed().size(), 5u);
   test::TempDir dir;
-  write_viewer_html(viewer_scene(model, episode, {}, {{"objects_packed", episode.final_state.placed().size()}}, "hm", "browser test"),
+  write_viewer_html(viewer_scene(packed_scene(model, episode, {}), {{"objects_packed", episode.final_state.placed().size()}}, "hm", "browser test"),
                     dir / "view.html");
   const std::string url = "file://" + (dir / "view.html").string();
 

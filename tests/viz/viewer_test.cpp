@@ -4,9 +4,8 @@
 
 #include <cstring>
 
-#include "opapack/packing/runner.hpp"
+#include "knife_and_towel.hpp"
 #include "opapack/viz/viewer.hpp"
-#include "test_support.hpp"
 
 namespace opapack::viz {
 namespace {
@@ -28,41 +27,9 @@ std::string decode_base64(const std::string& text) {
   return out;
 }
 
-properties::Properties with(properties::Flag flag) {
-  properties::Properties p;
-  p.set(flag, true);
-  p.density_level = 2;
-  return p;
-}
-
-// A knife (sharp) with a towel (soft) on it and a second knife beside them, in a 10 cm box.
-struct KnifeAndTowel {
-  catalog::Catalog catalog;
-  std::unique_ptr<packing::PackingModel> model;
-  std::unique_ptr<packing::EpisodeResult> episode_;
-  const packing::EpisodeResult& episode() const { return *episode_; }
-  KnifeAndTowel() {
-    catalog.add(test::box_object("knife", {0.04, 0.04, 0.02}, with(properties::Flag::kSharp)));
-    catalog.add(test::box_object("towel </script> cloth", {0.04, 0.04, 0.01}, with(properties::Flag::kSoft)));
-    packing::ContainerConfig c;
-    c.width_m = c.length_m = c.height_m = 0.10;
-    model = std::make_unique<packing::PackingModel>(catalog, c, std::vector<std::size_t>{}, 1);
-    packing::PackingState state(*model, {0, 1, 0}, 3);
-    const auto place = [&](std::size_t object, int x, int y) {
-      const auto& maps = model->object(object).orientations[0].maps;
-      const packing::Placement p{object, 0, x, y, packing::placement_height(state.heightmap(), state.ny(), maps, x, y)};
-      state.apply(*model, p);
-    };
-    place(0, 0, 0);
-    place(1, 0, 0);
-    place(0, 6, 6);
-    episode_ = std::make_unique<packing::EpisodeResult>(packing::EpisodeResult{.final_state = state, .placements = {}, .decision_ms = {}, .settled = std::nullopt});
-  }
-};
-
 TEST(Viewer, SceneHoldsObjectsMeshesLoadsAndTheCloseAvoidancePairs) {
   KnifeAndTowel s;
-  const auto scene = viewer_scene(*s.model, s.episode(), {}, {{"compactness", 0.1}}, "hm", "two knives and a towel");
+  const auto scene = viewer_scene(packed_scene(*s.model, s.episode(), {}), {{"compactness", 0.1}}, "hm", "two knives and a towel");
   EXPECT_EQ(scene.at("format"), "opapack-viewer-scene");
   EXPECT_EQ(scene.at("container").at("size_m"), nlohmann::json({0.10, 0.10, 0.10}));
   ASSERT_EQ(scene.at("objects").size(), 3u);
@@ -106,7 +73,7 @@ TEST(Viewer, SceneHoldsObjectsMeshesLoadsAndTheCloseAvoidancePairs) {
 
 TEST(Viewer, PageInlinesTheSceneAndThreeJsAndNeedsNoNetwork) {
   KnifeAndTowel s;
-  const auto scene = viewer_scene(*s.model, s.episode(), {}, {{"compactness", 0.1}}, "hm", "a title");
+  const auto scene = viewer_scene(packed_scene(*s.model, s.episode(), {}), {{"compactness", 0.1}}, "hm", "a title");
   const std::string page = viewer_html(scene);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(page.find("Three.js Authors"), std::string::npos);  // the bundled library's licence

@@ -11,12 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "opapack/packing/metrics.hpp"
+#include "opapack/viz/scene.hpp"
 
 namespace opapack::viz {
 
-/// The scene of one packed sequence, as the page reads it. Container frame: x along the width,
-/// y along the length, z up, metres; poses map the object frame to the container frame.
+/// The scene as the page reads it (scene.hpp has the frames):
 ///  - container.size_m [W, L, H];
 ///  - meshes: one per distinct catalog object, object frame: positions (float32 x, y, z) and
 ///    indices (uint32, three per triangle), little-endian, base64;
@@ -25,8 +24,7 @@ namespace opapack::viz {
 ///    episode was simulated, settled_pose ({translation_m [3], quaternion_wxyz [4]});
 ///  - close_pairs: [a, b, distance_m] for the avoidance pairs within d_close at the end;
 ///  - metrics: `metrics` as given; method and title.
-nlohmann::json viewer_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
-                            const packing::MetricsConfig& config, const nlohmann::json& metrics, const std::string& method,
+nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metrics, const std::string& method,
                             const std::string& title);
 
 /// The page: the viewer template with `scene` and the bundled script inlined.
