@@ -12,7 +12,7 @@ packages=(
   libopencv-dev
   wordnet-base wordnet-dev
   libcpp-httplib-dev libssl-dev
-  libtinygltf-dev libosmesa6-dev
+  libtinygltf-dev libosmesa6-dev librsvg2-dev
   libtorch-dev libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   nodejs

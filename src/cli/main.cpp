@@ -23,6 +23,7 @@
 #include "opapack/core/rng.hpp"
 #include "opapack/core/version.hpp"
 #include "opapack/eval/evaluation.hpp"
+#include "opapack/eval/experiment.hpp"
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
@@ -442,6 +443,18 @@ int cmd_eval(const CommonOptions& common, eval::EvalConfig config, const std::st
   return 0;
 }
 
+int cmd_experiment(const CommonOptions& common, eval::ExperimentConfig config) {
+  apply_container(common, config.run);
+  const auto cat = load_catalog(common);
+  const auto result = eval::run_experiment(cat, config);
+  eval::write_experiment(result);
+  std::fputs(eval::experiment_markdown(result).c_str(), stdout);
+  const auto base = config.out / config.name;
+  std::printf("\n%s in %.1f s (%zu sequence results read back from an earlier run)\nwrote %s.{md,csv,json,svg,png}\n",
+              config.name.c_str(), result.wall_s, result.resumed_sequences, base.string().c_str());
+  return 0;
+}
+
 struct TrainOptions {
   std::string method = "opa";
   double theta = std::numeric_limits<double>::quiet_NaN(), lambda = theta, beta = theta;
@@ -516,6 +529,26 @@ int main(int argc, char** argv) {
   evaluate->add_option("--sequences", eval_config.sequences, "Number of sequences")->capture_default_str();
   evaluate->add_option("--workers", eval_config.workers, "Threads (0: one per core)")->capture_default_str();
   evaluate->add_option("--out", eval_out, "Report JSON file");
+
+  eval::ExperimentConfig experiment_config;
+  std::string experiment_names;
+  for (const auto& e : eval::experiments()) experiment_names += (experiment_names.empty() ? "" : ", ") + e.name;
+  auto* experiment = app.add_subcommand("experiment", "Run one of the paper's experiments (resumable) and write its table and plots");
+  experiment->add_option("name", experiment_config.name, "Experiment: " + experiment_names)->required();
+  add_catalog_option(*experiment, common);
+  experiment->add_option("--sequences", experiment_config.sequences, "Sequences per subset")->capture_default_str();
+  experiment->add_option("--seed", experiment_config.seed, "Seed of the sequence generator")->capture_default_str();
+  experiment->add_option("--out", experiment_config.out, "Folder for records, tables and plots (a killed run resumes from it)")->required();
+  experiment->add_option("--workers", experiment_config.workers, "Threads (0: one per core)")->capture_default_str();
+  experiment->add_option("--methods", experiment_config.methods, "Methods instead of the experiment's own (comma-separated)")
+      ->delimiter(',');
+  experiment->add_option("--sequence-length", experiment_config.run.sequence_length, "Objects per sequence")->capture_default_str();
+  experiment->add_option("--buffer", experiment_config.run.episode.buffer_size, "Objects visible at once (k)")->capture_default_str();
+  experiment->add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
+      ->delimiter(',')->expected(3)->capture_default_str();
+  experiment->add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
+  experiment->add_option("--models", experiment_config.run.models_dir, "Folder of the learned methods' models")
+      ->default_str(learning::default_models_dir().string());
 
   learning::TrainConfig train_config;
   TrainOptions train_options;
@@ -617,6 +650,7 @@ int main(int argc, char** argv) {
     }
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_outputs);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);
+    if (*experiment) return cmd_experiment(common, experiment_config);
     if (*trainer) return cmd_train(common, train_config, train_options, argc, argv);
     if (*plot_training) return cmd_plot_training(plot_runs, plot_out);
     if (*list) return cmd_catalog_list(common, list_subset);

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <thread>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 #include "opapack/core/parallel.hpp"
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
@@ -87,7 +89,9 @@ void check_objects_fit(const packing::PackingModel& model, const std::string& su
   throw_usage(std::string("container ") + size + " is too small for every object of subset '" + subset + "'");
 }
 
-MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMetrics> rows) {
+}  // namespace
+
+MethodSummary summarise_method(const std::string& name, std::vector<packing::SequenceMetrics> rows) {
   MethodSummary s;
   s.name = name;
   double pressure = 0, contact = 0, decision_total = 0;
@@ -121,6 +125,8 @@ MethodSummary summarise(const std::string& name, std::vector<packing::SequenceMe
   s.per_sequence = std::move(rows);
   return s;
 }
+
+namespace {
 
 json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
 
@@ -165,7 +171,7 @@ json machine_json() {
   return {{"host", host}, {"cores", std::thread::hardware_concurrency()}, {"compiler", "g++ " __VERSION__}};
 }
 
-EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config) {
+EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config, const EvalHooks& hooks) {
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
@@ -192,18 +198,31 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   std::vector<std::vector<json>> poses(config.methods.size(), std::vector<json>(physics ? config.sequences : 0));
   ProgressBar bar(config.sequences * config.methods.size(), "eval sequences x methods",
                   config.progress && ProgressBar::stderr_is_terminal());
+  std::mutex finished_mutex;
   parallel_for(config.sequences, workers, [&](std::size_t i, std::size_t w) {
-    const auto sequence = make_run_sequence(catalog, config.run, i);
+    std::optional<std::vector<std::size_t>> sequence;
     for (std::size_t m = 0; m < config.methods.size(); ++m) {
-      const auto episode = packing::run_episode(*model, sequence, *policies[w][m], *simulators[w], config.run.episode);
+      if (hooks.known) {
+        if (auto known = hooks.known(m, i)) {
+          rows[m][i] = *known;
+          bar.tick();
+          continue;
+        }
+      }
+      if (!sequence) sequence = make_run_sequence(catalog, config.run, i);
+      const auto episode = packing::run_episode(*model, *sequence, *policies[w][m], *simulators[w], config.run.episode);
       rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
       if (physics) poses[m][i] = poses_json(catalog, episode.final_state);
+      if (hooks.finished) {
+        std::lock_guard lock(finished_mutex);
+        hooks.finished(m, i, rows[m][i]);
+      }
       bar.tick();
     }
   });
   bar.finish();
   for (std::size_t m = 0; m < config.methods.size(); ++m) {
-    report.methods.push_back(summarise(policies[0][m]->name(), std::move(rows[m])));
+    report.methods.push_back(summarise_method(policies[0][m]->name(), std::move(rows[m])));
     report.methods.back().settled_poses = std::move(poses[m]);
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -225,6 +244,34 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"decisions", m.decisions},
           {"fallen", m.fallen},
           {"moved", m.moved}};
+}
+
+packing::SequenceMetrics metrics_from_json(const json& j, const std::string& source) {
+  const auto number = [&](const char* key) {
+    const auto& v = json_member(j, key, source, "metrics");
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();  // NaN is written as null
+    if (!v.is_number()) throw_input(source, std::string("field 'metrics.") + key + "' is not a number: " + v.dump());
+    return v.get<double>();
+  };
+  const auto count = [&](const char* key) { return static_cast<int>(number(key)); };
+  packing::SequenceMetrics m;
+  m.compactness = number("compactness");
+  m.objects_packed = count("objects_packed");
+  m.sequence_length = count("sequence_length");
+  m.close_pairs = count("close_pairs");
+  m.close_avoidance_pairs = count("close_avoidance_pairs");
+  const auto& ok = json_member(j, "avoidance_ok", source, "metrics");
+  if (!ok.is_boolean()) throw_input(source, "field 'metrics.avoidance_ok' is not true or false: " + ok.dump());
+  m.avoidance_ok = ok.get<bool>();
+  m.fragile_packed = count("fragile_packed");
+  m.pressure_fragile_kg = number("pressure_fragile_kg");
+  m.max_load_fragile_kg = number("max_load_fragile_kg");
+  m.pressure_fragile_contact_kg = number("pressure_fragile_contact_kg");
+  m.decision_ms = number("decision_ms");
+  m.decisions = count("decisions");
+  m.fallen = count("fallen");
+  m.moved = count("moved");
+  return m;
 }
 
 json report_json(const EvalReport& report) {

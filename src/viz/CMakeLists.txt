@@ -36,8 +36,11 @@ find_package(TinyGLTF REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# Plots are drawn once, as SVG; librsvg rasterises them to PNG.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 opapack_module(viz
-  SOURCES svg_plot.cpp scene.cpp viewer.cpp gltf.cpp render.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+  SOURCES svg_plot.cpp svg_raster.cpp scene.cpp viewer.cpp gltf.cpp render.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
   PUBLIC_DEPS opapack::packing
-  PRIVATE_DEPS TinyGLTF::TinyGLTF ${OSMESA_LIBRARY} opencv_imgcodecs opencv_imgproc)
+  PRIVATE_DEPS TinyGLTF::TinyGLTF ${OSMESA_LIBRARY} opencv_imgcodecs opencv_imgproc PkgConfig::RSVG)
 target_include_directories(opapack_viz SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})

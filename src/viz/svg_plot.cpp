@@ -59,16 +59,53 @@ struct Range {
   }
 };
 
+struct PanelBox {
+  double ox, oy;          // the panel's corner
+  double x0, x1, y0, y1;  // the plot area: x0..x1 left to right, y0 (bottom) .. y1 (top)
+};
+
+// The panel's title, frame, y ticks with grid lines, and axis labels.
+void draw_frame(std::string& svg, const PanelBox& b, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const Range& ry) {
+  const auto sy = [&](double v) { return b.y0 - (v - ry.lo) / (ry.hi - ry.lo) * (b.y0 - b.y1); };
+  svg += "<text x=\"" + coordinate((b.x0 + b.x1) / 2) + "\" y=\"" + coordinate(b.oy + 20) + "\" text-anchor=\"middle\" font-size=\"13\">" +
+         escape(title) + "</text>\n";
+  svg += "<rect x=\"" + coordinate(b.x0) + "\" y=\"" + coordinate(b.y1) + "\" width=\"" + coordinate(b.x1 - b.x0) + "\" height=\"" +
+         coordinate(b.y0 - b.y1) + "\" fill=\"none\" stroke=\"#888\"/>\n";
+  for (int t = 0; t <= 4; ++t) {
+    const double vy = ry.lo + (ry.hi - ry.lo) * t / 4.0;
+    svg += "<line x1=\"" + coordinate(b.x0 - 4) + "\" y1=\"" + coordinate(sy(vy)) + "\" x2=\"" + coordinate(b.x1) + "\" y2=\"" +
+           coordinate(sy(vy)) + "\" stroke=\"#eee\"/><text x=\"" + coordinate(b.x0 - 6) + "\" y=\"" + coordinate(sy(vy) + 4) +
+           "\" text-anchor=\"end\">" + number(vy) + "</text>\n";
+  }
+  svg += "<text x=\"" + coordinate((b.x0 + b.x1) / 2) + "\" y=\"" + coordinate(b.y0 + 32) + "\" text-anchor=\"middle\">" +
+         escape(x_label) + "</text>\n";
+  svg += "<text transform=\"translate(" + coordinate(b.ox + 14) + " " + coordinate((b.y0 + b.y1) / 2) +
+         ") rotate(-90)\" text-anchor=\"middle\">" + escape(y_label) + "</text>\n";
+}
+
+void draw_legend_entry(std::string& svg, const PanelBox& b, std::size_t index, const char* colour, const std::string& name) {
+  const double ly = b.y1 + 14 + 14 * static_cast<double>(index);
+  svg += "<line x1=\"" + coordinate(b.x0 + 8) + "\" y1=\"" + coordinate(ly - 4) + "\" x2=\"" + coordinate(b.x0 + 24) + "\" y2=\"" +
+         coordinate(ly - 4) + "\" stroke=\"" + colour + "\" stroke-width=\"6\"/><text x=\"" + coordinate(b.x0 + 28) + "\" y=\"" +
+         coordinate(ly) + "\">" + escape(name) + "</text>\n";
+}
+
+std::string svg_header(double width, double height, const std::string& title) {
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + coordinate(width) + "\" height=\"" + coordinate(height) +
+                    "\" viewBox=\"0 0 " + coordinate(width) + " " + coordinate(height) +
+                    "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + coordinate(width / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + escape(title) + "</text>\n";
+  return svg;
+}
+
 }  // namespace
 
 std::string svg_panels(const std::vector<Panel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
   const double width = kPanelWidth * columns, height = kTitle + kPanelHeight * std::max(rows, 1);
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + coordinate(width) + "\" height=\"" + coordinate(height) +
-                    "\" viewBox=\"0 0 " + coordinate(width) + " " + coordinate(height) +
-                    "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + coordinate(width / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + escape(title) + "</text>\n";
+  std::string svg = svg_header(width, height, title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& panel = panels[p];
     const double ox = kPanelWidth * static_cast<double>(p % static_cast<std::size_t>(columns));
@@ -87,23 +124,15 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
     ry.settle();
     auto sx = [&](double v) { return x0 + (v - rx.lo) / (rx.hi - rx.lo) * (x1 - x0); };
     auto sy = [&](double v) { return y0 - (v - ry.lo) / (ry.hi - ry.lo) * (y0 - y1); };
-    svg += "<g>\n<text x=\"" + coordinate((x0 + x1) / 2) + "\" y=\"" + coordinate(oy + 20) + "\" text-anchor=\"middle\" font-size=\"13\">" +
-           escape(panel.title) + "</text>\n";
-    svg += "<rect x=\"" + coordinate(x0) + "\" y=\"" + coordinate(y1) + "\" width=\"" + coordinate(x1 - x0) + "\" height=\"" +
-           coordinate(y0 - y1) + "\" fill=\"none\" stroke=\"#888\"/>\n";
+    svg += "<g>\n";
+    const PanelBox box{ox, oy, x0, x1, y0, y1};
+    draw_frame(svg, box, panel.title, panel.x_label, panel.y_label, ry);
     for (int t = 0; t <= 4; ++t) {
-      const double vx = rx.lo + (rx.hi - rx.lo) * t / 4.0, vy = ry.lo + (ry.hi - ry.lo) * t / 4.0;
+      const double vx = rx.lo + (rx.hi - rx.lo) * t / 4.0;
       svg += "<line x1=\"" + coordinate(sx(vx)) + "\" y1=\"" + coordinate(y0) + "\" x2=\"" + coordinate(sx(vx)) + "\" y2=\"" +
              coordinate(y0 + 4) + "\" stroke=\"#888\"/><text x=\"" + coordinate(sx(vx)) + "\" y=\"" + coordinate(y0 + 16) +
              "\" text-anchor=\"middle\">" + number(vx) + "</text>\n";
-      svg += "<line x1=\"" + coordinate(x0 - 4) + "\" y1=\"" + coordinate(sy(vy)) + "\" x2=\"" + coordinate(x1) + "\" y2=\"" +
-             coordinate(sy(vy)) + "\" stroke=\"#eee\"/><text x=\"" + coordinate(x0 - 6) + "\" y=\"" + coordinate(sy(vy) + 4) +
-             "\" text-anchor=\"end\">" + number(vy) + "</text>\n";
     }
-    svg += "<text x=\"" + coordinate((x0 + x1) / 2) + "\" y=\"" + coordinate(y0 + 32) + "\" text-anchor=\"middle\">" +
-           escape(panel.x_label) + "</text>\n";
-    svg += "<text transform=\"translate(" + coordinate(ox + 14) + " " + coordinate((y0 + y1) / 2) +
-           ") rotate(-90)\" text-anchor=\"middle\">" + escape(panel.y_label) + "</text>\n";
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
       const char* colour = kColours[s % (sizeof kColours / sizeof kColours[0])];
@@ -116,10 +145,58 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
         points += coordinate(sy(series.y[i]));
       }
       svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) + "\" stroke-width=\"1.5\" points=\"" + points + "\"/>\n";
-      const double ly = y1 + 14 + 14 * static_cast<double>(s);
-      svg += "<line x1=\"" + coordinate(x0 + 8) + "\" y1=\"" + coordinate(ly - 4) + "\" x2=\"" + coordinate(x0 + 24) + "\" y2=\"" +
-             coordinate(ly - 4) + "\" stroke=\"" + colour + "\" stroke-width=\"2\"/><text x=\"" + coordinate(x0 + 28) + "\" y=\"" +
-             coordinate(ly) + "\">" + escape(series.name) + "</text>\n";
+      draw_legend_entry(svg, box, s, colour, series.name);
+    }
+    svg += "</g>\n";
+  }
+  svg += "</svg>\n";
+  return svg;
+}
+
+std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, const std::string& title) {
+  if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
+  const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
+  const double width = kPanelWidth * columns, height = kTitle + kPanelHeight * std::max(rows, 1);
+  std::string svg = svg_header(width, height, title);
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const BarPanel& panel = panels[p];
+    for (const BarSeries& series : panel.series) {
+      if (series.values.size() != panel.groups.size()) {
+        throw_usage("plot: bars '" + series.name + "' have " + std::to_string(series.values.size()) + " values for " +
+                    std::to_string(panel.groups.size()) + " groups");
+      }
+    }
+    const double ox = kPanelWidth * static_cast<double>(p % static_cast<std::size_t>(columns));
+    const double oy = kTitle + kPanelHeight * static_cast<double>(p / static_cast<std::size_t>(columns));
+    const PanelBox box{ox, oy, ox + kLeft, ox + kPanelWidth - kRight, oy + kPanelHeight - kBottom, oy + kTop};
+    Range ry;
+    ry.add(0.0);  // bars start at zero
+    for (const BarSeries& series : panel.series) {
+      for (const double v : series.values) ry.add(v);
+    }
+    ry.settle();
+    ry.hi += (ry.hi - ry.lo) * 0.1 * static_cast<double>(panel.series.size());  // room for the legend
+    const auto sy = [&](double v) { return box.y0 - (v - ry.lo) / (ry.hi - ry.lo) * (box.y0 - box.y1); };
+    svg += "<g>\n";
+    draw_frame(svg, box, panel.title, "", panel.y_label, ry);
+    const double group_width = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(panel.groups.size(), 1));
+    const double bar_width = group_width * 0.8 / static_cast<double>(std::max<std::size_t>(panel.series.size(), 1));
+    for (std::size_t g = 0; g < panel.groups.size(); ++g) {
+      const double gx = box.x0 + group_width * static_cast<double>(g);
+      svg += "<text x=\"" + coordinate(gx + group_width / 2) + "\" y=\"" + coordinate(box.y0 + 16) + "\" text-anchor=\"middle\">" +
+             escape(panel.groups[g]) + "</text>\n";
+      for (std::size_t b = 0; b < panel.series.size(); ++b) {
+        const double v = panel.series[b].values[g];
+        if (!std::isfinite(v)) continue;  // no value: no bar
+        const double x = gx + group_width * 0.1 + bar_width * static_cast<double>(b);
+        const double top = std::min(sy(v), sy(0.0)), bottom = std::max(sy(v), sy(0.0));
+        svg += "<rect x=\"" + coordinate(x) + "\" y=\"" + coordinate(top) + "\" width=\"" + coordinate(bar_width * 0.92) + "\" height=\"" +
+               coordinate(bottom - top) + "\" fill=\"" + kColours[b % (sizeof kColours / sizeof kColours[0])] + "\"><title>" +
+               escape(panel.series[b].name + " " + panel.groups[g] + ": " + number(v)) + "</title></rect>\n";
+      }
+    }
+    for (std::size_t b = 0; b < panel.series.size(); ++b) {
+      draw_legend_entry(svg, box, b, kColours[b % (sizeof kColours / sizeof kColours[0])], panel.series[b].name);
     }
     svg += "</g>\n";
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,8 +89,18 @@ std::uint64_t sequence_seed(std::uint64_t seed, std::size_t index);
 /// The object sequence for a run's sequence `index` (catalog indices).
 std::vector<std::size_t> make_run_sequence(const catalog::Catalog& catalog, const RunConfig& config, std::size_t index);
 
+/// Lets a caller persist and resume an evaluation one sequence at a time. Both are optional.
+struct EvalHooks {
+  /// The metrics of (method, sequence) when they are already known: that episode is not run.
+  std::function<std::optional<packing::SequenceMetrics>(std::size_t method, std::size_t index)> known;
+  /// Called once per episode run, from the worker threads, one call at a time.
+  std::function<void(std::size_t method, std::size_t index, const packing::SequenceMetrics&)> finished;
+};
+
 /// Runs every method on `sequences` sequences. @throws Error(kUsage) for a bad config or method.
-EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config);
+EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config, const EvalHooks& hooks = {});
+/// Summary of one method's per-sequence rows (the means of EvalReport).
+MethodSummary summarise_method(const std::string& name, std::vector<packing::SequenceMetrics> rows);
 /// The report as JSON: methods.<name>.{compactness, avoidance_accuracy, pressure_fragile_kg,
 /// objects_packed, decision_ms, ..., sequences: [...]}, config, seed, commit, host.
 nlohmann::json report_json(const EvalReport& report);
@@ -106,6 +117,8 @@ struct PackResult {
 };
 /// Packs sequence 0 of `config` with one method.
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method);
+/// The inverse of metrics_json. @throws Error(kInput) naming `source` and the field.
+packing::SequenceMetrics metrics_from_json(const nlohmann::json& j, const std::string& source);
 /// Every placement (object id, orientation, cells, metres, pose) and the metrics.
 nlohmann::json pack_json(const catalog::Catalog& catalog, const PackResult& result);
 

@@ -25,6 +25,28 @@ struct Panel {
 /// @throws Error(kUsage) when columns < 1 or a series' x and y differ in length.
 std::string svg_panels(const std::vector<Panel>& panels, int columns, const std::string& title);
 
+struct BarSeries {
+  std::string name;
+  std::vector<double> values;  ///< one per group; NaN: no bar
+};
+
+struct BarPanel {
+  std::string title, y_label;
+  std::vector<std::string> groups;  ///< categories along x (methods, say)
+  std::vector<BarSeries> series;    ///< bars side by side within each group
+};
+
+/// Grouped bar charts in a grid of `columns`, bars from zero, with y ticks and a legend; each
+/// bar carries its value as a tooltip.
+/// @throws Error(kUsage) when columns < 1 or a series has not one value per group.
+std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, const std::string& title);
+
+/// Rasterises an SVG document (librsvg and cairo) to a PNG file, atomically, at `scale` times
+/// its size in pixels.
+/// @throws Error(kUsage) for a scale outside (0, 8]; Error(kOutput) naming the file when it
+/// cannot be written; Error(kInternal) when the SVG does not parse.
+void write_svg_as_png(const std::string& svg, const std::filesystem::path& path, double scale = 2.0);
+
 /// Training curves of runs (label, folder with metrics.csv; docs/learning.md) against
 /// environment steps: return, compactness, avoidance ok and fragile objects loaded per episode.
 /// @throws Error(kInput) naming the file for a missing file or column.

@@ -1,0 +1,384 @@
+#include "opapack/eval/experiment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
+#include "opapack/core/version.hpp"
+#include "opapack/viz/svg_plot.hpp"
+
+namespace opapack::eval {
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kPaperSubsets = {"kitchen", "hardware_stationery", "daily_necessities"};
+
+PaperFigure paper(double compactness, double avoidance, double pressure) { return {compactness, avoidance, pressure}; }
+
+std::string percent(double share) {
+  if (std::isnan(share)) return "";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f%%", share * 100.0);
+  return text;
+}
+
+std::string fixed(double v, int decimals) {
+  if (std::isnan(v)) return "";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+json number_or_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+const PaperFigure* paper_figure(const ExperimentSpec& spec, const std::string& subset, const std::string& method) {
+  for (const auto& [key, figure] : spec.paper) {
+    if (key.first == subset && key.second == method) return &figure;
+  }
+  return nullptr;
+}
+
+// What must match for a run to resume another: everything that changes the sequences or metrics.
+json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
+  const auto& k = c.run.container;
+  return {{"experiment", spec.name},
+          {"sequences", c.sequences},
+          {"seed", c.seed},
+          {"sequence_length", c.run.sequence_length},
+          {"buffer_size", c.run.episode.buffer_size},
+          {"close_distance_m", c.run.metrics.close_distance_m},
+          {"container", {k.width_m, k.length_m, k.height_m, k.cell_m}},
+          {"methods", spec.methods},
+          {"subsets", spec.subsets},
+          {"physics", spec.physics},
+          {"models_dir", c.run.models_dir.string()}};
+}
+
+void check_same_run(const std::filesystem::path& file, const json& recorded, const json& wanted) {
+  for (const auto& [key, value] : wanted.items()) {
+    if (!recorded.contains(key) || recorded[key] != value) {
+      throw_usage(file.string() + ": this folder holds a run with " + key + " = " +
+                  (recorded.contains(key) ? recorded[key].dump() : std::string("(none)")) + ", not " + value.dump() +
+                  "; choose another --out or the same settings to resume it");
+    }
+  }
+}
+
+// Per-sequence records of one subset: "method index metrics" lines, appended as they finish.
+class SequenceLog {
+ public:
+  SequenceLog(std::filesystem::path path, const std::vector<std::string>& methods) : path_(std::move(path)) {
+    std::ifstream in(path_);
+    std::string line;
+    std::size_t number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      json row;
+      try {
+        row = json::parse(line);
+      } catch (const json::exception&) {
+        continue;  // a line cut short by a kill: that sequence runs again
+      }
+      const std::string source = path_.string() + " line " + std::to_string(number);
+      const auto& method = json_member(row, "method", source, "record");
+      const auto it = std::find(methods.begin(), methods.end(), method.is_string() ? method.get<std::string>() : "");
+      if (it == methods.end()) throw_input(source, "method " + method.dump() + " is not one of this experiment's");
+      const auto& index = json_member(row, "index", source, "record");
+      if (!index.is_number_unsigned()) throw_input(source, "field 'record.index' is not a count: " + index.dump());
+      known_[{static_cast<std::size_t>(it - methods.begin()), index.get<std::size_t>()}] =
+          metrics_from_json(json_member(row, "metrics", source, "record"), source);
+    }
+    const bool cut_short = std::filesystem::exists(path_) && std::filesystem::file_size(path_) > 0 &&
+                           [&] {
+                             std::ifstream tail(path_, std::ios::binary);
+                             tail.seekg(-1, std::ios::end);
+                             return tail.get() != '\n';
+                           }();
+    out_.open(path_, std::ios::app);
+    if (!out_) throw_output(path_.string(), "cannot append to it");
+    if (cut_short) out_ << '\n';  // end the line a kill cut short, so the next record starts on its own
+  }
+  std::optional<packing::SequenceMetrics> known(std::size_t method, std::size_t index) const {
+    const auto it = known_.find({method, index});
+    if (it == known_.end()) return std::nullopt;
+    return it->second;
+  }
+  std::size_t size() const { return known_.size(); }
+  void append(const std::string& method, std::size_t index, const packing::SequenceMetrics& m) {
+    out_ << json{{"method", method}, {"index", index}, {"metrics", metrics_json(m)}}.dump() << '\n';
+    out_.flush();
+    if (!out_) throw_output(path_.string(), "cannot append to it");
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::map<std::pair<std::size_t, std::size_t>, packing::SequenceMetrics> known_;
+  std::ofstream out_;
+};
+
+MethodSummary mean_over(const std::string& method, const std::vector<const MethodSummary*>& rows) {
+  MethodSummary s;
+  s.name = method;
+  const auto n = static_cast<double>(rows.size());
+  for (const auto* r : rows) {
+    s.compactness += r->compactness / n;
+    s.avoidance_accuracy += r->avoidance_accuracy / n;
+    s.pressure_fragile_kg += r->pressure_fragile_kg / n;
+    s.pressure_fragile_contact_kg += r->pressure_fragile_contact_kg / n;
+    s.objects_packed += r->objects_packed / n;
+    s.decision_ms += r->decision_ms / n;
+    s.close_avoidance_pairs += r->close_avoidance_pairs / n;
+    s.fallen += r->fallen / n;
+    s.moved += r->moved / n;
+    s.sequences_with_fragile += r->sequences_with_fragile;
+  }
+  return s;
+}
+
+}  // namespace
+
+const std::vector<ExperimentSpec>& experiments() {
+  static const std::vector<ExperimentSpec> specs = [] {
+    const std::vector<std::string> table2_methods = {"firstfit", "dbl", "hm", "minz", "irbpp", "opa"};
+    ExperimentSpec table2{"table2", "Table II: every method on each subset and on average", kPaperSubsets, true, table2_methods,
+                          "none", false,
+                          {{{"average", "firstfit"}, paper(0.243, 0.7633, 3.10)},
+                           {{"average", "dbl"}, paper(0.288, 0.7883, 5.00)},
+                           {{"average", "hm"}, paper(0.278, 0.8117, 4.86)},
+                           {{"average", "minz"}, paper(0.289, 0.7883, 4.93)},
+                           {{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)},
+                           {{"average", "opa"}, paper(0.413, 0.9500, 3.58)}}};
+    ExperimentSpec table3{"table3", "Table III: the ablation ladder (+R_fragility, +R_avoidance, +property embedding, +map encoders)",
+                          kPaperSubsets, true, {"irbpp", "irbpp-rf", "irbpp-rf-ra", "opa-prop", "opa"}, "none", false,
+                          {{{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)}, {{"average", "opa"}, paper(0.413, 0.9500, 3.58)}}};
+    ExperimentSpec table5{"table5", "Table V: real scanned objects (YCB)", {"ycb"}, false, table2_methods, "none", false,
+                          {{{"ycb", "irbpp"}, paper(0.606, 0.710, 1.16)}, {{"ycb", "opa"}, paper(0.585, 0.945, 0.90)}}};
+    ExperimentSpec physics{"physics", "Physics mode (Bullet): settled scenes, fallen and moved objects, contact pressure", {"all"},
+                           false, table2_methods, "bullet", false, {}};
+    ExperimentSpec timing{"timing", "Decision time per method (one worker, so no decision shares a core)", {"all"}, false,
+                          table2_methods, "none", true, {}};
+    return std::vector<ExperimentSpec>{table2, table3, table5, physics, timing};
+  }();
+  return specs;
+}
+
+const ExperimentSpec& find_experiment(const std::string& name) {
+  std::string known;
+  for (const auto& e : experiments()) {
+    if (e.name == name) return e;
+    known += (known.empty() ? "" : ", ") + e.name;
+  }
+  throw_usage("unknown experiment '" + name + "' (known: " + known + ")");
+}
+
+ExperimentResult run_experiment(const catalog::Catalog& catalog, const ExperimentConfig& config) {
+  ExperimentSpec spec = find_experiment(config.name);
+  if (!config.methods.empty()) spec.methods = config.methods;
+  if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
+  if (config.out.empty()) throw_usage("an experiment needs --out DIR for its records and tables");
+  for (const auto& subset : spec.subsets) {
+    if (catalog.subset_indices(subset).empty()) {
+      throw_input(subset, "subset '" + subset + "' has no objects" +
+                              (subset == "ycb" ? std::string(" (import the scans first: opapack catalog import --ycb DIR)") : ""));
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(config.out / "sequences");
+  const auto record = config.out / "experiment.json";
+  const json wanted = identity(config, spec);
+  if (std::filesystem::exists(record)) {
+    json recorded;
+    try {
+      recorded = json::parse(read_text_file(record));
+    } catch (const json::exception& e) {
+      throw_input(record.string(), std::string("not JSON: ") + e.what());
+    }
+    check_same_run(record, recorded, wanted);
+  } else {
+    write_json_file(record, wanted);
+  }
+
+  ExperimentResult result;
+  result.config = config;
+  result.spec = spec;
+  for (const auto& subset : spec.subsets) {
+    EvalConfig eval;
+    eval.run = config.run;
+    eval.run.subset = subset;
+    eval.run.seed = config.seed;
+    eval.run.physics = spec.physics;
+    eval.methods = spec.methods;
+    eval.sequences = config.sequences;
+    eval.workers = spec.one_worker ? 1 : config.workers;
+    eval.progress = config.progress;
+    SequenceLog log(config.out / "sequences" / (subset + ".jsonl"), spec.methods);
+    result.resumed_sequences += log.size();
+    EvalHooks hooks;
+    hooks.known = [&](std::size_t m, std::size_t i) { return log.known(m, i); };
+    hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics& metrics) { log.append(spec.methods[m], i, metrics); };
+    EvalReport report = run_evaluation(catalog, eval, hooks);
+    for (std::size_t m = 0; m < spec.methods.size(); ++m) {
+      report.methods[m].name = spec.methods[m];
+      result.cells.push_back({subset, spec.methods[m], std::move(report.methods[m])});
+    }
+  }
+  if (spec.average) {
+    for (const auto& method : spec.methods) {
+      std::vector<const MethodSummary*> rows;
+      for (const auto& cell : result.cells) {
+        if (cell.method == method) rows.push_back(&cell.summary);
+      }
+      result.cells.push_back({"average", method, mean_over(method, rows)});
+    }
+  }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::string experiment_markdown(const ExperimentResult& result) {
+  const bool physics = result.spec.physics != "none";
+  std::ostringstream md;
+  md << "# " << result.spec.title << "\n\n"
+     << result.config.sequences << " sequences of " << result.config.run.sequence_length << " objects per subset, seed "
+     << result.config.seed << ", physics " << result.spec.physics << ", buffer " << result.config.run.episode.buffer_size
+     << ", d_close " << fixed(result.config.run.metrics.close_distance_m * 100.0, 1) << " cm. Paper: its figure where it reports one.\n\n";
+  md << "| subset | method | compactness | avoid. acc. | press. on frag. (kg) |";
+  if (physics) md << " contact press. (kg) | fallen | moved |";
+  md << " packed | decision (ms) | paper compactness | paper avoid. acc. | paper press. (kg) |\n|---|---|---|---|---|";
+  if (physics) md << "---|---|---|";
+  md << "---|---|---|---|---|\n";
+  for (const auto& cell : result.cells) {
+    const auto& s = cell.summary;
+    const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method);
+    md << "| " << cell.subset << " | " << cell.method << " | " << fixed(s.compactness, 3) << " | " << percent(s.avoidance_accuracy)
+       << " | " << fixed(s.pressure_fragile_kg, 2) << " |";
+    if (physics) md << " " << fixed(s.pressure_fragile_contact_kg, 2) << " | " << fixed(s.fallen, 2) << " | " << fixed(s.moved, 2) << " |";
+    md << " " << fixed(s.objects_packed, 1) << " | " << fixed(s.decision_ms, 2) << " | " << (p ? fixed(p->compactness, 3) : "") << " | "
+       << (p ? percent(p->avoidance_accuracy) : "") << " | " << (p ? fixed(p->pressure_fragile_kg, 2) : "") << " |\n";
+  }
+  return md.str();
+}
+
+std::string experiment_csv(const ExperimentResult& result) {
+  std::ostringstream csv;
+  csv << "subset,method,compactness,avoidance_accuracy,pressure_fragile_kg,pressure_fragile_contact_kg,fallen,moved,"
+         "objects_packed,decision_ms,sequences,paper_compactness,paper_avoidance_accuracy,paper_pressure_fragile_kg\n";
+  const bool physics = result.spec.physics != "none";
+  for (const auto& cell : result.cells) {
+    const auto& s = cell.summary;
+    const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method);
+    const PaperFigure none;
+    const PaperFigure& f = p ? *p : none;
+    csv << cell.subset << ',' << cell.method << ',' << fixed(s.compactness, 6) << ',' << fixed(s.avoidance_accuracy, 6) << ','
+        << fixed(s.pressure_fragile_kg, 6) << ',' << (physics ? fixed(s.pressure_fragile_contact_kg, 6) : "") << ','
+        << (physics ? fixed(s.fallen, 4) : "") << ',' << (physics ? fixed(s.moved, 4) : "") << ',' << fixed(s.objects_packed, 4) << ','
+        << fixed(s.decision_ms, 4) << ',' << (cell.subset == "average" ? 0 : result.config.sequences) << ','
+        << fixed(f.compactness, 6) << ',' << fixed(f.avoidance_accuracy, 6) << ',' << fixed(f.pressure_fragile_kg, 6) << '\n';
+  }
+  return csv.str();
+}
+
+json experiment_json(const ExperimentResult& result) {
+  json rows = json::array();
+  const bool physics = result.spec.physics != "none";
+  for (const auto& cell : result.cells) {
+    const auto& s = cell.summary;
+    json row = {{"subset", cell.subset},
+                {"method", cell.method},
+                {"compactness", s.compactness},
+                {"avoidance_accuracy", s.avoidance_accuracy},
+                {"pressure_fragile_kg", s.pressure_fragile_kg},
+                {"objects_packed", s.objects_packed},
+                {"decision_ms", s.decision_ms},
+                {"close_avoidance_pairs", s.close_avoidance_pairs},
+                {"sequences", cell.subset == "average" ? 0 : result.config.sequences}};
+    if (physics) {
+      row["pressure_fragile_contact_kg"] = s.pressure_fragile_contact_kg;
+      row["fallen"] = s.fallen;
+      row["moved"] = s.moved;
+    }
+    if (const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method)) {
+      row["paper"] = {{"compactness", number_or_null(p->compactness)},
+                      {"avoidance_accuracy", number_or_null(p->avoidance_accuracy)},
+                      {"pressure_fragile_kg", number_or_null(p->pressure_fragile_kg)}};
+    }
+    rows.push_back(row);
+  }
+  return {{"format", "opapack-experiment"},
+          {"version", 1},
+          {"experiment", result.spec.name},
+          {"title", result.spec.title},
+          {"config", identity(result.config, result.spec)},
+          {"rows", rows},
+          {"resumed_sequences", result.resumed_sequences},
+          {"wall_s", result.wall_s},
+          {"opapack_version", version()},
+          {"commit", git_commit()},
+          {"machine", machine_json()},
+          {"units", {{"compactness", "share of the container volume"},
+                     {"avoidance_accuracy", "share of sequences"},
+                     {"pressure_fragile_kg", "kg"},
+                     {"decision_ms", "ms per decision, wall time"}}}};
+}
+
+void write_experiment(const ExperimentResult& result) {
+  const auto base = result.config.out / result.spec.name;
+  write_text_file_atomic(base.string() + ".md", experiment_markdown(result));
+  write_text_file_atomic(base.string() + ".csv", experiment_csv(result));
+  write_json_file(base.string() + ".json", experiment_json(result));
+
+  // Plots: one panel per metric, methods along x, one bar per subset (and the paper's average).
+  std::vector<std::string> groups = result.spec.methods, subsets;
+  for (const auto& cell : result.cells) {
+    if (std::find(subsets.begin(), subsets.end(), cell.subset) == subsets.end()) subsets.push_back(cell.subset);
+  }
+  const bool physics = result.spec.physics != "none";
+  std::vector<std::pair<std::string, std::function<double(const MethodSummary&)>>> metrics;
+  if (result.spec.name == "timing") {
+    metrics = {{"decision time (ms)", [](const MethodSummary& s) { return s.decision_ms; }}};
+  } else {
+    metrics = {{"compactness", [](const MethodSummary& s) { return s.compactness; }},
+               {"avoidance accuracy", [](const MethodSummary& s) { return s.avoidance_accuracy; }},
+               {"pressure on fragile objects (kg)", [](const MethodSummary& s) { return s.pressure_fragile_kg; }}};
+    if (physics) {
+      metrics.push_back({"fallen objects per sequence", [](const MethodSummary& s) { return s.fallen; }});
+      metrics.push_back({"moved objects per sequence", [](const MethodSummary& s) { return s.moved; }});
+    }
+  }
+  std::vector<viz::BarPanel> panels;
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    viz::BarPanel panel{metrics[k].first, metrics[k].first, groups, {}};
+    for (const auto& subset : subsets) {
+      viz::BarSeries series{subset, std::vector<double>(groups.size(), std::nan(""))};
+      for (const auto& cell : result.cells) {
+        if (cell.subset != subset) continue;
+        const auto g = static_cast<std::size_t>(std::find(groups.begin(), groups.end(), cell.method) - groups.begin());
+        series.values[g] = metrics[k].second(cell.summary);
+      }
+      panel.series.push_back(std::move(series));
+    }
+    if (k < 3 && !result.spec.paper.empty()) {
+      const std::string where = result.spec.average ? "average" : subsets.front();
+      viz::BarSeries series{"paper (" + where + ")", std::vector<double>(groups.size(), std::nan(""))};
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        if (const PaperFigure* p = paper_figure(result.spec, where, groups[g])) {
+          series.values[g] = k == 0 ? p->compactness : k == 1 ? p->avoidance_accuracy : p->pressure_fragile_kg;
+        }
+      }
+      panel.series.push_back(std::move(series));
+    }
+    panels.push_back(std::move(panel));
+  }
+  const std::string svg = viz::svg_bar_panels(panels, std::min<int>(3, static_cast<int>(panels.size())), result.spec.title);
+  write_text_file_atomic(base.string() + ".svg", svg);
+  viz::write_svg_as_png(svg, base.string() + ".png");
+}
+
+}  // namespace opapack::eval
