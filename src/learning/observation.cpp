@@ -8,6 +8,7 @@
 #include "opapack/geometry/sampling.hpp"
 #include "opapack/packing/candidates.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/packing/property_maps.hpp"
 
 namespace opapack::learning {
 namespace {
@@ -136,23 +137,10 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
   for (std::size_t p = 0; p < placed.size(); ++p) {
     if (!placed[p].inside) continue;
     const auto& props = model_.object(placed[p].placement.object).object->properties;
-    std::array<float*, kMaps - 1> targets{};
-    std::size_t n_targets = 0;
-    if (props.fragile) targets[n_targets++] = out.maps.data() + cells;
+    if (props.fragile) packing::raise_to_top(footprints[p], nx, ny, inv_h, out.maps.data() + cells);
     for (int f = 0; f < kPartnerFlagCount; ++f) {
-      if (props.get(kPartnerFlags[static_cast<std::size_t>(f)])) targets[n_targets++] = out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
-    }
-    if (n_targets == 0) continue;
-    const packing::GridFootprint& fp = footprints[p];
-    for (int i = 0; i < fp.nx; ++i) {
-      for (int j = 0; j < fp.ny; ++j) {
-        const int x = fp.x + i, y = fp.y + j;
-        if (x < 0 || y < 0 || x >= nx || y >= ny || !fp.maps->covers(i, j)) continue;
-        const float top = fp.top(i, j) * inv_h;
-        for (std::size_t t = 0; t < n_targets; ++t) {
-          float& cell = targets[t][cell_index(x, y, ny)];
-          cell = std::max(cell, top);
-        }
+      if (props.get(kPartnerFlags[static_cast<std::size_t>(f)])) {
+        packing::raise_to_top(footprints[p], nx, ny, inv_h, out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells);
       }
     }
   }

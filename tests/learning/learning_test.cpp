@@ -14,6 +14,7 @@
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/learning/observation.hpp"
+#include "opapack/packing/property_maps.hpp"
 #include "opapack/learning/policy.hpp"
 #include "opapack/learning/replay.hpp"
 #include "opapack/learning/reward.hpp"
@@ -244,6 +245,14 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   EXPECT_NEAR(o.maps[cells + static_cast<std::size_t>(6 * ny + 6)], 0.03 / 0.10, 1e-6);        // H_G over the egg
   EXPECT_NEAR(o.maps[2 * cells + 1 * cells], 0.02 / 0.10, 1e-6);     // the sharp map over the knife
   EXPECT_EQ(o.maps[2 * cells], 0.0f);                                // no soft object packed
+  // H_G and the towel's H_D^b agree with packing's reference maps (metres there, units of H here).
+  const auto planned = packing::planned_footprints(*s.model, s.state->placed());
+  const auto hg = packing::fragility_heightmap(*s.model, s.state->placed(), planned);
+  const auto hd = packing::avoidance_heightmap(*s.model, s.state->placed(), planned, s.catalog.objects()[2].properties);
+  for (std::size_t k = 0; k < cells; ++k) {
+    EXPECT_NEAR(o.maps[cells + k], static_cast<double>(hg[k]) / 0.10, 1e-6) << k;
+    EXPECT_NEAR(o.maps[(2 + 1) * cells + k], static_cast<double>(hd[k]) / 0.10, 1e-6) << k;  // the towel avoids only the sharp class
+  }
   ASSERT_EQ(o.count, 1u);                                            // the towel
   EXPECT_EQ(o.fits[0], 1);
   EXPECT_EQ(table.partners[static_cast<std::size_t>(o.object_rows[0]) * kPartnerFlagCount + 1], 1.0f);  // towel avoids sharp

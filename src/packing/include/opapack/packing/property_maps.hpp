@@ -17,6 +17,10 @@ namespace opapack::packing {
 std::vector<GridFootprint> final_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                             const std::optional<SettledScene>& settled);
 
+/// Raises `map` (nx x ny, index x * ny + y) to the footprint's top times `scale` over its
+/// covered cells inside the grid.
+void raise_to_top(const GridFootprint& footprint, int nx, int ny, float scale, float* map);
+
 /// H_G: per cell, the highest top of a packed fragile object.
 std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                        const std::vector<GridFootprint>& footprints);
