@@ -177,8 +177,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     for (std::size_t o = 0; o < object.orientations.size(); ++o) {
       const auto& maps = object.orientations[o].maps;
       const float limit = packing::z_limit(config.height_m, maps);
-      const float n_cells = static_cast<float>(object.footprints[o].cells.size());
-      const float sum_top = object.footprints[o].sum_top;
+      const packing::FootprintCells& footprint = object.footprints[o];
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
       const packing::CellRect all = packing::offset_range(nx, ny, maps);
@@ -190,7 +189,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
           if (z[k] > limit) continue;
           fits = true;
           ++fitting_offsets;
-          const float increase = n_cells * z[k] + sum_top - covered[k];
+          const float increase = packing::heightmap_increase(footprint, z[k], covered[k]);
           best_z = std::min(best_z, z[k]);
           best_increase = std::min(best_increase, increase);
           if (any_avoided && window_[k] > std::max(z[k] * inv_h - close, 0.0f)) continue;

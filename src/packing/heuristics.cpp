@@ -36,8 +36,7 @@ class HeuristicPolicy final : public Policy {
       for (std::size_t o = 0; o < object.orientations.size(); ++o) {
         const auto& maps = object.orientations[o].maps;
         const float limit = z_limit(lid_m_, maps);
-        const float cells = static_cast<float>(object.footprints[o].cells.size());
-        const float sum_top = object.footprints[o].sum_top;
+        const FootprintCells& footprint = object.footprints[o];
         const float* z = offsets_.z(slot, o);
         const float* covered = offsets_.covered_sum(slot, o);
         const CellRect all = offset_range(nx_, ny_, maps);
@@ -45,7 +44,7 @@ class HeuristicPolicy final : public Policy {
           for (int y = all.y0; y < all.y1; ++y) {
             const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(x) * ny_ + y;
             if (z[k] > limit) continue;
-            const float increase = covered ? cells * z[k] + sum_top - covered[k] : 0.0f;
+            const float increase = covered ? heightmap_increase(footprint, z[k], covered[k]) : 0.0f;
             const Key key = make_key(z[k], increase, x, y);
             if (best.status == DecisionStatus::kPlace && !(key < best_key)) continue;
             best_key = key;

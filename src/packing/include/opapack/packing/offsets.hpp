@@ -25,10 +25,17 @@ CellRect affected_offsets(int nx, int ny, const geometry::HeightMaps& maps, cons
 /// with 10 um of slack for float rounding.
 float z_limit(double lid_m, const geometry::HeightMaps& maps);
 
+/// The hm score of a placement at height z: the sum over its covered cells of the heightmap's
+/// rise (z + top - hc), from the orientation's cell count and sum of tops and the offset's
+/// covered_sum (sum of hc), in metres x cells.
+inline float heightmap_increase(const FootprintCells& footprint, float z, float covered_sum) {
+  return static_cast<float>(footprint.cells.size()) * z + footprint.sum_top - covered_sum;
+}
+
 /// Fills z[x * ny + y] with the raw placement height max(hc - bottom) for every offset in
-/// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells. The
-/// hm increase of a placement is then cells * z + sum_top - covered_sum (every covered cell
-/// ends at z + top >= hc). Allocates nothing.
+/// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells, from
+/// which heightmap_increase() gives the hm score (every covered cell ends at z + top >= hc).
+/// Allocates nothing.
 void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum);
 
