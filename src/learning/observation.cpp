@@ -161,7 +161,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     // place-feature test "a must-avoid top within d_close of this footprint".
     std::fill(avoid_.begin(), avoid_.end(), 0.0f);
     bool any_avoided = false;
-    for (int f = 0; f < kPartnerFlagCount; ++f) {
+    for (int f = 0; options_.clearance_summary && f < kPartnerFlagCount; ++f) {
       if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
       const float* map = out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
       for (std::size_t k = 0; k < cells; ++k) {
@@ -202,7 +202,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     float* s = out.summary.data() + slot * kSummary;
     const double volume_ratio = object.volume_m3 * 10.0 / config.volume_m3();
     s[4] = static_cast<float>(volume_ratio);
-    s[kGeometricSummary + 2] = 1.0f;
+    if (options_.clearance_summary) s[kGeometricSummary + 2] = 1.0f;
     if (fitting_orientations == 0) continue;
     const auto increase_share = [&](float increase) {
       return static_cast<float>(std::clamp(static_cast<double>(increase) * cell_area / std::max(object.volume_m3, 1e-9) / 4.0, 0.0, 1.0));
@@ -212,7 +212,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     s[1] = best_z * inv_h;
     s[2] = increase_share(best_increase);
     s[3] = static_cast<float>(fitting_orientations) / static_cast<float>(object.orientations.size());
-    if (clear_offsets == 0) continue;
+    if (clear_offsets == 0 || !options_.clearance_summary) continue;
     s[kGeometricSummary] = 1.0f;
     s[kGeometricSummary + 1] = static_cast<float>(clear_offsets) / static_cast<float>(fitting_offsets);
     s[kGeometricSummary + 2] = increase_share(best_clear_increase);

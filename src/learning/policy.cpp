@@ -17,7 +17,9 @@ class LearnedPolicy final : public packing::Policy {
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
     if (model_ != &model) {
       table_ = build_object_table(model, net_->config().points);
-      observer_ = std::make_unique<Observer>(model, table_);
+      ObserverOptions options;
+      options.clearance_summary = net_->config().map_encoders;
+      observer_ = std::make_unique<Observer>(model, table_, options);
       model_ = &model;
     }
     observer_->reset(state);

@@ -266,6 +266,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   ObserverOptions observer_options;
   observer_options.close_distance_m = config.metrics.close_distance_m;
   observer_options.contact_tolerance_m = config.metrics.contact_tolerance_m;
+  observer_options.clearance_summary = config.net.map_encoders;
   std::vector<Env> envs(config.envs);
   auto store_state = [&](const BufferObservation& o) {
     const std::uint64_t id = next_state_id++;

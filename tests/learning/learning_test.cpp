@@ -348,6 +348,18 @@ TEST(Observation, ClearanceSummaryMatchesABruteForceOverEveryOffset) {
     EXPECT_NEAR(summary[kGeometricSummary + 1], static_cast<double>(clear) / static_cast<double>(fitting), 1e-6) << slot;
     EXPECT_NEAR(summary[kGeometricSummary + 2], std::min(best_clear, 1.0), 1e-4) << slot;
   }
+  // Off (the geometry-only nets): the columns stay zero and the rest is unchanged.
+  ObserverOptions off;
+  off.clearance_summary = false;
+  Observer plain(*s.model, table, off);
+  plain.reset(*s.state);
+  BufferObservation p;
+  plain.observe(*s.state, p);
+  for (std::size_t slot = 0; slot < o.count; ++slot) {
+    for (std::size_t k = 0; k < kSummary; ++k) {
+      EXPECT_EQ(p.summary[slot * kSummary + k], k < kGeometricSummary ? o.summary[slot * kSummary + k] : 0.0f) << slot << "," << k;
+    }
+  }
 }
 
 TEST(Observation, ClearanceSummaryIsZeroWhenEverySpotIsNearAnAvoidedObject) {

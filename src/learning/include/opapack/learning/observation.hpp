@@ -14,7 +14,8 @@
 ///  - per buffer slot (rows beyond the buffered objects are zero): the catalog object, whether
 ///    any placement fits, and a fit summary [kSummary]: fits, lowest placement height / H,
 ///    smallest heightmap increase / object volume / 4, share of orientations that fit,
-///    volume * 10 / V (kGeometricSummary columns); then its clearance from what it must avoid,
+///    volume * 10 / V (kGeometricSummary columns); then (zero unless
+///    ObserverOptions::clearance_summary) its clearance from what it must avoid,
 ///    over every fitting offset of every orientation, with the test of place feature 12 (a
 ///    must-avoid top above z - d_close within the footprint grown by ceil(d_close / cell)):
 ///    whether any offset is clear, the share of clear offsets, and the smallest heightmap
@@ -95,6 +96,9 @@ struct ObserverOptions {
   double close_distance_m = 0.01;      ///< d_close of the avoidance features
   double contact_tolerance_m = 0.001;  ///< a bottom this close to H_C is in contact
   std::size_t max_candidates = 500;
+  /// Fill the clearance summary columns (about half of an observation's time); nets without map
+  /// encoders ignore them, so their policies leave this off.
+  bool clearance_summary = true;
 };
 
 /// Builds observations for one episode at a time; keeps incremental offset maps between calls.
