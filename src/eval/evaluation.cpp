@@ -19,6 +19,7 @@
 #include "opapack/learning/config.hpp"
 #include "opapack/learning/policy.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
+#include "opapack/viz/scene.hpp"
 
 namespace opapack::eval {
 using nlohmann::json;
@@ -130,17 +131,11 @@ namespace {
 
 json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
 
-json pose_json(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Vector3d t = pose.translation();
-  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
 // Final poses of every placed object, for replay.
 json poses_json(const catalog::Catalog& catalog, const packing::PackingState& state) {
   json out = json::array();
   for (const auto& p : state.placed()) {
-    json entry = pose_json(p.pose);
+    json entry = viz::pose_json(p.pose);
     entry["object"] = catalog.objects()[p.placement.object].id;
     entry["inside"] = p.inside;
     out.push_back(entry);
@@ -365,7 +360,7 @@ json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
                           {"cell", {p.x, p.y}},
                           {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
                           {"z_m", static_cast<double>(p.z_m)},
-                          {"pose", pose_json(placed.pose)},
+                          {"pose", viz::pose_json(placed.pose)},
                           {"inside", placed.inside}});
   }
   json sequence = json::array();

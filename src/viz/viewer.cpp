@@ -50,12 +50,6 @@ nlohmann::json mesh_json(const geometry::TriangleMesh& mesh) {
           {"indices", base64(indices.data(), indices.size() * sizeof(std::uint32_t))}};
 }
 
-nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Vector3d t = pose.translation();
-  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
 // JSON inside a <script> element: "</" would end the element early.
 std::string script_safe(std::string text) {
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.replace(at, 2, "<\\/");

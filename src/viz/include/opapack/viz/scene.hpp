@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "opapack/packing/metrics.hpp"
 
@@ -43,6 +44,10 @@ struct PackedScene {
 /// The scene of `episode`. Keeps pointers to the catalog's meshes: the catalog must outlive it.
 PackedScene packed_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
                          const packing::MetricsConfig& config);
+
+/// A pose as JSON, the form the pack result and the viewer scene use:
+/// {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]}.
+nlohmann::json pose_json(const Eigen::Isometry3d& pose);
 
 /// The colour of an object (0xRRGGBB): its first property in the order fragile, sharp, soft,
 /// medicine, edible, household chemical, ignition, flammable; grey with none of these. The
