@@ -247,7 +247,8 @@ void Observer::observe_candidates(const packing::PackingState& state, const Buff
   const float* fragile_map = observation.maps.data() + cells;
   // H_D^b for this object from the partner maps.
   const int row = table_.row_of.at(object_index);
-  std::vector<float> avoid(cells, 0.0f);
+  std::vector<float>& avoid = candidate_avoid_;
+  avoid.assign(cells, 0.0f);
   for (int f = 0; f < kPartnerFlagCount; ++f) {
     if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
     const float* map = observation.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;

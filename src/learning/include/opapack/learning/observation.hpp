@@ -123,6 +123,7 @@ class Observer {
   packing::BufferOffsetMaps offsets_{true};
   std::vector<float> avoid_, dilated_, window_rows_, window_;  ///< clearance scratch, nx x ny each
   std::vector<float> line_scratch_;
+  mutable std::vector<float> candidate_avoid_;  ///< observe_candidates' H_D^b, kept to allocate once
 };
 
 }  // namespace opapack::learning
