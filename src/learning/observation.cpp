@@ -74,6 +74,22 @@ void window_max(const float* in, int nx, int ny, int fx, int fy, float* scratch,
   for (int y = 0; y + fy <= ny; ++y) sliding_max(rows + y, ny, nx, fx, out + y, ny, scratch);
 }
 
+/// H_D^b of the object in ObjectTable row `row`: per cell the highest of the partner maps of the
+/// classes it must avoid (`maps` as in BufferObservation). Returns whether any cell is above 0.
+bool avoidance_map(const ObjectTable& table, int row, const std::vector<float>& maps, std::size_t cells, std::vector<float>& out) {
+  out.assign(cells, 0.0f);
+  bool any = false;
+  for (int f = 0; f < kPartnerFlagCount; ++f) {
+    if (table.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
+    const float* map = maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
+    for (std::size_t k = 0; k < cells; ++k) {
+      out[k] = std::max(out[k], map[k]);
+      any = any || map[k] > 0.0f;
+    }
+  }
+  return any;
+}
+
 }  // namespace
 
 ObjectTable build_object_table(const packing::PackingModel& model, int points) {
@@ -148,7 +164,6 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
   offsets_.update(model_, state);
   const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
   const float close = static_cast<float>(options_.close_distance_m) * inv_h;
-  avoid_.resize(cells);
   dilated_.resize(cells);
   window_rows_.resize(cells);
   window_.resize(cells);
@@ -159,16 +174,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     out.object_rows[slot] = row;
     // H_D^b dilated by the close distance, so a window max over a footprint's cells answers the
     // place-feature test "a must-avoid top within d_close of this footprint".
-    std::fill(avoid_.begin(), avoid_.end(), 0.0f);
-    bool any_avoided = false;
-    for (int f = 0; options_.clearance_summary && f < kPartnerFlagCount; ++f) {
-      if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
-      const float* map = out.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
-      for (std::size_t k = 0; k < cells; ++k) {
-        avoid_[k] = std::max(avoid_[k], map[k]);
-        any_avoided = any_avoided || map[k] > 0.0f;
-      }
-    }
+    const bool any_avoided = options_.clearance_summary && avoidance_map(table_, row, out.maps, cells, avoid_);
     if (any_avoided) dilate(avoid_.data(), nx, ny, grow, window_rows_.data(), dilated_.data());
 
     float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z, best_clear_increase = best_z;
@@ -245,15 +251,8 @@ void Observer::observe_candidates(const packing::PackingState& state, const Buff
   const double cell_volume = config.cell_m * config.cell_m;
   const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
   const float* fragile_map = observation.maps.data() + cells;
-  // H_D^b for this object from the partner maps.
-  const int row = table_.row_of.at(object_index);
   std::vector<float>& avoid = candidate_avoid_;
-  avoid.assign(cells, 0.0f);
-  for (int f = 0; f < kPartnerFlagCount; ++f) {
-    if (table_.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
-    const float* map = observation.maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
-    for (std::size_t k = 0; k < cells; ++k) avoid[k] = std::max(avoid[k], map[k]);
-  }
+  avoidance_map(table_, table_.row_of.at(object_index), observation.maps, cells, avoid);
 
   for (std::size_t c = 0; c < n; ++c) {
     const packing::Placement& p = out.placements[c];
