@@ -45,8 +45,14 @@ int close_grow_cells(double close_distance_m, double cell_m) {
 void sliding_max(const float* in, std::ptrdiff_t stride, int n, int w, float* out, std::ptrdiff_t out_stride, float* scratch) {
   float* prefix = scratch;
   float* suffix = scratch + n;
-  for (int i = 0; i < n; ++i) prefix[i] = i % w == 0 ? in[i * stride] : std::max(prefix[i - 1], in[i * stride]);
-  for (int i = n - 1; i >= 0; --i) suffix[i] = i == n - 1 || (i + 1) % w == 0 ? in[i * stride] : std::max(suffix[i + 1], in[i * stride]);
+  // Block by block rather than i % w: the division was the hottest instruction of observe().
+  for (int start = 0; start < n; start += w) {
+    const int end = std::min(n, start + w);
+    prefix[start] = in[start * stride];
+    for (int i = start + 1; i < end; ++i) prefix[i] = std::max(prefix[i - 1], in[i * stride]);
+    suffix[end - 1] = in[(end - 1) * stride];
+    for (int i = end - 2; i >= start; --i) suffix[i] = std::max(suffix[i + 1], in[i * stride]);
+  }
   for (int i = 0; i + w <= n; ++i) out[i * out_stride] = std::max(suffix[i], prefix[i + w - 1]);
 }
 
@@ -74,13 +80,22 @@ void window_max(const float* in, int nx, int ny, int fx, int fy, float* scratch,
   for (int y = 0; y + fy <= ny; ++y) sliding_max(rows + y, ny, nx, fx, out + y, ny, scratch);
 }
 
-/// H_D^b of the object in ObjectTable row `row`: per cell the highest of the partner maps of the
-/// classes it must avoid (`maps` as in BufferObservation). Returns whether any cell is above 0.
-bool avoidance_map(const ObjectTable& table, int row, const std::vector<float>& maps, std::size_t cells, std::vector<float>& out) {
-  out.assign(cells, 0.0f);
+/// The partner classes of ObjectTable row `row` as a bit set (bit f: kPartnerFlags[f]).
+std::uint32_t partner_mask(const ObjectTable& table, int row) {
+  std::uint32_t mask = 0;
+  for (int f = 0; f < kPartnerFlagCount; ++f) {
+    if (table.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] != 0.0f) mask |= 1u << f;
+  }
+  return mask;
+}
+
+/// H_D^b of an object that must avoid the classes in `partners`: per cell the highest of their
+/// partner maps (`maps` as in BufferObservation). Returns whether any cell is above 0.
+bool avoidance_map(std::uint32_t partners, const std::vector<float>& maps, std::size_t cells, float* out) {
+  std::fill(out, out + cells, 0.0f);
   bool any = false;
   for (int f = 0; f < kPartnerFlagCount; ++f) {
-    if (table.partners[static_cast<std::size_t>(row) * kPartnerFlagCount + static_cast<std::size_t>(f)] == 0.0f) continue;
+    if ((partners & (1u << f)) == 0) continue;
     const float* map = maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
     for (std::size_t k = 0; k < cells; ++k) {
       out[k] = std::max(out[k], map[k]);
@@ -162,20 +177,15 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
   }
 
   offsets_.update(model_, state);
-  const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
   const float close = static_cast<float>(options_.close_distance_m) * inv_h;
-  dilated_.resize(cells);
-  window_rows_.resize(cells);
-  window_.resize(cells);
-  line_scratch_.resize(2 * static_cast<std::size_t>(std::max(nx, ny)));
+  dilated_keys_.clear();
+  empty_keys_.clear();
+  window_keys_.clear();
   for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
     const packing::ObjectModel& object = model_.object(buffer[slot].object);
     const int row = table_.row_of.at(buffer[slot].object);
     out.object_rows[slot] = row;
-    // H_D^b dilated by the close distance, so a window max over a footprint's cells answers the
-    // place-feature test "a must-avoid top within d_close of this footprint".
-    const bool any_avoided = options_.clearance_summary && avoidance_map(table_, row, out.maps, cells, avoid_);
-    if (any_avoided) dilate(avoid_.data(), nx, ny, grow, window_rows_.data(), dilated_.data());
+    const std::uint32_t partners = partner_mask(table_, row);
 
     float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z, best_clear_increase = best_z;
     int fitting_orientations = 0;
@@ -187,7 +197,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
       const packing::CellRect all = packing::offset_range(nx, ny, maps);
-      if (any_avoided && !all.empty()) window_max(dilated_.data(), nx, ny, maps.nx, maps.ny, line_scratch_.data(), window_rows_.data(), window_.data());
+      const float* window = options_.clearance_summary && !all.empty() ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
       bool fits = false;
       for (int x = all.x0; x < all.x1; ++x) {
         for (int y = all.y0; y < all.y1; ++y) {
@@ -198,7 +208,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
           const float increase = packing::heightmap_increase(footprint, z[k], covered[k]);
           best_z = std::min(best_z, z[k]);
           best_increase = std::min(best_increase, increase);
-          if (any_avoided && window_[k] > std::max(z[k] * inv_h - close, 0.0f)) continue;
+          if (window != nullptr && window[k] > std::max(z[k] * inv_h - close, 0.0f)) continue;
           ++clear_offsets;
           best_clear_increase = std::min(best_clear_increase, increase);
         }
@@ -223,6 +233,39 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     s[kGeometricSummary + 1] = static_cast<float>(clear_offsets) / static_cast<float>(fitting_offsets);
     s[kGeometricSummary + 2] = increase_share(best_clear_increase);
   }
+}
+
+const float* Observer::clearance_window(std::uint32_t partners, int fx, int fy, const std::vector<float>& maps) {
+  if (std::find(empty_keys_.begin(), empty_keys_.end(), partners) != empty_keys_.end()) return nullptr;
+  const auto& config = model_.config();
+  const int nx = config.nx(), ny = config.ny();
+  const std::size_t cells = config.cells();
+  for (std::size_t w = 0; w < window_keys_.size(); ++w) {
+    const WindowKey& key = window_keys_[w];
+    if (key.partners == partners && key.fx == fx && key.fy == fy) return windows_.data() + w * cells;
+  }
+  window_rows_.resize(cells);
+  line_scratch_.resize(2 * static_cast<std::size_t>(std::max(nx, ny)));
+  auto dilated = std::find(dilated_keys_.begin(), dilated_keys_.end(), partners);
+  if (dilated == dilated_keys_.end()) {
+    avoid_.resize(cells);
+    if (!avoidance_map(partners, maps, cells, avoid_.data())) {
+      empty_keys_.push_back(partners);
+      return nullptr;
+    }
+    // H_D^b dilated by the close distance, so a window max over a footprint's cells answers the
+    // place-feature test "a must-avoid top within d_close of this footprint".
+    dilated_keys_.push_back(partners);
+    dilated_.resize(dilated_keys_.size() * cells);
+    dilate(avoid_.data(), nx, ny, close_grow_cells(options_.close_distance_m, config.cell_m), window_rows_.data(), dilated_.data() + (dilated_keys_.size() - 1) * cells);
+    dilated = dilated_keys_.end() - 1;
+  }
+  const float* source = dilated_.data() + static_cast<std::size_t>(dilated - dilated_keys_.begin()) * cells;
+  window_keys_.push_back({partners, fx, fy});
+  windows_.resize(window_keys_.size() * cells);
+  float* window = windows_.data() + (window_keys_.size() - 1) * cells;
+  window_max(source, nx, ny, fx, fy, line_scratch_.data(), window_rows_.data(), window);
+  return window;
 }
 
 void Observer::observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
@@ -252,7 +295,8 @@ void Observer::observe_candidates(const packing::PackingState& state, const Buff
   const int grow = close_grow_cells(options_.close_distance_m, config.cell_m);
   const float* fragile_map = observation.maps.data() + cells;
   std::vector<float>& avoid = candidate_avoid_;
-  avoidance_map(table_, table_.row_of.at(object_index), observation.maps, cells, avoid);
+  avoid.resize(cells);
+  avoidance_map(partner_mask(table_, table_.row_of.at(object_index)), observation.maps, cells, avoid.data());
 
   for (std::size_t c = 0; c < n; ++c) {
     const packing::Placement& p = out.placements[c];

@@ -120,9 +120,23 @@ class Observer {
   const packing::PackingModel& model_;
   const ObjectTable& table_;
   ObserverOptions options_;
+  /// Window maxima of the dilated H_D^b over a footprint of fx x fy cells, for objects avoiding
+  /// the classes `partners`; nullptr when none of those classes is packed. Buffered objects share
+  /// partner sets and footprint sizes, so observe() computes each once per step.
+  const float* clearance_window(std::uint32_t partners, int fx, int fy, const std::vector<float>& maps);
+
+  struct WindowKey {
+    std::uint32_t partners;
+    int fx, fy;
+  };
   packing::BufferOffsetMaps offsets_{true};
-  std::vector<float> avoid_, dilated_, window_rows_, window_;  ///< clearance scratch, nx x ny each
-  std::vector<float> line_scratch_;
+  // This step's caches; clear() keeps their capacity, so steady steps do not allocate.
+  std::vector<std::uint32_t> dilated_keys_;  ///< partner sets with something packed
+  std::vector<std::uint32_t> empty_keys_;    ///< partner sets with nothing packed
+  std::vector<float> dilated_;               ///< [dilated_keys_, nx, ny]
+  std::vector<WindowKey> window_keys_;
+  std::vector<float> windows_;  ///< [window_keys_, nx, ny]
+  std::vector<float> avoid_, window_rows_, line_scratch_;
   mutable std::vector<float> candidate_avoid_;  ///< observe_candidates' H_D^b, kept to allocate once
 };
 
