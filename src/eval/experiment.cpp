@@ -10,6 +10,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/named.hpp"
 #include "opapack/core/version.hpp"
 #include "opapack/viz/svg_plot.hpp"
 
@@ -169,14 +170,7 @@ const std::vector<ExperimentSpec>& experiments() {
   return specs;
 }
 
-const ExperimentSpec& find_experiment(const std::string& name) {
-  std::string known;
-  for (const auto& e : experiments()) {
-    if (e.name == name) return e;
-    known += (known.empty() ? "" : ", ") + e.name;
-  }
-  throw_usage("unknown experiment '" + name + "' (known: " + known + ")");
-}
+const ExperimentSpec& find_experiment(const std::string& name) { return find_named(experiments(), name, "experiment"); }
 
 ExperimentResult run_experiment(const catalog::Catalog& catalog, const ExperimentConfig& config) {
   ExperimentSpec spec = find_experiment(config.name);
@@ -340,37 +334,44 @@ void write_experiment(const ExperimentResult& result) {
     if (std::find(subsets.begin(), subsets.end(), cell.subset) == subsets.end()) subsets.push_back(cell.subset);
   }
   const bool physics = result.spec.physics != "none";
-  std::vector<std::pair<std::string, std::function<double(const MethodSummary&)>>> metrics;
+  // Each panel names how to read its metric from our summary and, where the paper reports it,
+  // from the paper's figure.
+  struct PlotMetric {
+    std::string title;
+    std::function<double(const MethodSummary&)> ours;
+    std::function<double(const PaperFigure&)> paper;
+  };
+  std::vector<PlotMetric> metrics;
   if (result.spec.name == "timing") {
-    metrics = {{"decision time (ms)", [](const MethodSummary& s) { return s.decision_ms; }}};
+    metrics = {{"decision time (ms)", [](const MethodSummary& s) { return s.decision_ms; }, nullptr}};
   } else {
-    metrics = {{"compactness", [](const MethodSummary& s) { return s.compactness; }},
-               {"avoidance accuracy", [](const MethodSummary& s) { return s.avoidance_accuracy; }},
-               {"pressure on fragile objects (kg)", [](const MethodSummary& s) { return s.pressure_fragile_kg; }}};
+    metrics = {{"compactness", [](const MethodSummary& s) { return s.compactness; }, [](const PaperFigure& p) { return p.compactness; }},
+               {"avoidance accuracy", [](const MethodSummary& s) { return s.avoidance_accuracy; },
+                [](const PaperFigure& p) { return p.avoidance_accuracy; }},
+               {"pressure on fragile objects (kg)", [](const MethodSummary& s) { return s.pressure_fragile_kg; },
+                [](const PaperFigure& p) { return p.pressure_fragile_kg; }}};
     if (physics) {
-      metrics.push_back({"fallen objects per sequence", [](const MethodSummary& s) { return s.fallen; }});
-      metrics.push_back({"moved objects per sequence", [](const MethodSummary& s) { return s.moved; }});
+      metrics.push_back({"fallen objects per sequence", [](const MethodSummary& s) { return s.fallen; }, nullptr});
+      metrics.push_back({"moved objects per sequence", [](const MethodSummary& s) { return s.moved; }, nullptr});
     }
   }
   std::vector<viz::BarPanel> panels;
-  for (std::size_t k = 0; k < metrics.size(); ++k) {
-    viz::BarPanel panel{metrics[k].first, metrics[k].first, groups, {}};
+  for (const PlotMetric& metric : metrics) {
+    viz::BarPanel panel{metric.title, metric.title, groups, {}};
     for (const auto& subset : subsets) {
       viz::BarSeries series{subset, std::vector<double>(groups.size(), std::nan(""))};
       for (const auto& cell : result.cells) {
         if (cell.subset != subset) continue;
         const auto g = static_cast<std::size_t>(std::find(groups.begin(), groups.end(), cell.method) - groups.begin());
-        series.values[g] = metrics[k].second(cell.summary);
+        series.values[g] = metric.ours(cell.summary);
       }
       panel.series.push_back(std::move(series));
     }
-    if (k < 3 && !result.spec.paper.empty()) {
+    if (metric.paper && !result.spec.paper.empty()) {
       const std::string where = result.spec.average ? "average" : subsets.front();
       viz::BarSeries series{"paper (" + where + ")", std::vector<double>(groups.size(), std::nan(""))};
       for (std::size_t g = 0; g < groups.size(); ++g) {
-        if (const PaperFigure* p = paper_figure(result.spec, where, groups[g])) {
-          series.values[g] = k == 0 ? p->compactness : k == 1 ? p->avoidance_accuracy : p->pressure_fragile_kg;
-        }
+        if (const PaperFigure* p = paper_figure(result.spec, where, groups[g])) series.values[g] = metric.paper(*p);
       }
       panel.series.push_back(std::move(series));
     }

@@ -2,6 +2,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/named.hpp"
 
 namespace opapack::learning {
 
@@ -24,14 +25,7 @@ const std::vector<LearnedMethod>& learned_methods() {
   return methods;
 }
 
-const LearnedMethod& learned_method(const std::string& name) {
-  std::string known;
-  for (const auto& m : learned_methods()) {
-    if (m.name == name) return m;
-    known += (known.empty() ? "" : ", ") + m.name;
-  }
-  throw_usage("unknown learned method '" + name + "' (known: " + known + ")");
-}
+const LearnedMethod& learned_method(const std::string& name) { return find_named(learned_methods(), name, "learned method"); }
 
 nlohmann::json to_json(const NetConfig& c) {
   return {{"property_embedding", c.property_embedding}, {"map_encoders", c.map_encoders}, {"points", c.points}, {"hidden", c.hidden}};

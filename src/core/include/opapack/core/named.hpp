@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// Lookup of a named entry (a method, an experiment) in a registry, with the one error message
+/// every command gives for an unknown name.
+
+#include <string>
+
+#include "opapack/core/error.hpp"
+
+namespace opapack {
+
+/// The names of `items` (anything with a `name` member), comma-separated.
+template <class Items>
+std::string joined_names(const Items& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item.name;
+  return out;
+}
+
+/// The entry of `items` whose `name` is `name`.
+/// @throws Error (usage) "unknown <what> '<name>' (known: <names>)" when no entry has it.
+template <class Items>
+const auto& find_named(const Items& items, const std::string& name, const std::string& what) {
+  for (const auto& item : items) {
+    if (item.name == name) return item;
+  }
+  throw_usage("unknown " + what + " '" + name + "' (known: " + joined_names(items) + ")");
+}
+
+}  // namespace opapack
