@@ -30,15 +30,17 @@ std::vector<std::string> available_methods() {
   return names;
 }
 
-std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir) {
+std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir,
+                                             double close_distance_m) {
   if (const auto eq = method.find('='); eq != std::string::npos) {
-    return learning::load_policy(method.substr(eq + 1), method.substr(0, eq));
+    return learning::load_policy(method.substr(eq + 1), method.substr(0, eq), close_distance_m);
   }
   const auto& heuristics = packing::heuristic_names();
   if (std::find(heuristics.begin(), heuristics.end(), method) != heuristics.end()) return packing::make_heuristic(method);
   for (const auto& m : learning::learned_methods()) {
     if (m.name == method) {
-      return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method);
+      return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method,
+                                   close_distance_m);
     }
   }
   std::string known;
@@ -170,7 +172,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
-  for (const auto& m : config.methods) make_policy(m, config.run.models_dir);  // reject unknown names before any work
+  for (const auto& m : config.methods) make_policy(m, config.run.models_dir, config.run.metrics.close_distance_m);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
   const auto model = std::make_shared<packing::PackingModel>(
       catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir);
@@ -184,7 +186,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
   for (std::size_t w = 0; w < workers; ++w) {
-    for (const auto& m : config.methods) policies[w].push_back(make_policy(m, config.run.models_dir));
+    for (const auto& m : config.methods) policies[w].push_back(make_policy(m, config.run.models_dir, config.run.metrics.close_distance_m));
     simulators[w] = make_simulator(config.run.physics, config.run.physics_parameters);
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
@@ -334,7 +336,7 @@ std::string format_table(const EvalReport& report) {
 
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
   config.validate();
-  auto policy = make_policy(method, config.models_dir);
+  auto policy = make_policy(method, config.models_dir, config.metrics.close_distance_m);
   auto simulator = make_simulator(config.physics, config.physics_parameters);
   auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
                                                        config.cache_dir);

@@ -1,5 +1,6 @@
 #include "opapack/learning/policy.hpp"
 
+#include <cmath>
 #include <cstdlib>
 
 #include "model_file.hpp"
@@ -11,7 +12,8 @@ namespace {
 
 class LearnedPolicy final : public packing::Policy {
  public:
-  LearnedPolicy(LoadedModel model, std::string name) : net_(std::move(model.net)), name_(std::move(name)) {}
+  LearnedPolicy(LoadedModel model, std::string name, double close_distance_m)
+      : net_(std::move(model.net)), name_(std::move(name)), close_distance_m_(close_distance_m) {}
   std::string name() const override { return name_; }
 
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
@@ -19,6 +21,7 @@ class LearnedPolicy final : public packing::Policy {
       table_ = build_object_table(model, net_->config().points);
       ObserverOptions options;
       options.clearance_summary = net_->config().map_encoders;
+      options.close_distance_m = close_distance_m_;
       observer_ = std::make_unique<Observer>(model, table_, options);
       model_ = &model;
     }
@@ -55,6 +58,7 @@ class LearnedPolicy final : public packing::Policy {
  private:
   OpaNet net_;
   std::string name_;
+  double close_distance_m_;
   const packing::PackingModel* model_ = nullptr;
   ObjectTable table_;
   std::unique_ptr<Observer> observer_;
@@ -75,10 +79,14 @@ std::filesystem::path model_path(const std::filesystem::path& models_dir, const 
 
 nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata; }
 
-std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name) {
+std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,
+                                             double close_distance_m) {
+  if (!std::isfinite(close_distance_m) || close_distance_m <= 0) {
+    throw_usage("policy " + name + ": close distance " + std::to_string(close_distance_m) + " m must be positive");
+  }
   set_compute_threads(1);
   keep_freed_memory();
-  return std::make_unique<LearnedPolicy>(load_model(model_file), name);
+  return std::make_unique<LearnedPolicy>(load_model(model_file), name, close_distance_m);
 }
 
 }  // namespace opapack::learning

@@ -532,6 +532,15 @@ TEST(Training, LearnsToPackTheBigCube) {
   EXPECT_GT(summary.learn_steps, 100u);
   auto policy = load_policy(dir / "model.pt", "irbpp");
   EXPECT_EQ(big_cube_rate(tiny.catalog, tiny.config, *policy), 1.0);
+  for (const double bad : {0.0, -0.01, std::nan("")}) {
+    try {
+      load_policy(dir / "model.pt", "irbpp", bad);
+      ADD_FAILURE() << "close distance " << bad << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+      EXPECT_NE(std::string(e.what()).find("close distance"), std::string::npos) << e.what();
+    }
+  }
   // The curve was written: a header and at least one row with the step counts.
   const auto csv = test::read_file(dir / "metrics.csv");
   EXPECT_EQ(csv.rfind("elapsed_s,env_steps,learn_steps", 0), 0u);

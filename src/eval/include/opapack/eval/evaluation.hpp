@@ -21,10 +21,12 @@ namespace opapack::eval {
 /// Method names this build can run, in the order of the method table.
 std::vector<std::string> available_methods();
 /// A fresh policy for a method: a heuristic, a learned method (its model is read from
-/// `<models_dir>/<method>/model.pt`), or `name=path/to/model.pt` for any model file.
+/// `<models_dir>/<method>/model.pt`), or `name=path/to/model.pt` for any model file. Learned
+/// policies take the run's d_close (`close_distance_m`, metres) for their avoidance features.
 /// @throws Error(kUsage) naming the method and the known ones; Error(kInput) naming the model
 /// file when it is missing or not a model.
-std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir);
+std::unique_ptr<packing::Policy> make_policy(const std::string& method, const std::filesystem::path& models_dir,
+                                             double close_distance_m = 0.01);
 /// Contact parameters of the physics mode (see docs/physics.md for the other defaults).
 struct PhysicsParameters {
   double friction = 0.6;

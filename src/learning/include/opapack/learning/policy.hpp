@@ -26,8 +26,11 @@ nlohmann::json read_model_metadata(const std::filesystem::path& model_file);
 /// The policy of a model file, named `name` in reports. It picks the object with the highest
 /// object Q among those that fit, then the candidate placement with the highest placement Q;
 /// it masks no placement by rule. Inference runs with one intra-op thread (parallel evaluation
-/// runs one policy per worker) in inference mode.
-/// @throws Error(kInput) naming the file when it is missing or not an opapack model.
-std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name);
+/// runs one policy per worker) in inference mode. Its avoidance features test "within
+/// `close_distance_m`" (metres, d_close of the run's metrics; the models are trained at 1 cm).
+/// @throws Error(kInput) naming the file when it is missing or not an opapack model;
+/// Error(kUsage) when close_distance_m is not positive and finite.
+std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,
+                                             double close_distance_m = 0.01);
 
 }  // namespace opapack::learning
