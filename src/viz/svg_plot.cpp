@@ -53,10 +53,24 @@ struct Range {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
+  double step = 0.25;  // between ticks
+  /// Widens the range to whole ticks of a round step (1, 2, 2.5 or 5 x 10^k), four to eight of
+  /// them, so the axis reads 0, 0.25, 0.5 rather than 0, 0.2335, 0.467.
   void settle() {
     if (!std::isfinite(lo)) lo = 0, hi = 1;
     if (hi - lo < 1e-12) lo -= 0.5, hi += 0.5;
+    const double raw = (hi - lo) / 4.0;
+    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+    step = decade;
+    for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+      step = m * decade;
+      if (step >= raw * (1 - 1e-9)) break;
+    }
+    // Guard against lo or hi sitting a rounding error past a tick.
+    lo = std::floor(lo / step + 1e-9) * step;
+    hi = std::ceil(hi / step - 1e-9) * step;
   }
+  int ticks() const { return static_cast<int>(std::lround((hi - lo) / step)); }
 };
 
 struct PanelBox {
@@ -72,8 +86,8 @@ void draw_frame(std::string& svg, const PanelBox& b, const std::string& title, c
          escape(title) + "</text>\n";
   svg += "<rect x=\"" + coordinate(b.x0) + "\" y=\"" + coordinate(b.y1) + "\" width=\"" + coordinate(b.x1 - b.x0) + "\" height=\"" +
          coordinate(b.y0 - b.y1) + "\" fill=\"none\" stroke=\"#888\"/>\n";
-  for (int t = 0; t <= 4; ++t) {
-    const double vy = ry.lo + (ry.hi - ry.lo) * t / 4.0;
+  for (int t = 0; t <= ry.ticks(); ++t) {
+    const double vy = ry.lo + ry.step * t;
     svg += "<line x1=\"" + coordinate(b.x0 - 4) + "\" y1=\"" + coordinate(sy(vy)) + "\" x2=\"" + coordinate(b.x1) + "\" y2=\"" +
            coordinate(sy(vy)) + "\" stroke=\"#eee\"/><text x=\"" + coordinate(b.x0 - 6) + "\" y=\"" + coordinate(sy(vy) + 4) +
            "\" text-anchor=\"end\">" + number(vy) + "</text>\n";
@@ -127,8 +141,8 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
     svg += "<g>\n";
     const PanelBox box{ox, oy, x0, x1, y0, y1};
     draw_frame(svg, box, panel.title, panel.x_label, panel.y_label, ry);
-    for (int t = 0; t <= 4; ++t) {
-      const double vx = rx.lo + (rx.hi - rx.lo) * t / 4.0;
+    for (int t = 0; t <= rx.ticks(); ++t) {
+      const double vx = rx.lo + rx.step * t;
       svg += "<line x1=\"" + coordinate(sx(vx)) + "\" y1=\"" + coordinate(y0) + "\" x2=\"" + coordinate(sx(vx)) + "\" y2=\"" +
              coordinate(y0 + 4) + "\" stroke=\"#888\"/><text x=\"" + coordinate(sx(vx)) + "\" y=\"" + coordinate(y0 + 16) +
              "\" text-anchor=\"middle\">" + number(vx) + "</text>\n";
@@ -174,8 +188,8 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
     for (const BarSeries& series : panel.series) {
       for (const double v : series.values) ry.add(v);
     }
+    ry.hi += (ry.hi - ry.lo) * 0.08 * static_cast<double>(panel.series.size());  // room for the legend
     ry.settle();
-    ry.hi += (ry.hi - ry.lo) * 0.1 * static_cast<double>(panel.series.size());  // room for the legend
     const auto sy = [&](double v) { return box.y0 - (v - ry.lo) / (ry.hi - ry.lo) * (box.y0 - box.y1); };
     svg += "<g>\n";
     draw_frame(svg, box, panel.title, "", panel.y_label, ry);

@@ -31,6 +31,17 @@ TEST(SvgPlot, OnePolylinePerSeriesWithPointsInsideThePanel) {
   EXPECT_EQ(svg.find("nan"), std::string::npos);
 }
 
+TEST(SvgPlot, AxesTickAtRoundSteps) {
+  // Bars up to 0.467: ticks every 0.2 up to 0.6 (with room for the legend), not quarters of 0.467.
+  const std::string svg = svg_bar_panels({{"compactness", "compactness", {"a", "b"}, {{"ours", {0.2335, 0.467}}}}}, 1, "t");
+  for (const char* tick : {">0</text>", ">0.2</text>", ">0.4</text>", ">0.6</text>"}) EXPECT_NE(svg.find(tick), std::string::npos) << tick;
+  EXPECT_EQ(svg.find(">0.8</text>"), std::string::npos);
+  EXPECT_EQ(svg.find(">0.2335</text>"), std::string::npos);
+  // Steps of 2.5 x 10^k where 2 would give too many ticks: 0..10 reads 0, 2.5, ..., 10.
+  const std::string lines = svg_panels({{"p", "x", "y", {{"s", {0, 10}, {0, 10}}}}}, 1, "t");
+  EXPECT_NE(lines.find(">7.5</text>"), std::string::npos);
+}
+
 TEST(SvgPlot, RejectsMismatchedSeries) {
   EXPECT_THROW(svg_panels({{"p", "x", "y", {{"s", {1, 2}, {1}}}}}, 1, "t"), Error);
   EXPECT_THROW(svg_panels({}, 0, "t"), Error);
