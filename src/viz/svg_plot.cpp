@@ -105,6 +105,10 @@ void draw_legend_entry(std::string& svg, const PanelBox& b, std::size_t index, c
          coordinate(ly) + "\">" + escape(name) + "</text>\n";
 }
 
+// Room for the figure's title at 15 px sans-serif (about 0.6 em a character), so a one-panel
+// figure does not clip a long title.
+double title_width(const std::string& title) { return 9.0 * static_cast<double>(title.size()) + 40.0; }
+
 std::string svg_header(double width, double height, const std::string& title) {
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + coordinate(width) + "\" height=\"" + coordinate(height) +
                     "\" viewBox=\"0 0 " + coordinate(width) + " " + coordinate(height) +
@@ -118,7 +122,7 @@ std::string svg_header(double width, double height, const std::string& title) {
 std::string svg_panels(const std::vector<Panel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = kPanelWidth * columns, height = kTitle + kPanelHeight * std::max(rows, 1);
+  const double width = std::max(kPanelWidth * columns, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
   std::string svg = svg_header(width, height, title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& panel = panels[p];
@@ -170,7 +174,7 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
 std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = kPanelWidth * columns, height = kTitle + kPanelHeight * std::max(rows, 1);
+  const double width = std::max(kPanelWidth * columns, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
   std::string svg = svg_header(width, height, title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const BarPanel& panel = panels[p];

@@ -42,6 +42,17 @@ TEST(SvgPlot, AxesTickAtRoundSteps) {
   EXPECT_NE(lines.find(">7.5</text>"), std::string::npos);
 }
 
+TEST(SvgPlot, AOnePanelFigureIsWideEnoughForItsTitle) {
+  const std::string title(80, 'x');
+  const std::string svg = svg_bar_panels({{"p", "y", {"a"}, {{"s", {1.0}}}}}, 1, title);
+  const std::smatch width = [&] {
+    std::smatch m;
+    std::regex_search(svg, m, std::regex("width=\"([0-9.]+)\""));
+    return m;
+  }();
+  EXPECT_GE(std::stod(width[1].str()), 80 * 8.0) << svg.substr(0, 200);
+}
+
 TEST(SvgPlot, RejectsMismatchedSeries) {
   EXPECT_THROW(svg_panels({{"p", "x", "y", {{"s", {1, 2}, {1}}}}}, 1, "t"), Error);
   EXPECT_THROW(svg_panels({}, 0, "t"), Error);
