@@ -12,6 +12,7 @@
 #include "opapack/core/io.hpp"
 #include "opapack/core/named.hpp"
 #include "opapack/core/version.hpp"
+#include "opapack/eval/evaluation.hpp"
 #include "opapack/viz/svg_plot.hpp"
 
 namespace opapack::eval {
@@ -183,6 +184,8 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
                               (subset == "ycb" ? std::string(" (import the scans first: opapack catalog import --ycb DIR)") : ""));
     }
   }
+  // A missing model or unknown name must fail before the run folder exists, or it leaves an empty one behind.
+  for (const auto& method : spec.methods) make_policy(method, config.run.models_dir, config.run.metrics.close_distance_m);
   const auto start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(config.out / "sequences");
   const auto record = config.out / "experiment.json";

@@ -1,5 +1,5 @@
 // Experiments: the table formats (golden files), resumption after an interrupted run, and
-// refusing a folder that holds another configuration.
+// refusing a folder that holds another configuration or a method whose model is missing.
 #include <gtest/gtest.h>
 
 #include "opapack/core/error.hpp"
@@ -131,6 +131,15 @@ TEST(Experiment, AnInterruptedRunResumesToTheSameTable) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
     EXPECT_NE(std::string(e.what()).find("seed = 9, not 10"), std::string::npos) << e.what();
   }
+}
+
+TEST(Experiment, AMissingModelFailsBeforeTheRunFolderExists) {
+  test::TempDir dir;
+  auto config = tiny_config(dir / "run");
+  config.methods = {"hm", "opa"};
+  config.run.models_dir = dir / "no-models";
+  EXPECT_THROW(run_experiment(tiny_catalog(), config), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
 }
 
 }  // namespace

@@ -67,7 +67,8 @@ struct ExperimentResult {
 /// `<out>/sequences/<subset>.jsonl` as it completes; a run started again with the same
 /// configuration skips those. `<out>/experiment.json` records the configuration.
 /// @throws Error(kUsage) for an unknown experiment or method, or when `<out>` holds a run of
-/// another configuration (naming the field that differs); Error(kInput) for an empty subset.
+/// another configuration (naming the field that differs); Error(kInput) for an empty subset or a
+/// learned method whose model file is missing or broken. Methods are checked before `<out>` is created.
 ExperimentResult run_experiment(const catalog::Catalog& catalog, const ExperimentConfig& config);
 
 /// The table as Markdown: one row per (subset, method), ours then the paper's figures.
