@@ -52,6 +52,19 @@ struct CommonOptions {
   bool json_output = false;
 };
 
+// CLI11 transform: options are given in cm, the configs hold metres.
+std::string centimetres_to_metres(const std::string& cm) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(cm, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != cm.size()) throw CLI::ValidationError("'" + cm + "' is not a length in cm");
+  return std::to_string(value / 100.0);
+}
+
 void add_catalog_option(CLI::App& app, CommonOptions& common) {
   app.add_option("--catalog", common.catalogs, "Extra catalog file (.json or .csv); repeatable");
 }
@@ -70,7 +83,7 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
       ->delimiter(',')->expected(3)->capture_default_str();
   app.add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
   app.add_option("--close-cm", run.metrics.close_distance_m, "Close-pair distance d_close in cm")
-      ->transform([](std::string s) { return std::to_string(std::stod(s) / 100.0); }, "", "")
+      ->transform(centimetres_to_metres, "", "")
       ->default_str("1");
   app.add_option("--models", run.models_dir, "Folder of the learned methods' models (<dir>/<method>/model.pt)")
       ->default_str(learning::default_models_dir().string());
@@ -507,6 +520,8 @@ int main(int argc, char** argv) {
   CLI::App app{"opapack: object-property-aware robotic bin packing"};
   app.set_version_flag("--version", std::string(version()) + " (" + git_commit() + ")");
   app.require_subcommand(1);
+  // One line, like every other error (CLI11's default adds a second "Run with --help" line).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return "opapack: error: " + std::string(e.what()) + " (see --help)\n"; });
   app.footer("Exit codes: 0 success, 1 internal error, 2 usage error, 3 bad input, 4 output not written.");
   CommonOptions common;
 
@@ -589,6 +604,9 @@ int main(int argc, char** argv) {
   trainer->add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
       ->delimiter(',')->expected(3)->capture_default_str();
   trainer->add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
+  trainer->add_option("--close-cm", train_config.metrics.close_distance_m, "d_close of the reward and avoidance features, in cm")
+      ->transform(centimetres_to_metres, "", "")
+      ->default_str("1");
 
   std::vector<std::string> plot_runs;
   std::string plot_out;

@@ -144,6 +144,9 @@ void TrainConfig::validate() const {
   if (warmup < batch_size) throw_usage("train: warmup " + std::to_string(warmup) + " is below the batch size");
   if (sequence_length == 0 || buffer_size == 0) throw_usage("train: sequence length and buffer size must be at least 1");
   if (!(checkpoint_minutes > 0)) throw_usage("train: checkpoint interval must be positive");
+  if (!std::isfinite(metrics.close_distance_m) || metrics.close_distance_m <= 0) {
+    throw_usage("train: close distance " + std::to_string(metrics.close_distance_m) + " m must be positive");
+  }
   container.validate();
 }
 
@@ -215,6 +218,12 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       throw_input(source, "method " + field("method").dump() + " differs from --method '" + config.method + "'");
     }
     if (net_config_from_json(field("net"), source) != config.net) throw_input(source, "net configuration differs from this run's");
+    // Checkpoints written before d_close was recorded were all trained at the 1 cm default.
+    const double trained_close_m = meta.value("close_distance_m", 0.01);
+    if (std::abs(trained_close_m - config.metrics.close_distance_m) > 1e-9) {
+      throw_input(source, "close distance " + std::to_string(trained_close_m) + " m differs from this run's " +
+                              std::to_string(config.metrics.close_distance_m) + " m");
+    }
     torch::serialize::InputArchive online_archive, target_archive, optimizer_archive;
     try {
       archive.read("online", online_archive);
@@ -406,6 +415,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   auto metadata = [&] {
     return nlohmann::json{{"method", config.method},
                           {"reward", to_json(config.reward)},
+                          {"close_distance_m", config.metrics.close_distance_m},
                           {"subset", config.subset},
                           {"seed", config.seed},
                           {"env_steps", summary.env_steps},

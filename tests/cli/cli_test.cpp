@@ -137,6 +137,8 @@ TEST_F(Cli, TrainingKilledMidRunResumesFromItsCheckpoint) {
   EXPECT_LE(after.at("runs")[1].at("from_env_steps").get<std::uint64_t>(), steps);  // from the checkpoint, at most where it was killed
   EXPECT_GT(after.at("runs")[1].at("from_elapsed_s").get<double>(), 0.0);
   EXPECT_NE(after.at("runs")[1].at("command").get<std::string>().find("--resume"), std::string::npos);
+  EXPECT_DOUBLE_EQ(after.at("close_distance_m").get<double>(), 0.01);
+  expect_one_line_error(run(train + " --resume --close-cm 2"), 3, "close distance 0.010000 m differs from this run's 0.020000 m");
   // The curve stays one increasing series across the kill.
   std::istringstream csv(test::read_file(out / "metrics.csv"));
   std::string line;
@@ -181,6 +183,9 @@ TEST_F(Cli, UsageErrorsExitTwo) {
                         "unknown method 'teleport' (known: firstfit, dbl, minz, hm, irbpp, irbpp-rf, irbpp-rf-ra, opa-prop, opa");
   expect_one_line_error(run("train --method teleport --out x"), 2, "unknown learned method 'teleport'");
   expect_one_line_error(run("train --method opa --out x --hours 0"), 2, "--hours 0.000000 must be positive");
+  expect_one_line_error(run("train --method opa --out x --close-cm 0"), 2, "close distance 0.000000 m must be positive");
+  expect_one_line_error(run("pack --close-cm 1cm"), 2, "--close-cm: '1cm' is not a length in cm");
+  expect_one_line_error(run("pack --sequence-length many"), 2, "--sequence-length = many");
   expect_one_line_error(run("pack --method opa --models '" + home.path().string() + "'"), 3, "opa/model.pt: no model file here");
   expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");
   expect_one_line_error(run("pack --subset garden"), 2, "unknown or empty subset 'garden'");
