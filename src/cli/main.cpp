@@ -544,6 +544,8 @@ int main(int argc, char** argv) {
   evaluate->add_option("--sequences", eval_config.sequences, "Number of sequences")->capture_default_str();
   evaluate->add_option("--workers", eval_config.workers, "Threads (0: one per core)")->capture_default_str();
   evaluate->add_option("--out", eval_out, "Report JSON file");
+  evaluate->add_flag("--audit-avoidance", eval_config.audit_avoidance,
+                     "Class each placement that breaks an avoidance pair as avoidable or forced (no safe candidate)");
 
   eval::ExperimentConfig experiment_config;
   std::string experiment_names;

@@ -99,6 +99,7 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.name = name;
   double pressure = 0, contact = 0, decision_total = 0;
   long decisions = 0;
+  double audited = 0, avoidable = 0, forced = 0, forced_only = 0;
   std::size_t ok = 0;
   for (const auto& m : rows) {
     s.compactness += m.compactness;
@@ -112,6 +113,12 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
     }
     s.fallen += m.fallen;
     s.moved += m.moved;
+    if (m.unsafe_avoidable >= 0) {
+      audited += 1;
+      avoidable += m.unsafe_avoidable;
+      forced += m.unsafe_forced;
+      forced_only += !m.avoidance_ok && m.unsafe_avoidable == 0 ? 1 : 0;
+    }
     decision_total += m.decision_ms * m.decisions;
     decisions += m.decisions;
   }
@@ -125,6 +132,11 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.fallen /= n;
   s.moved /= n;
   s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
+  if (audited > 0) {
+    s.unsafe_avoidable = avoidable / audited;
+    s.unsafe_forced = forced / audited;
+    s.failed_forced_only = forced_only / audited;
+  }
   s.per_sequence = std::move(rows);
   return s;
 }
@@ -207,8 +219,17 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
         }
       }
       if (!sequence) sequence = make_run_sequence(catalog, config.run, i);
-      const auto episode = packing::run_episode(*model, *sequence, *policies[w][m], *simulators[w], config.run.episode);
+      packing::AvoidanceAudit audit(config.run.metrics.close_distance_m);
+      packing::DecisionInspector inspect;
+      if (config.audit_avoidance) {
+        inspect = [&](const packing::PackingState& state, const packing::Decision& d) { audit.record(*model, state, d); };
+      }
+      const auto episode = packing::run_episode(*model, *sequence, *policies[w][m], *simulators[w], config.run.episode, inspect);
       rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
+      if (config.audit_avoidance) {
+        rows[m][i].unsafe_avoidable = audit.avoidable();
+        rows[m][i].unsafe_forced = audit.forced();
+      }
       if (physics) poses[m][i] = poses_json(catalog, episode.final_state);
       if (hooks.finished) {
         std::lock_guard lock(finished_mutex);
@@ -227,7 +248,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
 }
 
 json metrics_json(const packing::SequenceMetrics& m) {
-  return {{"compactness", m.compactness},
+  json j = {{"compactness", m.compactness},
           {"objects_packed", m.objects_packed},
           {"sequence_length", m.sequence_length},
           {"close_pairs", m.close_pairs},
@@ -241,6 +262,11 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"decisions", m.decisions},
           {"fallen", m.fallen},
           {"moved", m.moved}};
+  if (m.unsafe_avoidable >= 0) {
+    j["unsafe_avoidable"] = m.unsafe_avoidable;
+    j["unsafe_forced"] = m.unsafe_forced;
+  }
+  return j;
 }
 
 packing::SequenceMetrics metrics_from_json(const json& j, const std::string& source) {
@@ -268,6 +294,10 @@ packing::SequenceMetrics metrics_from_json(const json& j, const std::string& sou
   m.decisions = count("decisions");
   m.fallen = count("fallen");
   m.moved = count("moved");
+  if (j.contains("unsafe_avoidable")) {  // written by audited runs only
+    m.unsafe_avoidable = count("unsafe_avoidable");
+    m.unsafe_forced = count("unsafe_forced");
+  }
   return m;
 }
 
@@ -292,6 +322,11 @@ json report_json(const EvalReport& report) {
                        {"moved", s.moved},
                        {"pressure_fragile_contact_kg", s.pressure_fragile_contact_kg},
                        {"sequences", rows}};
+    if (!std::isnan(s.unsafe_avoidable)) {
+      methods[s.name]["unsafe_avoidable"] = s.unsafe_avoidable;
+      methods[s.name]["unsafe_forced"] = s.unsafe_forced;
+      methods[s.name]["failed_forced_only"] = s.failed_forced_only;
+    }
   }
   json seeds = json::array();
   for (std::size_t i = 0; i < report.sequence_seeds.size(); ++i) seeds.push_back({{"index", i}, {"seed", report.sequence_seeds[i]}});
@@ -320,6 +355,10 @@ std::string format_table(const EvalReport& report) {
     std::snprintf(line, sizeof line, " %8s %8s %18s", "fallen", "moved", "contact frag (kg)");
     out += line;
   }
+  if (report.config.audit_avoidance) {
+    std::snprintf(line, sizeof line, " %16s %13s %18s", "unsafe avoidable", "unsafe forced", "failed forced only");
+    out += line;
+  }
   out += "\n";
   for (const auto& s : report.methods) {
     std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f", s.name.c_str(), s.compactness,
@@ -327,6 +366,10 @@ std::string format_table(const EvalReport& report) {
     out += line;
     if (physics) {
       std::snprintf(line, sizeof line, " %8.2f %8.2f %18.2f", s.fallen, s.moved, s.pressure_fragile_contact_kg);
+      out += line;
+    }
+    if (report.config.audit_avoidance) {
+      std::snprintf(line, sizeof line, " %16.2f %13.2f %17.2f%%", s.unsafe_avoidable, s.unsafe_forced, 100 * s.failed_forced_only);
       out += line;
     }
     out += "\n";

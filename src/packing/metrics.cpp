@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "opapack/geometry/distance.hpp"
+#include "opapack/packing/candidates.hpp"
 #include "opapack/packing/property_maps.hpp"
 
 namespace opapack::packing {
@@ -146,6 +147,33 @@ std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<
     }
   }
   return out;
+}
+
+bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
+                      double close_distance_m) {
+  const PlacedObject candidate{placement, placement_pose(model, placement), true};
+  const auto& properties = model.object(placement.object).object->properties;
+  for (const auto& packed : state.placed()) {
+    if (!packed.inside || properties::avoidance_mask(properties, model.object(packed.placement.object).object->properties) == 0) continue;
+    if (object_distance(model, candidate, packed, close_distance_m) <= close_distance_m) return true;
+  }
+  return false;
+}
+
+bool safe_placement_exists(const PackingModel& model, const PackingState& state, double close_distance_m,
+                           std::vector<Placement>& scratch) {
+  for (const auto& entry : state.buffer()) {
+    generate_candidates(model, state, entry.object, scratch);
+    for (const auto& placement : scratch) {
+      if (!breaks_avoidance(model, state, placement, close_distance_m)) return true;
+    }
+  }
+  return false;
+}
+
+void AvoidanceAudit::record(const PackingModel& model, const PackingState& state, const Decision& decision) {
+  if (decision.status != DecisionStatus::kPlace || !breaks_avoidance(model, state, decision.placement, close_distance_m_)) return;
+  ++(safe_placement_exists(model, state, close_distance_m_, scratch_) ? avoidable_ : forced_);
 }
 
 std::vector<GridFootprint> planned_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed) {

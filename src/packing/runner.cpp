@@ -7,7 +7,7 @@
 namespace opapack::packing {
 
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
-                          Simulator& simulator, const EpisodeConfig& config) {
+                          Simulator& simulator, const EpisodeConfig& config, const DecisionInspector& inspect) {
   EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, 0, 0, std::nullopt, false};
   PackingState& state = result.final_state;
   policy.reset(model, state);
@@ -18,6 +18,7 @@ EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size
     const auto start = std::chrono::steady_clock::now();
     const Decision decision = policy.decide(model, state);
     result.decision_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    if (inspect) inspect(state, decision);
     if (decision.status == DecisionStatus::kNoPlacement) {
       result.ended_by_no_fit = true;
       break;

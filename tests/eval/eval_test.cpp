@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "opapack/core/error.hpp"
@@ -85,6 +86,36 @@ TEST(Evaluation, ResultsDoNotDependOnTheWorkerCount) {
   two.workers = 2;
   expect_same_json(stable_part(report_json(run_evaluation(builtin(), one))),
                    stable_part(report_json(run_evaluation(builtin(), two))), "report");
+}
+
+// Without physics every close avoidance pair was made by one placement that broke it, so a
+// sequence fails avoidance exactly when the audit found an unsafe placement; auditing changes
+// no decision.
+TEST(Evaluation, AvoidanceAuditAccountsForEveryFailedSequence) {
+  EvalConfig plain = small_config(), audited = small_config();
+  plain.sequences = audited.sequences = 6;
+  audited.audit_avoidance = true;
+  const auto a = run_evaluation(builtin(), plain), b = run_evaluation(builtin(), audited);
+  int failed = 0;
+  for (std::size_t m = 0; m < a.methods.size(); ++m) {
+    EXPECT_TRUE(std::isnan(a.methods[m].unsafe_forced));
+    for (std::size_t i = 0; i < a.methods[m].per_sequence.size(); ++i) {
+      const auto& without = a.methods[m].per_sequence[i];
+      const auto& with = b.methods[m].per_sequence[i];
+      EXPECT_EQ(without.compactness, with.compactness);
+      EXPECT_EQ(without.close_avoidance_pairs, with.close_avoidance_pairs);
+      EXPECT_EQ(without.unsafe_avoidable, -1);
+      ASSERT_GE(with.unsafe_avoidable, 0);
+      EXPECT_EQ(with.avoidance_ok, with.unsafe_avoidable + with.unsafe_forced == 0) << m << " " << i;
+      failed += with.avoidance_ok ? 0 : 1;
+      const auto back = metrics_from_json(metrics_json(with), "test");
+      EXPECT_EQ(back.unsafe_avoidable, with.unsafe_avoidable);
+      EXPECT_EQ(back.unsafe_forced, with.unsafe_forced);
+    }
+    EXPECT_LE(b.methods[m].failed_forced_only, 1 - b.methods[m].avoidance_accuracy + 1e-12);
+  }
+  EXPECT_GT(failed, 0);  // the check above saw both outcomes
+  EXPECT_NE(format_table(b).find("unsafe forced"), std::string::npos);
 }
 
 TEST(Pack, SameSeedSamePlacements) {

@@ -407,6 +407,41 @@ TEST(Metrics, ClosePairsUseTheRealSurfaces) {
   }
 }
 
+// A knife and a 2 cm bread cube in a 2 cm deep box, the knife placed first: in a 4 cm box the
+// bread can only go next to it (forced); in a 6 cm box it could keep 2 cm away (avoidable).
+TEST(AvoidanceAudit, ToldApartByWhetherASafePlacementExisted) {
+  properties::Properties sharp, soft;
+  sharp.sharp = true;
+  soft.soft = true;
+  catalog::Catalog c;
+  c.add(test::box_object("knife", {0.02, 0.02, 0.02}, sharp));
+  c.add(test::box_object("bread", {0.02, 0.02, 0.02}, soft));
+  for (const double width : {0.04, 0.06}) {
+    const PackingModel model(c, ContainerConfig{width, 0.02, 0.02, 0.01});
+    PackingState state(model, {0, 1}, 1);
+    state.apply(model, {0, 0, 0, 0, 0.0f});
+    state.consume(0);
+    const Placement beside{1, 0, 2, 0, 0.0f}, apart{1, 0, 4, 0, 0.0f};
+    EXPECT_TRUE(breaks_avoidance(model, state, beside, 0.01));
+    std::vector<Placement> scratch;
+    EXPECT_EQ(safe_placement_exists(model, state, 0.01, scratch), width > 0.05) << width;
+    if (width > 0.05) {
+      EXPECT_FALSE(breaks_avoidance(model, state, apart, 0.01));
+    }
+
+    // The same through the runner: dbl packs the pair side by side.
+    AvoidanceAudit audit(0.01);
+    auto policy = make_heuristic("dbl");
+    NoPhysics physics;
+    const auto episode = run_episode(model, {0, 1}, *policy, physics, {},
+                                     [&](const PackingState& s, const Decision& d) { audit.record(model, s, d); });
+    ASSERT_EQ(episode.placements.size(), 2u);
+    EXPECT_EQ(audit.avoidable(), width > 0.05 ? 1 : 0) << width;
+    EXPECT_EQ(audit.forced(), width > 0.05 ? 0 : 1) << width;
+    EXPECT_FALSE(compute_metrics(model, episode).avoidance_ok);
+  }
+}
+
 // On real packings, the close-pair test agrees with brute force over dense surface samples
 // wherever the sampled distance is clearly on one side of d_close.
 TEST(Metrics, ClosePairsMatchBruteForceSamples) {

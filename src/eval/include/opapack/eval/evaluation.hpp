@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,10 @@ struct EvalConfig {
   std::size_t sequences = 200;
   std::size_t workers = 0;    ///< 0: one per core
   bool progress = true;       ///< a progress bar on stderr when it is a terminal
+  /// Run an AvoidanceAudit on every decision: each placement that breaks an avoidance pair is
+  /// classed as avoidable or forced (no buffered object had a safe candidate). Costs a candidate
+  /// search per such placement, outside the timed decisions.
+  bool audit_avoidance = false;
 };
 
 struct MethodSummary {
@@ -74,6 +79,12 @@ struct MethodSummary {
   double fallen = 0;                       ///< mean objects per sequence that fell out (physics)
   double moved = 0;                        ///< mean objects per sequence that moved > 2 cm (physics)
   double pressure_fragile_contact_kg = 0;  ///< mean contact load on fragile objects (physics)
+  /// With EvalConfig::audit_avoidance (else NaN): mean placements per sequence that broke an
+  /// avoidance pair with a safe option at hand, and without one; share of the sequences that
+  /// failed avoidance through forced placements only.
+  double unsafe_avoidable = std::numeric_limits<double>::quiet_NaN();
+  double unsafe_forced = std::numeric_limits<double>::quiet_NaN();
+  double failed_forced_only = std::numeric_limits<double>::quiet_NaN();
   std::vector<packing::SequenceMetrics> per_sequence;
   std::vector<nlohmann::json> settled_poses;  ///< per sequence, in physics mode: every object's final pose
 };

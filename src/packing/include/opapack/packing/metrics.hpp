@@ -68,6 +68,33 @@ double object_distance(const PackingModel& model, const PlacedObject& a, const P
 std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                    double close_distance_m);
 
+/// Whether `placement`, made in `state`, would bring its object within `close_distance_m` of a
+/// packed object it must avoid (the avoidance metric's test: exact distances of convex parts).
+bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
+                      double close_distance_m);
+
+/// Whether any candidate placement (generate_candidates) of any buffered object keeps clear of
+/// every packed object it must avoid. `scratch` holds candidates between calls.
+bool safe_placement_exists(const PackingModel& model, const PackingState& state, double close_distance_m,
+                           std::vector<Placement>& scratch);
+
+/// Tells a policy's avoidance mistakes from dead ends: each placement that breaks an avoidance
+/// pair is avoidable when some buffered object had a candidate that keeps clear, else forced.
+/// The search over candidates runs only for the placements that break a pair.
+class AvoidanceAudit {
+ public:
+  explicit AvoidanceAudit(double close_distance_m) : close_distance_m_(close_distance_m) {}
+  /// Records one decision made in `state` (before it is executed).
+  void record(const PackingModel& model, const PackingState& state, const Decision& decision);
+  int avoidable() const { return avoidable_; }
+  int forced() const { return forced_; }
+
+ private:
+  double close_distance_m_;
+  int avoidable_ = 0, forced_ = 0;
+  std::vector<Placement> scratch_;
+};
+
 struct SequenceMetrics {
   double compactness = 0;
   int objects_packed = 0;
@@ -85,6 +112,10 @@ struct SequenceMetrics {
   int decisions = 0;
   int fallen = 0;
   int moved = 0;
+  /// From an AvoidanceAudit when the run audits avoidance, else -1: placements that broke an
+  /// avoidance pair although a safe one existed, and those that had no safe option.
+  int unsafe_avoidable = -1;
+  int unsafe_forced = -1;
 };
 
 /// Grid footprints of the placed objects from their placements (no physics: final = planned).

@@ -3,6 +3,7 @@
 /// The episode runner: it owns the loop, asks the policy for a decision, has the simulator
 /// execute it and refills the buffer, until no buffered object fits or all are placed.
 
+#include <functional>
 #include <vector>
 
 #include "opapack/packing/policy.hpp"
@@ -24,9 +25,13 @@ struct EpisodeResult {
   bool ended_by_no_fit = false;       ///< false when the sequence and buffer ran out
 };
 
-/// Runs one episode over `sequence`.
+/// Called with the state a policy decided in and its decision, before the decision is executed
+/// and outside the timed decide() call (an AvoidanceAudit, for instance).
+using DecisionInspector = std::function<void(const PackingState&, const Decision&)>;
+
+/// Runs one episode over `sequence`; `inspect`, when set, sees every decision.
 /// @throws Error(kInternal) when the policy returns an invalid placement.
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
-                          Simulator& simulator, const EpisodeConfig& config = {});
+                          Simulator& simulator, const EpisodeConfig& config = {}, const DecisionInspector& inspect = {});
 
 }  // namespace opapack::packing
