@@ -7,6 +7,7 @@
 
 #include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 
 namespace opapack::viz {
 namespace {
@@ -222,6 +223,20 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
   return svg;
 }
 
+namespace {
+
+// The trainer counts fragile objects loaded only when the fragility term is on, so a run
+// trained with lambda 0 (train.json) logs zeros that are not measurements.
+bool logs_fragile_loads(const std::filesystem::path& folder) {
+  const auto train_json = folder / "train.json";
+  if (!std::filesystem::exists(train_json)) return true;
+  const auto meta = read_json_file(train_json);
+  const auto reward = meta.find("reward");
+  return reward == meta.end() || !reward->is_object() || reward->value("lambda", 1.0) != 0.0;
+}
+
+}  // namespace
+
 std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std::filesystem::path>>& runs) {
   const std::vector<std::pair<std::string, std::string>> metrics = {
       {"return", "mean return (last 100 episodes)"},
@@ -233,7 +248,9 @@ std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std:
   for (const auto& [label, folder] : runs) {
     const CsvTable table = CsvTable::read_file((folder / "metrics.csv").string());
     table.require_columns({"env_steps", "return", "compactness", "avoidance_ok", "fragile_loaded"});
+    const bool fragile_loads = logs_fragile_loads(folder);
     for (std::size_t m = 0; m < metrics.size(); ++m) {
+      if (metrics[m].first == "fragile_loaded" && !fragile_loads) continue;
       Series s{label, {}, {}};
       for (const CsvRow& row : table.rows()) {
         s.x.push_back(row.number("env_steps"));

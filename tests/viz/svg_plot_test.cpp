@@ -67,6 +67,12 @@ TEST(SvgPlot, TrainingPanelsReadMetricsFiles) {
   ASSERT_EQ(panels.size(), 4u);
   EXPECT_EQ(panels[1].series.at(0).y, (std::vector<double>{0.3, 0.35}));
   EXPECT_EQ(panels[0].series.at(0).x, (std::vector<double>{100, 200}));
+  EXPECT_EQ(panels[3].series.size(), 1u);
+  // A run trained without the fragility term logs no fragile loads: its zeros are not plotted.
+  test::write_file(dir / "train.json", R"({"method": "irbpp", "reward": {"theta": 10, "lambda": 0, "beta": 0}})");
+  const auto geometry_only = training_panels({{"irbpp", dir.path()}});
+  EXPECT_EQ(geometry_only[0].series.size(), 1u);
+  EXPECT_TRUE(geometry_only[3].series.empty());
   test::write_file(dir / "metrics.csv", "elapsed_s,env_steps\n1,100\n");
   try {
     training_panels({{"opa", dir.path()}});

@@ -48,8 +48,10 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
 void write_svg_as_png(const std::string& svg, const std::filesystem::path& path, double scale = 2.0);
 
 /// Training curves of runs (label, folder with metrics.csv; docs/learning.md) against
-/// environment steps: return, compactness, avoidance ok and fragile objects loaded per episode.
-/// @throws Error(kInput) naming the file for a missing file or column.
+/// environment steps: return, compactness, avoidance ok and fragile objects loaded per episode
+/// (left out for a run whose train.json has lambda 0: its trainer does not count them).
+/// @throws Error(kInput) naming the file for a missing file or column, or a train.json that is
+/// not JSON.
 std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std::filesystem::path>>& runs);
 
 }  // namespace opapack::viz
