@@ -33,6 +33,15 @@ std::string escape(const std::string& text) {
 std::string number(double v) {
   char text[32];
   const double a = std::abs(v);
+  if (a >= 1e4 && a < 1e12 && v == std::round(v)) {  // step counts: 200,000 reads better than 2e+05
+    std::snprintf(text, sizeof text, "%.0f", a);
+    std::string digits = text, grouped = v < 0 ? "-" : "";
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+      if (i > 0 && (digits.size() - i) % 3 == 0) grouped += ',';
+      grouped += digits[i];
+    }
+    return grouped;
+  }
   if (a != 0 && (a >= 1e5 || a < 1e-3)) {
     std::snprintf(text, sizeof text, "%.2g", v);
   } else {
@@ -152,8 +161,10 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
              coordinate(y0 + 4) + "\" stroke=\"#888\"/><text x=\"" + coordinate(sx(vx)) + "\" y=\"" + coordinate(y0 + 16) +
              "\" text-anchor=\"middle\">" + number(vx) + "</text>\n";
     }
+    std::size_t legend_entries = 0;
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
+      // Colours follow the series index, so a series stays one colour across panels even where it has no points.
       const char* colour = kColours[s % (sizeof kColours / sizeof kColours[0])];
       std::string points;
       for (std::size_t i = 0; i < series.x.size(); ++i) {
@@ -163,8 +174,9 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
         points += ',';
         points += coordinate(sy(series.y[i]));
       }
+      if (points.empty()) continue;
       svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) + "\" stroke-width=\"1.5\" points=\"" + points + "\"/>\n";
-      draw_legend_entry(svg, box, s, colour, series.name);
+      draw_legend_entry(svg, box, legend_entries++, colour, series.name);
     }
     svg += "</g>\n";
   }
@@ -250,8 +262,12 @@ std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std:
     table.require_columns({"env_steps", "return", "compactness", "avoidance_ok", "fragile_loaded"});
     const bool fragile_loads = logs_fragile_loads(folder);
     for (std::size_t m = 0; m < metrics.size(); ++m) {
-      if (metrics[m].first == "fragile_loaded" && !fragile_loads) continue;
       Series s{label, {}, {}};
+      // An empty series keeps the run's colour in the other panels.
+      if (metrics[m].first == "fragile_loaded" && !fragile_loads) {
+        panels[m].series.push_back(std::move(s));
+        continue;
+      }
       for (const CsvRow& row : table.rows()) {
         s.x.push_back(row.number("env_steps"));
         s.y.push_back(row.number(metrics[m].first));

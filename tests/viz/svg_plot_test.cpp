@@ -40,6 +40,10 @@ TEST(SvgPlot, AxesTickAtRoundSteps) {
   // Steps of 2.5 x 10^k where 2 would give too many ticks: 0..10 reads 0, 2.5, ..., 10.
   const std::string lines = svg_panels({{"p", "x", "y", {{"s", {0, 10}, {0, 10}}}}}, 1, "t");
   EXPECT_NE(lines.find(">7.5</text>"), std::string::npos);
+  // Step counts are written out with thousands separators.
+  const std::string steps = svg_panels({{"p", "environment steps", "y", {{"s", {0, 400000}, {0, 1}}}}}, 1, "t");
+  EXPECT_NE(steps.find(">200,000</text>"), std::string::npos);
+  EXPECT_EQ(steps.find("e+05"), std::string::npos);
 }
 
 TEST(SvgPlot, AOnePanelFigureIsWideEnoughForItsTitle) {
@@ -72,7 +76,9 @@ TEST(SvgPlot, TrainingPanelsReadMetricsFiles) {
   test::write_file(dir / "train.json", R"({"method": "irbpp", "reward": {"theta": 10, "lambda": 0, "beta": 0}})");
   const auto geometry_only = training_panels({{"irbpp", dir.path()}});
   EXPECT_EQ(geometry_only[0].series.size(), 1u);
-  EXPECT_TRUE(geometry_only[3].series.empty());
+  ASSERT_EQ(geometry_only[3].series.size(), 1u);
+  EXPECT_TRUE(geometry_only[3].series[0].y.empty());
+  EXPECT_EQ(count(svg_panels(geometry_only, 2, "t"), "<polyline"), 3);  // nothing drawn for the empty one
   test::write_file(dir / "metrics.csv", "elapsed_s,env_steps\n1,100\n");
   try {
     training_panels({{"opa", dir.path()}});

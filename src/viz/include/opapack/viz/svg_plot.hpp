@@ -12,7 +12,7 @@ namespace opapack::viz {
 
 struct Series {
   std::string name;
-  std::vector<double> x, y;  ///< same length; non-finite points are skipped
+  std::vector<double> x, y;  ///< same length; non-finite points are skipped, and a series with none is not drawn
 };
 
 struct Panel {
@@ -49,7 +49,7 @@ void write_svg_as_png(const std::string& svg, const std::filesystem::path& path,
 
 /// Training curves of runs (label, folder with metrics.csv; docs/learning.md) against
 /// environment steps: return, compactness, avoidance ok and fragile objects loaded per episode
-/// (left out for a run whose train.json has lambda 0: its trainer does not count them).
+/// (an empty series for a run whose train.json has lambda 0: its trainer does not count them).
 /// @throws Error(kInput) naming the file for a missing file or column, or a train.json that is
 /// not JSON.
 std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std::filesystem::path>>& runs);
