@@ -13,6 +13,8 @@ namespace opapack::viz {
 namespace {
 
 constexpr double kPanelWidth = 420, kPanelHeight = 300, kLeft = 62, kRight = 16, kTop = 34, kBottom = 46, kTitle = 36;
+// Room right of the last panel column: the last x tick label is centred on the panel's edge.
+constexpr double kFigurePad = 24;
 // Colour-blind-safe palette (Okabe-Ito).
 constexpr const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000"};
 
@@ -132,7 +134,7 @@ std::string svg_header(double width, double height, const std::string& title) {
 std::string svg_panels(const std::vector<Panel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = std::max(kPanelWidth * columns, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
+  const double width = std::max(kPanelWidth * columns + kFigurePad, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
   std::string svg = svg_header(width, height, title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& panel = panels[p];
@@ -187,7 +189,7 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
 std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = std::max(kPanelWidth * columns, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
+  const double width = std::max(kPanelWidth * columns + kFigurePad, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
   std::string svg = svg_header(width, height, title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const BarPanel& panel = panels[p];
