@@ -110,11 +110,25 @@ void draw_frame(std::string& svg, const PanelBox& b, const std::string& title, c
          ") rotate(-90)\" text-anchor=\"middle\">" + escape(y_label) + "</text>\n";
 }
 
-void draw_legend_entry(std::string& svg, const PanelBox& b, std::size_t index, const char* colour, const std::string& name) {
-  const double ly = b.y1 + 14 + 14 * static_cast<double>(index);
-  svg += "<line x1=\"" + coordinate(b.x0 + 8) + "\" y1=\"" + coordinate(ly - 4) + "\" x2=\"" + coordinate(b.x0 + 24) + "\" y2=\"" +
-         coordinate(ly - 4) + "\" stroke=\"" + colour + "\" stroke-width=\"6\"/><text x=\"" + coordinate(b.x0 + 28) + "\" y=\"" +
-         coordinate(ly) + "\">" + escape(name) + "</text>\n";
+struct LegendEntry {
+  const char* colour;
+  std::string name;
+};
+
+// Drawn after the data, on a light backdrop, so curves running through the corner do not hide it.
+void draw_legend(std::string& svg, const PanelBox& b, const std::vector<LegendEntry>& entries) {
+  if (entries.empty()) return;
+  std::size_t longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, e.name.size());
+  svg += "<rect x=\"" + coordinate(b.x0 + 4) + "\" y=\"" + coordinate(b.y1 + 3) + "\" width=\"" +
+         coordinate(30 + 6.5 * static_cast<double>(longest)) + "\" height=\"" + coordinate(14 * static_cast<double>(entries.size()) + 4) +
+         "\" fill=\"white\" fill-opacity=\"0.8\"/>\n";
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const double ly = b.y1 + 14 + 14 * static_cast<double>(i);
+    svg += "<line x1=\"" + coordinate(b.x0 + 8) + "\" y1=\"" + coordinate(ly - 4) + "\" x2=\"" + coordinate(b.x0 + 24) + "\" y2=\"" +
+           coordinate(ly - 4) + "\" stroke=\"" + entries[i].colour + "\" stroke-width=\"6\"/><text x=\"" + coordinate(b.x0 + 28) +
+           "\" y=\"" + coordinate(ly) + "\">" + escape(entries[i].name) + "</text>\n";
+  }
 }
 
 // Room for the figure's title at 15 px sans-serif (about 0.6 em a character), so a one-panel
@@ -163,7 +177,7 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
              coordinate(y0 + 4) + "\" stroke=\"#888\"/><text x=\"" + coordinate(sx(vx)) + "\" y=\"" + coordinate(y0 + 16) +
              "\" text-anchor=\"middle\">" + number(vx) + "</text>\n";
     }
-    std::size_t legend_entries = 0;
+    std::vector<LegendEntry> legend;
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
       // Colours follow the series index, so a series stays one colour across panels even where it has no points.
@@ -178,8 +192,9 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
       }
       if (points.empty()) continue;
       svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) + "\" stroke-width=\"1.5\" points=\"" + points + "\"/>\n";
-      draw_legend_entry(svg, box, legend_entries++, colour, series.name);
+      legend.push_back({colour, series.name});
     }
+    draw_legend(svg, box, legend);
     svg += "</g>\n";
   }
   svg += "</svg>\n";
@@ -228,9 +243,11 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
                escape(panel.series[b].name + " " + panel.groups[g] + ": " + number(v)) + "</title></rect>\n";
       }
     }
+    std::vector<LegendEntry> legend;
     for (std::size_t b = 0; b < panel.series.size(); ++b) {
-      draw_legend_entry(svg, box, b, kColours[b % (sizeof kColours / sizeof kColours[0])], panel.series[b].name);
+      legend.push_back({kColours[b % (sizeof kColours / sizeof kColours[0])], panel.series[b].name});
     }
+    draw_legend(svg, box, legend);
     svg += "</g>\n";
   }
   svg += "</svg>\n";
