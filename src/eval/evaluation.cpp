@@ -117,7 +117,7 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
       audited += 1;
       avoidable += m.unsafe_avoidable;
       forced += m.unsafe_forced;
-      forced_only += !m.avoidance_ok && m.unsafe_avoidable == 0 ? 1 : 0;
+      forced_only += !m.avoidance_ok && m.unsafe_avoidable == 0 && m.unsafe_forced > 0 ? 1 : 0;  // physics can fail a sequence with neither
     }
     decision_total += m.decision_ms * m.decisions;
     decisions += m.decisions;

@@ -29,11 +29,7 @@ StepReward step_reward(const packing::PackingModel& model, const std::vector<pac
     out.fragility = reward.lambda * out.fragile_loaded * w_b;
   }
 
-  const auto& props = object.object->properties;
-  for (std::size_t j = 0; j < placed.size() && !out.close_to_avoided; ++j) {
-    if (j == b || !placed[j].inside || !properties::must_avoid(props, model.object(placed[j].placement.object).object->properties)) continue;
-    out.close_to_avoided = packing::object_distance(model, placed[b], placed[j], metrics.close_distance_m) <= metrics.close_distance_m;
-  }
+  out.close_to_avoided = packing::near_avoided_object(model, placed[b], placed, metrics.close_distance_m, b);
   if (out.close_to_avoided) out.avoidance = reward.beta;
   return out;
 }

@@ -149,15 +149,19 @@ std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<
   return out;
 }
 
-bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
-                      double close_distance_m) {
-  const PlacedObject candidate{placement, placement_pose(model, placement), true};
-  const auto& properties = model.object(placement.object).object->properties;
-  for (const auto& packed : state.placed()) {
-    if (!packed.inside || properties::avoidance_mask(properties, model.object(packed.placement.object).object->properties) == 0) continue;
-    if (object_distance(model, candidate, packed, close_distance_m) <= close_distance_m) return true;
+bool near_avoided_object(const PackingModel& model, const PlacedObject& object, const std::vector<PlacedObject>& placed,
+                         double close_distance_m, std::size_t skip) {
+  const auto& properties = model.object(object.placement.object).object->properties;
+  for (std::size_t j = 0; j < placed.size(); ++j) {
+    if (j == skip || !placed[j].inside || !properties::must_avoid(properties, model.object(placed[j].placement.object).object->properties)) continue;
+    if (object_distance(model, object, placed[j], close_distance_m) <= close_distance_m) return true;
   }
   return false;
+}
+
+bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
+                      double close_distance_m) {
+  return near_avoided_object(model, {placement, placement_pose(model, placement), true}, state.placed(), close_distance_m);
 }
 
 bool safe_placement_exists(const PackingModel& model, const PackingState& state, double close_distance_m,

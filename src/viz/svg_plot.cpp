@@ -17,6 +17,7 @@ constexpr double kPanelWidth = 420, kPanelHeight = 300, kLeft = 62, kRight = 16,
 constexpr double kFigurePad = 24;
 // Colour-blind-safe palette (Okabe-Ito).
 constexpr const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000"};
+const char* series_colour(std::size_t index) { return kColours[index % (sizeof kColours / sizeof kColours[0])]; }
 
 std::string escape(const std::string& text) {
   std::string out;
@@ -135,6 +136,8 @@ void draw_legend(std::string& svg, const PanelBox& b, const std::vector<LegendEn
 // figure does not clip a long title.
 double title_width(const std::string& title) { return 9.0 * static_cast<double>(title.size()) + 40.0; }
 
+double figure_width(int columns, const std::string& title) { return std::max(kPanelWidth * columns + kFigurePad, title_width(title)); }
+
 std::string svg_header(double width, double height, const std::string& title) {
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + coordinate(width) + "\" height=\"" + coordinate(height) +
                     "\" viewBox=\"0 0 " + coordinate(width) + " " + coordinate(height) +
@@ -148,8 +151,7 @@ std::string svg_header(double width, double height, const std::string& title) {
 std::string svg_panels(const std::vector<Panel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = std::max(kPanelWidth * columns + kFigurePad, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
-  std::string svg = svg_header(width, height, title);
+  std::string svg = svg_header(figure_width(columns, title), kTitle + kPanelHeight * std::max(rows, 1), title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& panel = panels[p];
     const double ox = kPanelWidth * static_cast<double>(p % static_cast<std::size_t>(columns));
@@ -181,7 +183,7 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
       // Colours follow the series index, so a series stays one colour across panels even where it has no points.
-      const char* colour = kColours[s % (sizeof kColours / sizeof kColours[0])];
+      const char* colour = series_colour(s);
       std::string points;
       for (std::size_t i = 0; i < series.x.size(); ++i) {
         if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
@@ -204,8 +206,7 @@ std::string svg_panels(const std::vector<Panel>& panels, int columns, const std:
 std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, const std::string& title) {
   if (columns < 1) throw_usage("plot: columns " + std::to_string(columns) + " must be at least 1");
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns));
-  const double width = std::max(kPanelWidth * columns + kFigurePad, title_width(title)), height = kTitle + kPanelHeight * std::max(rows, 1);
-  std::string svg = svg_header(width, height, title);
+  std::string svg = svg_header(figure_width(columns, title), kTitle + kPanelHeight * std::max(rows, 1), title);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const BarPanel& panel = panels[p];
     for (const BarSeries& series : panel.series) {
@@ -239,13 +240,13 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
         const double x = gx + group_width * 0.1 + bar_width * static_cast<double>(b);
         const double top = std::min(sy(v), sy(0.0)), bottom = std::max(sy(v), sy(0.0));
         svg += "<rect x=\"" + coordinate(x) + "\" y=\"" + coordinate(top) + "\" width=\"" + coordinate(bar_width * 0.92) + "\" height=\"" +
-               coordinate(bottom - top) + "\" fill=\"" + kColours[b % (sizeof kColours / sizeof kColours[0])] + "\"><title>" +
+               coordinate(bottom - top) + "\" fill=\"" + series_colour(b) + "\"><title>" +
                escape(panel.series[b].name + " " + panel.groups[g] + ": " + number(v)) + "</title></rect>\n";
       }
     }
     std::vector<LegendEntry> legend;
     for (std::size_t b = 0; b < panel.series.size(); ++b) {
-      legend.push_back({kColours[b % (sizeof kColours / sizeof kColours[0])], panel.series[b].name});
+      legend.push_back({series_colour(b), panel.series[b].name});
     }
     draw_legend(svg, box, legend);
     svg += "</g>\n";

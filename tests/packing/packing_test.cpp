@@ -384,13 +384,19 @@ TEST(Metrics, LoadsSplitByContactArea) {
   EXPECT_EQ(g.support[0].supporters[0].first, -1);  // the floor
 }
 
-TEST(Metrics, ClosePairsUseTheRealSurfaces) {
+// Two 2 cm cubes that must be kept apart: a sharp "knife" (object 0) and a soft "bread" (object 1).
+catalog::Catalog knife_and_bread() {
   properties::Properties sharp, soft;
   sharp.sharp = true;
   soft.soft = true;
   catalog::Catalog c;
   c.add(test::box_object("knife", {0.02, 0.02, 0.02}, sharp));
   c.add(test::box_object("bread", {0.02, 0.02, 0.02}, soft));
+  return c;
+}
+
+TEST(Metrics, ClosePairsUseTheRealSurfaces) {
+  const catalog::Catalog c = knife_and_bread();
   const PackingModel model(c, ContainerConfig{0.20, 0.20, 0.10, 0.01});
   for (int gap : {0, 1, 2}) {
     PackingState state(model, {});
@@ -410,12 +416,7 @@ TEST(Metrics, ClosePairsUseTheRealSurfaces) {
 // A knife and a 2 cm bread cube in a 2 cm deep box, the knife placed first: in a 4 cm box the
 // bread can only go next to it (forced); in a 6 cm box it could keep 2 cm away (avoidable).
 TEST(AvoidanceAudit, ToldApartByWhetherASafePlacementExisted) {
-  properties::Properties sharp, soft;
-  sharp.sharp = true;
-  soft.soft = true;
-  catalog::Catalog c;
-  c.add(test::box_object("knife", {0.02, 0.02, 0.02}, sharp));
-  c.add(test::box_object("bread", {0.02, 0.02, 0.02}, soft));
+  const catalog::Catalog c = knife_and_bread();
   for (const double width : {0.04, 0.06}) {
     const PackingModel model(c, ContainerConfig{width, 0.02, 0.02, 0.01});
     PackingState state(model, {0, 1}, 1);

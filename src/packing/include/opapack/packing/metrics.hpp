@@ -68,8 +68,14 @@ double object_distance(const PackingModel& model, const PlacedObject& a, const P
 std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                    double close_distance_m);
 
+/// Whether `object` comes within `close_distance_m` of an object of `placed` (inside the
+/// container, other than index `skip`) that it must avoid: the avoidance metric's test, by exact
+/// distances of convex parts. The reward's avoidance term and the audit below share it.
+bool near_avoided_object(const PackingModel& model, const PlacedObject& object, const std::vector<PlacedObject>& placed,
+                         double close_distance_m, std::size_t skip = static_cast<std::size_t>(-1));
+
 /// Whether `placement`, made in `state`, would bring its object within `close_distance_m` of a
-/// packed object it must avoid (the avoidance metric's test: exact distances of convex parts).
+/// packed object it must avoid (near_avoided_object).
 bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
                       double close_distance_m);
 
