@@ -581,6 +581,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   trainer->add_option("--out", train_config.out, "Output folder (model.pt, checkpoint.pt, metrics.csv, train.json)")->required();
   trainer->add_flag("--resume", train_config.resume, "Continue the run in --out from its last checkpoint");
+  trainer->add_option("--init-from", train_config.init_from,
+                      "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
   trainer->add_option("--seed", train_config.seed, "Seed of sequences, exploration and initial weights")->capture_default_str();
   trainer->add_option("--physics", train_config.physics, "none (default, fast) or bullet")->capture_default_str();
   trainer->add_option("--envs", train_config.envs, "Environments stepped in parallel")->capture_default_str();
@@ -593,6 +595,7 @@ int main(int argc, char** argv) {
   trainer->add_option("--warmup", train_config.warmup, "Transitions collected before learning")->capture_default_str();
   trainer->add_option("--epsilon-decay", train_config.epsilon_decay_steps, "Environment steps of the epsilon decay")
       ->capture_default_str();
+  trainer->add_option("--epsilon-start", train_config.epsilon_start, "Initial epsilon")->capture_default_str();
   trainer->add_option("--epsilon-end", train_config.epsilon_end, "Final epsilon")->capture_default_str();
   trainer->add_option("--target-update", train_config.target_update, "Learning steps between target copies")->capture_default_str();
   trainer->add_option("--learn-steps", train_config.learn_steps_per_iteration, "Learning steps per parallel environment step")

@@ -1,6 +1,7 @@
 #include "opa_net.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "opapack/core/error.hpp"
 
@@ -122,6 +123,67 @@ PlacementOutput OpaNetImpl::placements(const torch::Tensor& token, const Placeme
   const auto advantage = placement_advantage->forward(hidden).squeeze(-1);
   const auto value = placement_value->forward(torch::cat({projected, masked_mean(hidden, batch.mask)}, 1));
   return {duel(value, advantage, batch.mask), value.squeeze(1)};
+}
+
+namespace {
+
+std::string describe(const OpaNetImpl& net) {
+  const NetConfig& c = net.config();
+  return std::string("property embedding ") + (c.property_embedding ? "on" : "off") + ", map encoders " +
+         (c.map_encoders ? "on" : "off") + ", hidden " + std::to_string(c.hidden) + ", points " + std::to_string(c.points) +
+         ", grid " + std::to_string(net.nx()) + " x " + std::to_string(net.ny());
+}
+
+/// Column offsets of the token parts in object_mlp's input, in the order objects() concatenates them.
+struct TokenLayout {
+  int shape, property, summary, maps, avoid;  // -1: the part is off
+};
+TokenLayout token_layout(const NetConfig& c) {
+  TokenLayout l{};
+  int at = 0;
+  l.shape = at, at += kShape;
+  l.property = c.property_embedding ? at : -1, at += c.property_embedding ? kProperty : 0;
+  l.summary = at, at += kSummaryWidth;
+  l.maps = at, at += kMapWidth;
+  l.avoid = c.map_encoders ? at : -1;
+  return l;
+}
+
+}  // namespace
+
+void init_from(OpaNetImpl& target, OpaNetImpl& source) {
+  const NetConfig &to = target.config(), &from = source.config();
+  if ((from.property_embedding && !to.property_embedding) || (from.map_encoders && !to.map_encoders) || from.hidden != to.hidden ||
+      from.points != to.points || source.nx() != target.nx() || source.ny() != target.ny()) {
+    throw_usage("cannot start a network with " + describe(target) + " from one with " + describe(source));
+  }
+  torch::NoGradGuard guard;
+  const auto from_params = source.named_parameters();
+  const TokenLayout a = token_layout(from), b = token_layout(to);
+  for (auto& item : target.named_parameters()) {
+    torch::Tensor& t = item.value();
+    const torch::Tensor* s = from_params.find(item.key());
+    if (s == nullptr) continue;  // a part the source lacks: silenced below by zero input weights
+    if (s->sizes() == t.sizes()) {
+      t.copy_(*s);
+    } else if (item.key() == "object_mlp.0.weight") {
+      t.zero_();
+      const auto block = [&](int from_at, int to_at, int width) {
+        if (from_at >= 0 && to_at >= 0) t.slice(1, to_at, to_at + width).copy_(s->slice(1, from_at, from_at + width));
+      };
+      block(a.shape, b.shape, kShape);
+      block(a.property, b.property, kProperty);
+      block(a.summary, b.summary, kSummaryWidth);
+      block(a.maps, b.maps, kMapWidth);
+      block(a.avoid, b.avoid, kAvoidWidth);
+    } else if (s->dim() == t.dim() && s->size(0) == t.size(0) && s->size(1) < t.size(1)) {
+      // summary_mlp, place_mlp and map_cnn read the geometric columns (channel H_C) first.
+      t.zero_();
+      t.slice(1, 0, s->size(1)).copy_(*s);
+    } else {
+      throw_internal("init_from: parameter " + item.key() + " has no rule for its shape change");
+    }
+  }
 }
 
 ObjectBatch make_object_batch(const ObjectTable& table, const std::vector<const BufferObservation*>& observations, int nx,

@@ -57,6 +57,15 @@ class OpaNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(OpaNet);
 
+/// Copies `source`, a network with a subset of `target`'s parts (the property embedding, the
+/// map encoders), into `target` so that `target` computes the same Q-values until it learns:
+/// the weights that read inputs the source does not have (H_G, the property embedding, the
+/// avoidance CNN, the property features of summaries and candidates) are zero; the parts the
+/// source lacks keep their initial weights, which those zeros silence.
+/// @throws Error(kUsage) naming both configurations when the source has a part the target lacks,
+/// or differs in hidden width, points or grid.
+void init_from(OpaNetImpl& target, OpaNetImpl& source);
+
 /// Stacks observations into an object batch; points, props and partners come from `table`.
 ObjectBatch make_object_batch(const ObjectTable& table, const std::vector<const BufferObservation*>& observations, int nx,
                               int ny);

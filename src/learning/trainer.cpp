@@ -143,6 +143,11 @@ void TrainConfig::validate() const {
   if (replay_capacity < batch_size) throw_usage("train: replay capacity " + std::to_string(replay_capacity) + " is below the batch size");
   if (warmup < batch_size) throw_usage("train: warmup " + std::to_string(warmup) + " is below the batch size");
   if (sequence_length == 0 || buffer_size == 0) throw_usage("train: sequence length and buffer size must be at least 1");
+  if (!(epsilon_start >= 0 && epsilon_start <= 1) || !(epsilon_end >= 0 && epsilon_end <= 1)) {
+    throw_usage("train: epsilon start " + std::to_string(epsilon_start) + " and end " + std::to_string(epsilon_end) +
+                " must lie in [0, 1]");
+  }
+  if (!init_from.empty() && resume) throw_usage("train: --init-from starts a run and --resume continues one; pass only one");
   if (!(checkpoint_minutes > 0)) throw_usage("train: checkpoint interval must be positive");
   if (!std::isfinite(metrics.close_distance_m) || metrics.close_distance_m <= 0) {
     throw_usage("train: close distance " + std::to_string(metrics.close_distance_m) + " m must be positive");
@@ -176,7 +181,6 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   } else if (!std::filesystem::exists(checkpoint_path) && std::filesystem::exists(model_file)) {
     throw_output(config.out.string(), "has model.pt but no checkpoint.pt to resume from; choose another --out to train anew");
   }
-  std::filesystem::create_directories(config.out);
   torch::manual_seed(config.seed);
   const std::size_t workers = std::min(resolve_workers(config.workers), config.envs);
   set_compute_threads(static_cast<int>(workers));
@@ -192,6 +196,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   TrainSummary summary;
   std::uint64_t next_episode = 0;
   nlohmann::json runs = nlohmann::json::array();  // every run that trained this model, resumed ones included
+  nlohmann::json started_from;                     // the model a run started from (--init-from), else null
   if (config.resume && std::filesystem::exists(checkpoint_path)) {
     torch::serialize::InputArchive archive;
     c10::IValue meta_value;
@@ -241,6 +246,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
     next_episode = counter("next_episode");
     if (!field("elapsed_s").is_number()) throw_input(source, "field 'checkpoint.elapsed_s' is not a number");
     summary.elapsed_s = field("elapsed_s").get<double>();
+    if (meta.contains("init_from")) started_from = meta["init_from"];
     if (meta.contains("runs") && meta["runs"].is_array()) {
       runs = meta["runs"];
     } else {  // a checkpoint from before runs were recorded: its last command stands for them
@@ -257,7 +263,20 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       write_text_file_atomic(metrics_path, kept);
     }
   } else {
+    if (!config.init_from.empty()) {
+      LoadedModel start = load_model(config.init_from);
+      try {
+        init_from(*online, *start.net);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::kUsage) throw;
+        throw_usage("train: --init-from " + config.init_from.string() + ": " + e.what());
+      }
+      started_from = {{"path", config.init_from.string()}, {"method", start.metadata.value("method", "")},
+                      {"commit", start.metadata.value("commit", "")}, {"env_steps", start.metadata.value("env_steps", 0)},
+                      {"elapsed_s", start.metadata.value("elapsed_s", 0.0)}};
+    }
     copy_parameters(online, target);
+    std::filesystem::create_directories(config.out);  // only now: a refused start leaves no folder behind
     write_text_file_atomic(metrics_path, std::string(kMetricsHeader) + "\n");
   }
   target->eval();
@@ -425,6 +444,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
                           {"command", config.command},
                           {"commit", git_commit()},
                           {"runs", runs},
+                          {"init_from", started_from},
                           {"container", {{"width_m", config.container.width_m}, {"length_m", config.container.length_m},
                                          {"height_m", config.container.height_m}, {"cell_m", config.container.cell_m}}}};
   };

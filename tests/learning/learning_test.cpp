@@ -131,6 +131,68 @@ TEST(OpaNet, GeometryOnlyNetIgnoresPropertyInputs) {
   EXPECT_TRUE(torch::allclose(before, net->placements(objects2.tokens.select(1, 1), in.placements).q));
 }
 
+NetConfig parts(bool property_embedding, bool map_encoders) {
+  NetConfig c;
+  c.property_embedding = property_embedding;
+  c.map_encoders = map_encoders;
+  return c;
+}
+
+// Both nets' object and placement Q-values on the same inputs, each with its own tokens.
+void expect_same_q(OpaNet& a, OpaNet& b, const RandomInputs& in) {
+  torch::NoGradGuard guard;
+  const auto oa = a->objects(in.objects), ob = b->objects(in.objects);
+  EXPECT_TRUE(torch::allclose(oa.q, ob.q, 1e-5, 1e-5));
+  for (std::int64_t slot = 0; slot < in.objects.fits.size(1); ++slot) {
+    EXPECT_TRUE(torch::allclose(a->placements(oa.tokens.select(1, slot), in.placements).q,
+                                b->placements(ob.tokens.select(1, slot), in.placements).q, 1e-5, 1e-5))
+        << "slot " << slot;
+  }
+}
+
+TEST(OpaNet, InitFromASmallerNetComputesItsQValues) {
+  const std::pair<NetConfig, NetConfig> ladder[] = {{parts(false, false), parts(true, true)},
+                                                    {parts(false, false), parts(true, false)},
+                                                    {parts(true, false), parts(true, true)},
+                                                    {parts(false, true), parts(true, true)}};
+  for (const auto& [from, to] : ladder) {
+    torch::manual_seed(1);
+    OpaNet source(from, 12, 10);
+    torch::manual_seed(2);
+    OpaNet target(to, 12, 10);
+    const auto in = random_inputs(3, 6, 40, 12, 10, 5);
+    init_from(*target, *source);
+    expect_same_q(source, target, in);
+    // The zeroed weights that silence the added inputs are ordinary parameters: they get gradients.
+    target->zero_grad();
+    const auto objects = target->objects(in.objects);
+    (objects.q.masked_select(in.objects.fits).sum() +
+     target->placements(objects.tokens.select(1, 0), in.placements).q.masked_select(in.placements.mask).sum())
+        .backward();
+    for (const auto& p : target->named_parameters()) {
+      const auto silenced = p.value() == 0;
+      if (!silenced.any().item<bool>() || p.value().dim() < 2) continue;
+      EXPECT_TRUE((p.value().grad().masked_select(silenced) != 0).any().item<bool>()) << p.key();
+    }
+  }
+}
+
+TEST(OpaNet, InitFromRejectsALargerOrDifferentlyShapedNet) {
+  OpaNet full(parts(true, true), 8, 8), geometry(parts(false, false), 8, 8), other_grid(parts(false, false), 8, 9);
+  NetConfig wide = parts(false, false);
+  wide.hidden = 32;
+  OpaNet narrow(wide, 8, 8);
+  for (auto* source : {&full, &other_grid, &narrow}) {
+    try {
+      init_from(*geometry, **source);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+      EXPECT_NE(std::string(e.what()).find("cannot start a network with property embedding off"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // --- Scenes of boxes ---------------------------------------------------------------------
 
 properties::Properties with(std::initializer_list<properties::Flag> flags, int density = 2) {
@@ -572,6 +634,43 @@ TEST(Training, SameSeedSameModel) {
   const auto pa = ma.net->parameters(), pb = mb.net->parameters();
   ASSERT_EQ(pa.size(), pb.size());
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+}
+
+TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {
+  test::TempDir geometry_dir, opa_dir;
+  TinyProblem geometry(geometry_dir.path());
+  geometry.config.max_env_steps = 100;
+  train(geometry.catalog, geometry.config);
+  TinyProblem opa(opa_dir.path());
+  const TrainConfig opa_method = make_train_config("opa");
+  opa.config.method = opa_method.method;
+  opa.config.net = opa_method.net;
+  opa.config.reward = opa_method.reward;
+  opa.config.max_env_steps = 8;  // below the warmup: no learning step, the weights are the start's
+  opa.config.init_from = geometry_dir / "model.pt";
+  const auto summary = train(opa.catalog, opa.config);
+  EXPECT_EQ(summary.learn_steps, 0u);
+  auto start = load_model(geometry_dir / "model.pt"), trained = load_model(opa_dir / "model.pt");
+  expect_same_q(start.net, trained.net, random_inputs(2, 2, 30, 6, 6, 9));
+  EXPECT_EQ(trained.metadata["init_from"]["path"], (geometry_dir / "model.pt").string());
+  EXPECT_EQ(trained.metadata["init_from"]["method"], "irbpp");
+  const auto train_json = nlohmann::json::parse(test::read_file(opa_dir / "train.json"));
+  EXPECT_EQ(train_json["init_from"]["method"], "irbpp");
+
+  // A start cannot be combined with a resume, and a larger net cannot start a smaller one.
+  opa.config.resume = true;
+  EXPECT_THROW(train(opa.catalog, opa.config), Error);
+  test::TempDir back_dir;
+  geometry.config.out = back_dir / "run";
+  geometry.config.init_from = opa_dir / "model.pt";
+  try {
+    train(geometry.catalog, geometry.config);
+    ADD_FAILURE() << "an opa model started an irbpp run";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("--init-from " + (opa_dir / "model.pt").string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(back_dir / "run"));  // a refused start leaves no folder
 }
 
 TEST(Inference, SameModelSameDecisions) {

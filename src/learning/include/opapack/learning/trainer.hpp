@@ -29,6 +29,10 @@ struct TrainConfig {
   std::string subset = "all";
   std::filesystem::path out;   ///< output directory
   bool resume = false;
+  /// A model file (model.pt) to start from instead of random weights: its network with the parts
+  /// this method adds silenced (init_from in opa_net.hpp), e.g. `opa` from a trained `irbpp`.
+  /// Recorded as init_from in train.json and the model. Empty: random weights.
+  std::filesystem::path init_from;
   std::uint64_t seed = 0;
   double hours = 2.0;             ///< total training time over all resumed runs
   std::uint64_t max_env_steps = 0;  ///< stop after this many environment steps in total; 0: no limit
@@ -76,7 +80,7 @@ struct TrainSummary {
 
 /// Trains until the time budget or step limit is reached and writes the output directory.
 /// @throws Error(kUsage) for a bad config, Error(kInput) for a checkpoint that does not match
-/// it on resume, Error(kOutput) when the output directory cannot be written or `out` already
+/// it on resume or an init_from model whose network is not a subset of this method's, Error(kOutput) when the output directory cannot be written or `out` already
 /// holds a run and resume is off.
 TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config);
 
