@@ -26,6 +26,24 @@ nn::Sequential mlp(std::initializer_list<int> widths, bool relu_last = true) {
 int place_columns(const NetConfig& c) { return c.map_encoders ? kPlace : kGeometricPlace; }
 int summary_columns(const NetConfig& c) { return c.map_encoders ? kSummary : kGeometricSummary; }
 
+/// Column offsets of the token parts in object_mlp's input, in the order objects() concatenates
+/// them, and the input's width.
+struct TokenLayout {
+  int shape, property, summary, maps, avoid;  // -1: the part is off
+  int width;
+};
+TokenLayout token_layout(const NetConfig& c) {
+  TokenLayout l{};
+  int at = 0;
+  l.shape = at, at += kShape;
+  l.property = c.property_embedding ? at : -1, at += c.property_embedding ? kProperty : 0;
+  l.summary = at, at += kSummaryWidth;
+  l.maps = at, at += kMapWidth;
+  l.avoid = c.map_encoders ? at : -1, at += c.map_encoders ? kAvoidWidth : 0;
+  l.width = at;
+  return l;
+}
+
 /// Mean over the valid entries of dimension 1: x [B, M, C], mask [B, M] -> [B, C].
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& mask) {
   const auto m = mask.to(x.dtype()).unsqueeze(-1);
@@ -65,9 +83,7 @@ OpaNetImpl::OpaNetImpl(const NetConfig& config, int nx, int ny) : config_(config
                        nn::AdaptiveAvgPool2d(nn::AdaptiveAvgPool2dOptions({4, 4})), nn::Flatten(), nn::Linear(8 * 16, kAvoidWidth),
                        nn::ReLU()));
   }
-  const int token_in = kShape + (config.property_embedding ? kProperty : 0) + kSummaryWidth + kMapWidth +
-                       (config.map_encoders ? kAvoidWidth : 0);
-  object_mlp = register_module("object_mlp", mlp({token_in, h, h}));
+  object_mlp = register_module("object_mlp", mlp({token_layout(config).width, h, h}));
   object_advantage = register_module("object_advantage", mlp({h, kHead, 1}, false));
   object_value = register_module("object_value", mlp({h, kHead, 1}, false));
   token_projection = register_module("token_projection", mlp({h, kHead}));
@@ -132,21 +148,6 @@ std::string describe(const OpaNetImpl& net) {
   return std::string("property embedding ") + (c.property_embedding ? "on" : "off") + ", map encoders " +
          (c.map_encoders ? "on" : "off") + ", hidden " + std::to_string(c.hidden) + ", points " + std::to_string(c.points) +
          ", grid " + std::to_string(net.nx()) + " x " + std::to_string(net.ny());
-}
-
-/// Column offsets of the token parts in object_mlp's input, in the order objects() concatenates them.
-struct TokenLayout {
-  int shape, property, summary, maps, avoid;  // -1: the part is off
-};
-TokenLayout token_layout(const NetConfig& c) {
-  TokenLayout l{};
-  int at = 0;
-  l.shape = at, at += kShape;
-  l.property = c.property_embedding ? at : -1, at += c.property_embedding ? kProperty : 0;
-  l.summary = at, at += kSummaryWidth;
-  l.maps = at, at += kMapWidth;
-  l.avoid = c.map_encoders ? at : -1;
-  return l;
 }
 
 }  // namespace

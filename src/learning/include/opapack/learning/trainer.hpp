@@ -79,9 +79,10 @@ struct TrainSummary {
 };
 
 /// Trains until the time budget or step limit is reached and writes the output directory.
-/// @throws Error(kUsage) for a bad config, Error(kInput) for a checkpoint that does not match
-/// it on resume or an init_from model whose network is not a subset of this method's, Error(kOutput) when the output directory cannot be written or `out` already
-/// holds a run and resume is off.
+/// @throws Error(kUsage) for a bad config or an init_from model whose network is not a subset of
+/// this method's, Error(kInput) for a checkpoint that does not match it on resume or an
+/// init_from file that is not a model, Error(kOutput) when the output directory cannot be
+/// written or `out` already holds a run and resume is off.
 TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config);
 
 }  // namespace opapack::learning
