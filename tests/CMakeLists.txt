@@ -43,7 +43,7 @@ opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc TinyGLTF::Tin
 opapack_test(cli LIBS opapack::eval)
 add_dependencies(test_cli opapack)
 # The learning tests reach OPA-Net through the module's internal headers.
-opapack_test(learning LIBS opapack::learning opapack::catalog)
+opapack_test(learning LIBS opapack::learning opapack::sim opapack::catalog)
 find_package(Torch REQUIRED)
 target_include_directories(test_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_include_directories(test_learning PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)

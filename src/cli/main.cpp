@@ -79,6 +79,9 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
   app.add_option("--physics", run.physics, "Physics mode: none or bullet")->capture_default_str();
   app.add_option("--friction", run.physics_parameters.friction, "Coulomb friction in physics mode")->capture_default_str();
   app.add_option("--restitution", run.physics_parameters.restitution, "Restitution in physics mode, 0..1")->capture_default_str();
+  app.add_option("--settle", run.physics_parameters.settle,
+                 "Physics settling: fast (objects at rest stay static until touched) or full (the slower reference)")
+      ->capture_default_str();
   app.add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
       ->delimiter(',')->expected(3)->capture_default_str();
   app.add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
@@ -559,6 +562,14 @@ int main(int argc, char** argv) {
   experiment->add_option("--workers", experiment_config.workers, "Threads (0: one per core)")->capture_default_str();
   experiment->add_option("--methods", experiment_config.methods, "Methods instead of the experiment's own (comma-separated)")
       ->delimiter(',');
+  experiment->add_option("--physics", experiment_config.physics,
+                         "none or bullet instead of the experiment's own (table2, table5, physics and timing: bullet)");
+  experiment->add_option("--friction", experiment_config.run.physics_parameters.friction, "Coulomb friction in physics mode")
+      ->capture_default_str();
+  experiment->add_option("--restitution", experiment_config.run.physics_parameters.restitution, "Restitution in physics mode, 0..1")
+      ->capture_default_str();
+  experiment->add_option("--settle", experiment_config.run.physics_parameters.settle, "Physics settling: fast or full")
+      ->capture_default_str();
   experiment->add_option("--sequence-length", experiment_config.run.sequence_length, "Objects per sequence")->capture_default_str();
   experiment->add_option("--buffer", experiment_config.run.episode.buffer_size, "Objects visible at once (k)")->capture_default_str();
   experiment->add_option("--container-cm", common.container_cm, "Container inner size W,L,H in cm")
@@ -585,6 +596,14 @@ int main(int argc, char** argv) {
                       "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
   trainer->add_option("--seed", train_config.seed, "Seed of sequences, exploration and initial weights")->capture_default_str();
   trainer->add_option("--physics", train_config.physics, "none (default, fast) or bullet")->capture_default_str();
+  auto& dr = train_config.randomization;
+  const auto range_option = [&](const char* name, double& lo, double& hi, const char* what) {
+    trainer->add_option_function<std::vector<double>>(name, [&lo, &hi](const std::vector<double>& v) { lo = v[0]; hi = v[1]; }, what)
+        ->delimiter(',')->expected(2);
+  };
+  range_option("--dr-friction", dr.friction_min, dr.friction_max, "Physics randomisation: friction range LO,HI per episode");
+  range_option("--dr-restitution", dr.restitution_min, dr.restitution_max, "Physics randomisation: restitution range LO,HI per episode");
+  range_option("--dr-mass", dr.mass_scale_min, dr.mass_scale_max, "Physics randomisation: mass scale range LO,HI per object");
   trainer->add_option("--envs", train_config.envs, "Environments stepped in parallel")->capture_default_str();
   trainer->add_option("--workers", train_config.workers, "Threads (0: one per core)")->capture_default_str();
   trainer->add_option("--lr", train_config.learning_rate, "Adam learning rate")->capture_default_str();

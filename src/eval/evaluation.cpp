@@ -24,9 +24,15 @@
 namespace opapack::eval {
 using nlohmann::json;
 
+namespace {
+// The models trained without physics, kept beside the physics-trained defaults (docs/learning.md).
+const std::vector<std::string> kNoPhysicsModels = {"irbpp-nophys", "opa-nophys"};
+}  // namespace
+
 std::vector<std::string> available_methods() {
   auto names = packing::heuristic_names();
   for (const auto& m : learning::learned_methods()) names.push_back(m.name);
+  names.insert(names.end(), kNoPhysicsModels.begin(), kNoPhysicsModels.end());
   return names;
 }
 
@@ -37,11 +43,11 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method, const st
   }
   const auto& heuristics = packing::heuristic_names();
   if (std::find(heuristics.begin(), heuristics.end(), method) != heuristics.end()) return packing::make_heuristic(method);
-  for (const auto& m : learning::learned_methods()) {
-    if (m.name == method) {
-      return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method,
-                                   close_distance_m);
-    }
+  const auto& learned = learning::learned_methods();
+  if (std::any_of(learned.begin(), learned.end(), [&](const auto& m) { return m.name == method; }) ||
+      std::find(kNoPhysicsModels.begin(), kNoPhysicsModels.end(), method) != kNoPhysicsModels.end()) {
+    return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method,
+                                 close_distance_m);
   }
   std::string known;
   for (const auto& n : available_methods()) known += (known.empty() ? "" : ", ") + n;
@@ -52,6 +58,10 @@ std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, c
   sim::BulletConfig config;
   config.friction = parameters.friction;
   config.restitution = parameters.restitution;
+  if (parameters.settle != "fast" && parameters.settle != "full") {
+    throw_usage("unknown settle mode '" + parameters.settle + "' (known: fast, full)");
+  }
+  config.freeze_at_rest = parameters.settle == "fast";
   return sim::make_simulator(physics, config);
 }
 
@@ -97,8 +107,8 @@ void check_objects_fit(const packing::PackingModel& model, const std::string& su
 MethodSummary summarise_method(const std::string& name, std::vector<packing::SequenceMetrics> rows) {
   MethodSummary s;
   s.name = name;
-  double pressure = 0, contact = 0, decision_total = 0;
-  long decisions = 0;
+  double pressure = 0, contact = 0, decision_total = 0, settle_total = 0;
+  long decisions = 0, settles = 0;
   double audited = 0, avoidable = 0, forced = 0, forced_only = 0;
   std::size_t ok = 0;
   for (const auto& m : rows) {
@@ -121,6 +131,8 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
     }
     decision_total += m.decision_ms * m.decisions;
     decisions += m.decisions;
+    settle_total += m.settle_ms * m.settles;
+    settles += m.settles;
   }
   const auto n = static_cast<double>(std::max<std::size_t>(rows.size(), 1));
   s.compactness /= n;
@@ -132,6 +144,7 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.fallen /= n;
   s.moved /= n;
   s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
+  s.settle_ms = settles > 0 ? settle_total / static_cast<double>(settles) : 0.0;
   if (audited > 0) {
     s.unsafe_avoidable = avoidable / audited;
     s.unsafe_forced = forced / audited;
@@ -164,6 +177,7 @@ json run_config_json(const RunConfig& c) {
           {"physics", c.physics},
           {"friction", c.physics_parameters.friction},
           {"restitution", c.physics_parameters.restitution},
+          {"settle", c.physics_parameters.settle},
           {"buffer_size", c.episode.buffer_size},
           {"close_distance_m", c.metrics.close_distance_m},
           {"contact_tolerance_m", c.metrics.contact_tolerance_m},
@@ -260,6 +274,8 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"pressure_fragile_contact_kg", nan_to_null(m.pressure_fragile_contact_kg)},
           {"decision_ms", m.decision_ms},
           {"decisions", m.decisions},
+          {"settle_ms", m.settle_ms},
+          {"settles", m.settles},
           {"fallen", m.fallen},
           {"moved", m.moved}};
   if (m.unsafe_avoidable >= 0) {
@@ -292,6 +308,10 @@ packing::SequenceMetrics metrics_from_json(const json& j, const std::string& sou
   m.pressure_fragile_contact_kg = number("pressure_fragile_contact_kg");
   m.decision_ms = number("decision_ms");
   m.decisions = count("decisions");
+  if (j.contains("settles")) {  // rows written before settle times were recorded have neither
+    m.settle_ms = number("settle_ms");
+    m.settles = count("settles");
+  }
   m.fallen = count("fallen");
   m.moved = count("moved");
   if (j.contains("unsafe_avoidable")) {  // written by audited runs only
@@ -322,6 +342,7 @@ json report_json(const EvalReport& report) {
                        {"moved", s.moved},
                        {"pressure_fragile_contact_kg", s.pressure_fragile_contact_kg},
                        {"sequences", rows}};
+    if (report.config.run.physics != "none") methods[s.name]["settle_ms"] = s.settle_ms;
     if (!std::isnan(s.unsafe_avoidable)) {
       methods[s.name]["unsafe_avoidable"] = s.unsafe_avoidable;
       methods[s.name]["unsafe_forced"] = s.unsafe_forced;
@@ -339,7 +360,7 @@ json report_json(const EvalReport& report) {
           {"methods_order", report.config.methods},
           {"config", run_config_json(report.config.run)},
           {"machine", machine_json()},
-          {"units", {{"pressure_fragile_kg", "kg"}, {"decision_ms", "ms"}, {"compactness", "fraction of container volume"}}},
+          {"units", {{"pressure_fragile_kg", "kg"}, {"decision_ms", "ms"}, {"settle_ms", "ms"}, {"compactness", "fraction of container volume"}}},
           {"sequence_seeds", seeds},
           {"methods", methods}};
 }
@@ -352,7 +373,7 @@ std::string format_table(const EvalReport& report) {
                 "press. frag (kg)", "packed", "decision (ms)");
   out += line;
   if (physics) {
-    std::snprintf(line, sizeof line, " %8s %8s %18s", "fallen", "moved", "contact frag (kg)");
+    std::snprintf(line, sizeof line, " %8s %8s %18s %11s", "fallen", "moved", "contact frag (kg)", "settle (ms)");
     out += line;
   }
   if (report.config.audit_avoidance) {
@@ -365,7 +386,7 @@ std::string format_table(const EvalReport& report) {
                   100 * s.avoidance_accuracy, s.pressure_fragile_kg, s.objects_packed, s.decision_ms);
     out += line;
     if (physics) {
-      std::snprintf(line, sizeof line, " %8.2f %8.2f %18.2f", s.fallen, s.moved, s.pressure_fragile_contact_kg);
+      std::snprintf(line, sizeof line, " %8.2f %8.2f %18.2f %11.2f", s.fallen, s.moved, s.pressure_fragile_contact_kg, s.settle_ms);
       out += line;
     }
     if (report.config.audit_avoidance) {

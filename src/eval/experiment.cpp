@@ -60,6 +60,10 @@ json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
           {"methods", spec.methods},
           {"subsets", spec.subsets},
           {"physics", spec.physics},
+          {"physics_parameters", spec.physics == "none" ? json(nullptr)
+                                                        : json{{"friction", c.run.physics_parameters.friction},
+                                                               {"restitution", c.run.physics_parameters.restitution},
+                                                               {"settle", c.run.physics_parameters.settle}}},
           {"models_dir", c.run.models_dir.string()}};
 }
 
@@ -134,6 +138,7 @@ MethodSummary mean_over(const std::string& method, const std::vector<const Metho
     s.avoidance_accuracy += r->avoidance_accuracy / n;
     s.pressure_fragile_kg += r->pressure_fragile_kg / n;
     s.pressure_fragile_contact_kg += r->pressure_fragile_contact_kg / n;
+    s.settle_ms += r->settle_ms / n;
     s.objects_packed += r->objects_packed / n;
     s.decision_ms += r->decision_ms / n;
     s.close_avoidance_pairs += r->close_avoidance_pairs / n;
@@ -149,23 +154,65 @@ MethodSummary mean_over(const std::string& method, const std::vector<const Metho
 const std::vector<ExperimentSpec>& experiments() {
   static const std::vector<ExperimentSpec> specs = [] {
     const std::vector<std::string> table2_methods = {"firstfit", "dbl", "hm", "minz", "irbpp", "opa"};
+    // The paper's Tables II, III and V (every figure measured in PyBullet), per subset and averaged.
     ExperimentSpec table2{"table2", "Table II: every method on each subset and on average", kPaperSubsets, true, table2_methods,
-                          "none", false,
-                          {{{"average", "firstfit"}, paper(0.243, 0.7633, 3.10)},
-                           {{"average", "dbl"}, paper(0.288, 0.7883, 5.00)},
-                           {{"average", "hm"}, paper(0.278, 0.8117, 4.86)},
-                           {{"average", "minz"}, paper(0.289, 0.7883, 4.93)},
-                           {{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)},
-                           {{"average", "opa"}, paper(0.413, 0.9500, 3.58)}}};
+                          "bullet", false,
+      {{{"average", "firstfit"}, paper(0.243, 0.7633, 3.10)},
+       {{"hardware_stationery", "firstfit"}, paper(0.234, 0.8250, 3.92)},
+       {{"daily_necessities", "firstfit"}, paper(0.226, 0.7750, 2.47)},
+       {{"kitchen", "firstfit"}, paper(0.268, 0.6900, 2.91)},
+       {{"average", "dbl"}, paper(0.288, 0.7883, 5.00)},
+       {{"hardware_stationery", "dbl"}, paper(0.270, 0.8100, 6.82)},
+       {{"daily_necessities", "dbl"}, paper(0.256, 0.8550, 3.43)},
+       {{"kitchen", "dbl"}, paper(0.338, 0.7000, 4.76)},
+       {{"average", "hm"}, paper(0.278, 0.8117, 4.86)},
+       {{"hardware_stationery", "hm"}, paper(0.263, 0.8600, 6.29)},
+       {{"daily_necessities", "hm"}, paper(0.242, 0.8700, 3.54)},
+       {{"kitchen", "hm"}, paper(0.329, 0.7050, 4.75)},
+       {{"average", "minz"}, paper(0.289, 0.7883, 4.93)},
+       {{"hardware_stationery", "minz"}, paper(0.274, 0.8600, 7.13)},
+       {{"daily_necessities", "minz"}, paper(0.258, 0.7900, 3.37)},
+       {{"kitchen", "minz"}, paper(0.335, 0.7150, 4.31)},
+       {{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)},
+       {{"hardware_stationery", "irbpp"}, paper(0.400, 0.6450, 6.55)},
+       {{"daily_necessities", "irbpp"}, paper(0.418, 0.5250, 4.30)},
+       {{"kitchen", "irbpp"}, paper(0.443, 0.4000, 4.36)},
+       {{"average", "opa"}, paper(0.413, 0.9500, 3.58)},
+       {{"hardware_stationery", "opa"}, paper(0.392, 0.9400, 3.76)},
+       {{"daily_necessities", "opa"}, paper(0.415, 0.9400, 3.52)},
+       {{"kitchen", "opa"}, paper(0.434, 0.9700, 3.45)}}};
     ExperimentSpec table3{"table3", "Table III: the ablation ladder (+R_fragility, +R_avoidance, +property embedding, +map encoders)",
                           kPaperSubsets, true, {"irbpp", "irbpp-rf", "irbpp-rf-ra", "opa-prop", "opa"}, "none", false,
-                          {{{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)}, {{"average", "opa"}, paper(0.413, 0.9500, 3.58)}}};
-    ExperimentSpec table5{"table5", "Table V: real scanned objects (YCB)", {"ycb"}, false, table2_methods, "none", false,
-                          {{{"ycb", "irbpp"}, paper(0.606, 0.710, 1.16)}, {{"ycb", "opa"}, paper(0.585, 0.945, 0.90)}}};
+      {{{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)},
+       {{"hardware_stationery", "irbpp"}, paper(0.400, 0.6450, 6.55)},
+       {{"daily_necessities", "irbpp"}, paper(0.418, 0.5250, 4.30)},
+       {{"kitchen", "irbpp"}, paper(0.443, 0.4000, 4.36)},
+       {{"average", "irbpp-rf"}, paper(0.419, 0.8333, 4.45)},
+       {{"hardware_stationery", "irbpp-rf"}, paper(0.384, 0.8200, 4.73)},
+       {{"daily_necessities", "irbpp-rf"}, paper(0.439, 0.8650, 4.89)},
+       {{"kitchen", "irbpp-rf"}, paper(0.435, 0.8150, 3.72)},
+       {{"average", "irbpp-rf-ra"}, paper(0.378, 0.9150, 4.23)},
+       {{"hardware_stationery", "irbpp-rf-ra"}, paper(0.371, 0.8950, 4.68)},
+       {{"daily_necessities", "irbpp-rf-ra"}, paper(0.408, 0.9100, 4.24)},
+       {{"kitchen", "irbpp-rf-ra"}, paper(0.372, 0.9400, 3.40)},
+       {{"average", "opa-prop"}, paper(0.412, 0.9250, 3.86)},
+       {{"hardware_stationery", "opa-prop"}, paper(0.391, 0.9150, 4.26)},
+       {{"daily_necessities", "opa-prop"}, paper(0.406, 0.9400, 3.76)},
+       {{"kitchen", "opa-prop"}, paper(0.440, 0.9200, 3.56)},
+       {{"average", "opa"}, paper(0.413, 0.9500, 3.58)},
+       {{"hardware_stationery", "opa"}, paper(0.392, 0.9400, 3.76)},
+       {{"daily_necessities", "opa"}, paper(0.415, 0.9400, 3.52)},
+       {{"kitchen", "opa"}, paper(0.434, 0.9700, 3.45)}}};
+    ExperimentSpec table5{"table5", "Table V: real scanned objects (YCB)", {"ycb"}, false, table2_methods, "bullet", false,
+      {{{"ycb", "dbl"}, paper(0.441, 0.8300, 1.75)},
+       {{"ycb", "hm"}, paper(0.430, 0.8600, 1.51)},
+       {{"ycb", "minz"}, paper(0.446, 0.8750, 1.63)},
+       {{"ycb", "irbpp"}, paper(0.606, 0.7100, 1.16)},
+       {{"ycb", "opa"}, paper(0.585, 0.9450, 0.90)}}};
     ExperimentSpec physics{"physics", "Physics mode (Bullet): settled scenes, fallen and moved objects, contact pressure", {"all"},
                            false, table2_methods, "bullet", false, {}};
-    ExperimentSpec timing{"timing", "Decision time per method (one worker, so no decision shares a core)", {"all"}, false,
-                          table2_methods, "none", true, {}};
+    ExperimentSpec timing{"timing", "Decision and settle time per method (one worker, so nothing shares a core)", {"all"}, false,
+                          table2_methods, "bullet", true, {}};
     return std::vector<ExperimentSpec>{table2, table3, table5, physics, timing};
   }();
   return specs;
@@ -176,6 +223,10 @@ const ExperimentSpec& find_experiment(const std::string& name) { return find_nam
 ExperimentResult run_experiment(const catalog::Catalog& catalog, const ExperimentConfig& config) {
   ExperimentSpec spec = find_experiment(config.name);
   if (!config.methods.empty()) spec.methods = config.methods;
+  if (!config.physics.empty()) spec.physics = config.physics;
+  RunConfig checked = config.run;
+  checked.physics = spec.physics;
+  checked.validate();  // an unknown physics mode or parameter fails before the run folder exists
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
   if (config.out.empty()) throw_usage("an experiment needs --out DIR for its records and tables");
   for (const auto& subset : spec.subsets) {
@@ -247,16 +298,19 @@ std::string experiment_markdown(const ExperimentResult& result) {
      << result.config.seed << ", physics " << result.spec.physics << ", buffer " << result.config.run.episode.buffer_size
      << ", d_close " << fixed(result.config.run.metrics.close_distance_m * 100.0, 1) << " cm. Paper: its figure where it reports one.\n\n";
   md << "| subset | method | compactness | avoid. acc. | press. on frag. (kg) |";
-  if (physics) md << " contact press. (kg) | fallen | moved |";
+  if (physics) md << " contact press. (kg) | fallen | moved | settle (ms) |";
   md << " packed | decision (ms) | paper compactness | paper avoid. acc. | paper press. (kg) |\n|---|---|---|---|---|";
-  if (physics) md << "---|---|---|";
+  if (physics) md << "---|---|---|---|";
   md << "---|---|---|---|---|\n";
   for (const auto& cell : result.cells) {
     const auto& s = cell.summary;
     const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method);
     md << "| " << cell.subset << " | " << cell.method << " | " << fixed(s.compactness, 3) << " | " << percent(s.avoidance_accuracy)
        << " | " << fixed(s.pressure_fragile_kg, 2) << " |";
-    if (physics) md << " " << fixed(s.pressure_fragile_contact_kg, 2) << " | " << fixed(s.fallen, 2) << " | " << fixed(s.moved, 2) << " |";
+    if (physics) {
+      md << " " << fixed(s.pressure_fragile_contact_kg, 2) << " | " << fixed(s.fallen, 2) << " | " << fixed(s.moved, 2) << " | "
+         << fixed(s.settle_ms, 2) << " |";
+    }
     md << " " << fixed(s.objects_packed, 1) << " | " << fixed(s.decision_ms, 2) << " | " << (p ? fixed(p->compactness, 3) : "") << " | "
        << (p ? percent(p->avoidance_accuracy) : "") << " | " << (p ? fixed(p->pressure_fragile_kg, 2) : "") << " |\n";
   }
@@ -266,7 +320,7 @@ std::string experiment_markdown(const ExperimentResult& result) {
 std::string experiment_csv(const ExperimentResult& result) {
   std::ostringstream csv;
   csv << "subset,method,compactness,avoidance_accuracy,pressure_fragile_kg,pressure_fragile_contact_kg,fallen,moved,"
-         "objects_packed,decision_ms,sequences,paper_compactness,paper_avoidance_accuracy,paper_pressure_fragile_kg\n";
+         "objects_packed,decision_ms,settle_ms,sequences,paper_compactness,paper_avoidance_accuracy,paper_pressure_fragile_kg\n";
   const bool physics = result.spec.physics != "none";
   for (const auto& cell : result.cells) {
     const auto& s = cell.summary;
@@ -276,7 +330,8 @@ std::string experiment_csv(const ExperimentResult& result) {
     csv << cell.subset << ',' << cell.method << ',' << fixed(s.compactness, 6) << ',' << fixed(s.avoidance_accuracy, 6) << ','
         << fixed(s.pressure_fragile_kg, 6) << ',' << (physics ? fixed(s.pressure_fragile_contact_kg, 6) : "") << ','
         << (physics ? fixed(s.fallen, 4) : "") << ',' << (physics ? fixed(s.moved, 4) : "") << ',' << fixed(s.objects_packed, 4) << ','
-        << fixed(s.decision_ms, 4) << ',' << (cell.subset == "average" ? 0 : result.config.sequences) << ','
+        << fixed(s.decision_ms, 4) << ',' << (physics ? fixed(s.settle_ms, 4) : "") << ','
+        << (cell.subset == "average" ? 0 : result.config.sequences) << ','
         << fixed(f.compactness, 6) << ',' << fixed(f.avoidance_accuracy, 6) << ',' << fixed(f.pressure_fragile_kg, 6) << '\n';
   }
   return csv.str();
@@ -300,6 +355,7 @@ json experiment_json(const ExperimentResult& result) {
       row["pressure_fragile_contact_kg"] = s.pressure_fragile_contact_kg;
       row["fallen"] = s.fallen;
       row["moved"] = s.moved;
+      row["settle_ms"] = s.settle_ms;
     }
     if (const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method)) {
       row["paper"] = {{"compactness", number_or_null(p->compactness)},
@@ -322,7 +378,8 @@ json experiment_json(const ExperimentResult& result) {
           {"units", {{"compactness", "share of the container volume"},
                      {"avoidance_accuracy", "share of sequences"},
                      {"pressure_fragile_kg", "kg"},
-                     {"decision_ms", "ms per decision, wall time"}}}};
+                     {"decision_ms", "ms per decision, wall time"},
+                     {"settle_ms", "ms per placement's settle, wall time (physics)"}}}};
 }
 
 void write_experiment(const ExperimentResult& result) {
@@ -347,6 +404,7 @@ void write_experiment(const ExperimentResult& result) {
   std::vector<PlotMetric> metrics;
   if (result.spec.name == "timing") {
     metrics = {{"decision time (ms)", [](const MethodSummary& s) { return s.decision_ms; }, nullptr}};
+    if (physics) metrics.push_back({"settle time per placement (ms)", [](const MethodSummary& s) { return s.settle_ms; }, nullptr});
   } else {
     metrics = {{"compactness", [](const MethodSummary& s) { return s.compactness; }, [](const PaperFigure& p) { return p.compactness; }},
                {"avoidance accuracy", [](const MethodSummary& s) { return s.avoidance_accuracy; },

@@ -3,8 +3,8 @@
 find_package(Torch REQUIRED)
 opapack_module(learning
   SOURCES config.cpp observation.cpp reward.cpp replay.cpp opa_net.cpp model_file.cpp policy.cpp threads.cpp trainer.cpp
-  PUBLIC_DEPS opapack::packing
-  PRIVATE_DEPS opapack::sim ${TORCH_LIBRARIES})
+  PUBLIC_DEPS opapack::packing opapack::sim
+  PRIVATE_DEPS ${TORCH_LIBRARIES})
 # Torch's headers are third-party: no project warnings from them.
 target_include_directories(opapack_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_compile_definitions(opapack_learning PRIVATE OPAPACK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -164,7 +164,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
   const auto& hc = state.heightmap();
   for (std::size_t k = 0; k < cells; ++k) out.maps[k] = hc[k] * inv_h;
   const auto& placed = state.placed();
-  const auto footprints = packing::planned_footprints(model_, placed);
+  const auto footprints = packing::scene_footprints(model_, placed);
   for (std::size_t p = 0; p < placed.size(); ++p) {
     if (!placed[p].inside) continue;
     const auto& props = model_.object(placed[p].placement.object).object->properties;

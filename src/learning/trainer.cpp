@@ -31,6 +31,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kSequenceStream = 0x5e9ULL << 40;
 constexpr std::uint64_t kExploreStream = 0xe4bULL << 40;
 constexpr std::uint64_t kLearnerStream = 0x1ea7ULL << 40;
+constexpr std::uint64_t kPhysicsStream = 0xb17ULL << 40;
 constexpr std::size_t kRecentEpisodes = 100;
 
 /// A buffer observation kept in the replay memory: maps quantised to 16 bits of [0, 1].
@@ -100,6 +101,7 @@ struct Env {
   std::size_t slot = 0, action = 0;
   std::deque<PendingStep> pending;
   EpisodeStats stats;
+  AvoidancePairs pairs;
   StepReward last_reward;
   bool done = false;
 };
@@ -135,6 +137,8 @@ void TrainConfig::validate() const {
   if (out.empty()) throw_usage("train: --out is required");
   if (!(hours > 0) || !std::isfinite(hours)) throw_usage("train: --hours " + std::to_string(hours) + " must be positive");
   sim::make_simulator(physics);  // rejects an unknown mode before any work
+  randomization.validate();
+  if (randomization.varies() && physics == "none") throw_usage("train: physics randomisation needs --physics bullet");
   if (envs == 0 || envs > 256) throw_usage("train: envs " + std::to_string(envs) + " is outside 1..256");
   if (batch_size == 0) throw_usage("train: batch size must be at least 1");
   if (!(learning_rate > 0 && learning_rate < 1)) throw_usage("train: learning rate " + std::to_string(learning_rate) + " is outside (0, 1)");
@@ -309,12 +313,18 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
       env.state = std::make_unique<packing::PackingState>(model, packing::make_sequence(pool, config.sequence_length, sequence_rng),
                                                           config.buffer_size);
-      if (!env.simulator) env.simulator = sim::make_simulator(config.physics);
+      if (config.randomization.varies()) {  // a world of its own for every episode
+        env.simulator = sim::make_simulator(
+            config.physics, sim::randomized({}, config.randomization, Rng::derive_seed(config.seed, kPhysicsStream + episode)));
+      } else if (!env.simulator) {
+        env.simulator = sim::make_simulator(config.physics);
+      }
       if (!env.observer) env.observer = std::make_unique<Observer>(model, table, observer_options);
       env.simulator->reset(model, *env.state);
       env.observer->reset(*env.state);
       env.observer->observe(*env.state, env.observation);
       env.stats = {};
+      env.pairs.reset();
       env.pending.clear();
       env.done = !env.observation.any_fits();
       if (!env.done) return;
@@ -474,6 +484,10 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
                                      {"target_update", config.target_update}, {"priority_alpha", config.priority_alpha},
                                      {"priority_beta", config.priority_beta},
                                      {"priority_beta_steps", config.priority_beta_steps}, {"physics", config.physics},
+                                     {"physics_randomization",
+                                      {{"friction", {config.randomization.friction_min, config.randomization.friction_max}},
+                                       {"restitution", {config.randomization.restitution_min, config.randomization.restitution_max}},
+                                       {"mass_scale", {config.randomization.mass_scale_min, config.randomization.mass_scale_max}}}},
                                      {"hours", config.hours}, {"sequence_length", config.sequence_length},
                                      {"buffer_size", config.buffer_size}};
     train_json["machine"] = {{"threads", workers}};
@@ -575,8 +589,8 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       const packing::Placement placement = env.candidates.placements[env.action];
       env.simulator->place(model, *env.state, placement);
       env.state->consume(env.slot);
-      env.last_reward = step_reward(model, env.state->placed(), env.state->placed().size() - 1,
-                                    env.simulator->settled_scene(model, *env.state), config.reward, config.metrics);
+      env.last_reward = step_reward(model, env.state->placed(), env.state->placed().size() - 1, env.pairs, config.reward,
+                                    config.metrics);
       env.observer->observe(*env.state, env.observation);
       env.done = !env.observation.any_fits();
     });
@@ -588,7 +602,7 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
       record(env, std::move(step), next, env.done);
       env.stats.reward += env.last_reward.total();
       env.stats.compactness += env.last_reward.compactness / config.reward.theta;
-      env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.close_to_avoided;
+      env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.avoidance_broken;
       env.stats.fragile_loaded += env.last_reward.fragile_loaded;
       env.state_id = next;
       ++summary.env_steps;

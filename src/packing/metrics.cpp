@@ -67,12 +67,12 @@ SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std:
   return graph;
 }
 
-SupportGraph final_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                 const std::optional<SettledScene>& settled, double contact_tolerance_m) {
+SupportGraph scene_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                 double contact_tolerance_m) {
   std::vector<double> weights;
   weights.reserve(placed.size());
   for (const auto& p : placed) weights.push_back(p.inside ? model.object(p.placement.object).weight_kg : 0.0);
-  return support_graph(final_footprints(model, placed, settled), weights, contact_tolerance_m);
+  return support_graph(scene_footprints(model, placed), weights, contact_tolerance_m);
 }
 
 std::vector<int> load_receivers(const SupportGraph& graph, int b) {
@@ -161,7 +161,7 @@ bool near_avoided_object(const PackingModel& model, const PlacedObject& object, 
 
 bool breaks_avoidance(const PackingModel& model, const PackingState& state, const Placement& placement,
                       double close_distance_m) {
-  return near_avoided_object(model, {placement, placement_pose(model, placement), true}, state.placed(), close_distance_m);
+  return near_avoided_object(model, {placement, placement_pose(model, placement), true, nullptr}, state.placed(), close_distance_m);
 }
 
 bool safe_placement_exists(const PackingModel& model, const PackingState& state, double close_distance_m,
@@ -180,12 +180,17 @@ void AvoidanceAudit::record(const PackingModel& model, const PackingState& state
   ++(safe_placement_exists(model, state, close_distance_m_, scratch_) ? avoidable_ : forced_);
 }
 
-std::vector<GridFootprint> planned_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed) {
+std::vector<GridFootprint> scene_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed) {
   std::vector<GridFootprint> out;
   out.reserve(placed.size());
   for (const auto& p : placed) {
+    if (p.settled_maps) {
+      const auto& s = *p.settled_maps;
+      out.push_back({s.x, s.y, p.inside ? s.maps.nx : 0, p.inside ? s.maps.ny : 0, s.z, &s.maps});
+      continue;
+    }
     const auto& maps = model.object(p.placement.object).orientations[static_cast<std::size_t>(p.placement.orientation)].maps;
-    out.push_back({p.placement.x, p.placement.y, maps.nx, maps.ny, p.placement.z_m, &maps});
+    out.push_back({p.placement.x, p.placement.y, p.inside ? maps.nx : 0, p.inside ? maps.ny : 0, p.placement.z_m, &maps});
   }
   return out;
 }
@@ -207,23 +212,25 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
     if (pair.avoidance_mask != 0) ++m.close_avoidance_pairs;
   }
   m.avoidance_ok = m.close_avoidance_pairs == 0;
-  const SupportGraph graph = final_support_graph(model, placed, episode.settled, config.contact_tolerance_m);
+  const SupportGraph graph = scene_support_graph(model, placed, config.contact_tolerance_m);
   double fragile_load = 0, fragile_contact = 0;
   for (std::size_t i = 0; i < placed.size(); ++i) {
     if (!placed[i].inside || !model.object(placed[i].placement.object).object->properties.fragile) continue;
     ++m.fragile_packed;
     fragile_load += graph.load_kg[i];
-    if (episode.settled) fragile_contact += episode.settled->contact_load_kg[i];
+    if (episode.contact_load_kg) fragile_contact += (*episode.contact_load_kg)[i];
     m.max_load_fragile_kg = std::max(m.max_load_fragile_kg, graph.load_kg[i]);
   }
   if (m.fragile_packed > 0) {
     m.pressure_fragile_kg = fragile_load / m.fragile_packed;
-    if (episode.settled) m.pressure_fragile_contact_kg = fragile_contact / m.fragile_packed;
+    if (episode.contact_load_kg) m.pressure_fragile_contact_kg = fragile_contact / m.fragile_packed;
   }
   m.decisions = static_cast<int>(episode.decision_ms.size());
   if (m.decisions > 0) {
     m.decision_ms = std::accumulate(episode.decision_ms.begin(), episode.decision_ms.end(), 0.0) / m.decisions;
   }
+  m.settles = static_cast<int>(episode.settle_ms.size());
+  if (m.settles > 0) m.settle_ms = std::accumulate(episode.settle_ms.begin(), episode.settle_ms.end(), 0.0) / m.settles;
   m.fallen = episode.fallen;
   m.moved = episode.moved;
   return m;

@@ -32,18 +32,6 @@ void raise_to_top(const GridFootprint& f, int nx, int ny, float scale, float* ma
   }
 }
 
-std::vector<GridFootprint> final_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                            const std::optional<SettledScene>& settled) {
-  if (!settled) return planned_footprints(model, placed);
-  std::vector<GridFootprint> out;
-  out.reserve(placed.size());
-  for (std::size_t i = 0; i < placed.size(); ++i) {
-    const auto& f = settled->footprints[i];
-    out.push_back({f.x, f.y, placed[i].inside ? f.maps.nx : 0, placed[i].inside ? f.maps.ny : 0, f.z, &f.maps});
-  }
-  return out;
-}
-
 std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                        const std::vector<GridFootprint>& footprints) {
   return max_top_of(model, placed, footprints, [](const properties::Properties& p) { return p.fragile; });

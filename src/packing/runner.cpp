@@ -8,12 +8,13 @@ namespace opapack::packing {
 
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
                           Simulator& simulator, const EpisodeConfig& config, const DecisionInspector& inspect) {
-  EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, 0, 0, std::nullopt, false};
+  EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, {}, 0, 0, std::nullopt, false};
   PackingState& state = result.final_state;
   policy.reset(model, state);
   simulator.reset(model, state);
   result.decision_ms.reserve(sequence.size() + 1);
   result.placements.reserve(sequence.size());
+  result.settle_ms.reserve(sequence.size());
   while (!state.buffer().empty()) {
     const auto start = std::chrono::steady_clock::now();
     const Decision decision = policy.decide(model, state);
@@ -28,13 +29,15 @@ EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size
         !state.is_valid(model, decision.placement)) {
       throw_internal("policy '" + policy.name() + "' returned an invalid placement");
     }
+    const auto placed_at = std::chrono::steady_clock::now();
     const StepOutcome outcome = simulator.place(model, state, decision.placement);
+    result.settle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - placed_at).count());
     result.fallen += outcome.fallen;
     result.moved += outcome.moved;
     result.placements.push_back(decision.placement);
     state.consume(decision.buffer_slot);
   }
-  result.settled = simulator.settled_scene(model, state);
+  result.contact_load_kg = simulator.contact_loads(model, state);
   return result;
 }
 

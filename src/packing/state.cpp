@@ -68,7 +68,7 @@ void PackingState::apply(const PackingModel& model, const Placement& p) {
     const float* top = maps.top.data() + static_cast<std::ptrdiff_t>(i) * maps.ny;
     for (int j = j0; j < j1; ++j) row[j] = std::max(row[j], p.z_m + top[j]);
   }
-  placed_.push_back({p, placement_pose(model, p), true});
+  placed_.push_back({p, placement_pose(model, p), true, nullptr});
 }
 
 void PackingState::set_heightmap(std::vector<float> hc) {

@@ -2,11 +2,13 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/rng.hpp"
 #include "opapack/geometry/raster.hpp"
 
 namespace opapack::sim {
@@ -32,6 +34,10 @@ Eigen::Isometry3d from_bt(const btTransform& t) {
   return out;
 }
 
+bool resting(const btRigidBody& body, const BulletConfig& config) {
+  return body.getLinearVelocity().length() < config.rest_linear_m_s && body.getAngularVelocity().length() < config.rest_angular_rad_s;
+}
+
 void check_positive(const char* field, double value) {
   if (!std::isfinite(value) || value <= 0) throw_usage(std::string("physics ") + field + " " + std::to_string(value) + " must be positive");
 }
@@ -44,10 +50,44 @@ void BulletConfig::validate() const {
   check_positive("rest angular speed", rest_angular_rad_s);
   check_positive("margin", margin_m);
   check_positive("moved threshold", moved_threshold_m);
+  check_positive("wake speed", wake_speed_m_s);
+  if (!(touch_m >= 0) || !std::isfinite(touch_m)) throw_usage("physics touch distance " + std::to_string(touch_m) + " m must be >= 0");
   if (!(friction >= 0) || !std::isfinite(friction)) throw_usage("physics friction " + std::to_string(friction) + " must be >= 0");
   if (!(restitution >= 0) || restitution > 1) throw_usage("physics restitution " + std::to_string(restitution) + " must be in 0..1");
   if (!(release_height_m >= 0)) throw_usage("physics release height " + std::to_string(release_height_m) + " m must be >= 0");
   if (rest_steps < 1 || max_steps < 1) throw_usage("physics rest steps and step limit must be at least 1");
+  if (!(mass_scale_min > 0) || !(mass_scale_max >= mass_scale_min) || !std::isfinite(mass_scale_max)) {
+    throw_usage("physics mass scale range " + std::to_string(mass_scale_min) + ".." + std::to_string(mass_scale_max) +
+                " must be positive with min <= max");
+  }
+}
+
+bool PhysicsRandomization::varies() const {
+  return friction_min < friction_max || restitution_min < restitution_max || mass_scale_min < mass_scale_max;
+}
+
+void PhysicsRandomization::validate() const {
+  const auto range = [](const char* name, double lo, double hi, double lowest, double highest) {
+    if (!(lo >= lowest) || !(hi <= highest) || !(lo <= hi)) {
+      throw_usage(std::string("physics randomisation: ") + name + " range " + std::to_string(lo) + ".." + std::to_string(hi) +
+                  " must lie in " + std::to_string(lowest) + ".." + std::to_string(highest) + " with min <= max");
+    }
+  };
+  range("friction", friction_min, friction_max, 0.0, 10.0);
+  range("restitution", restitution_min, restitution_max, 0.0, 1.0);
+  range("mass scale", mass_scale_min, mass_scale_max, 0.01, 100.0);
+}
+
+BulletConfig randomized(const BulletConfig& base, const PhysicsRandomization& ranges, std::uint64_t seed) {
+  ranges.validate();
+  Rng rng(seed);
+  BulletConfig c = base;
+  c.friction = rng.uniform(ranges.friction_min, ranges.friction_max);
+  c.restitution = rng.uniform(ranges.restitution_min, ranges.restitution_max);
+  c.mass_scale_min = ranges.mass_scale_min;
+  c.mass_scale_max = ranges.mass_scale_max;
+  c.mass_seed = rng.next_u64();
+  return c;
 }
 
 struct BulletSimulator::World {
@@ -59,11 +99,14 @@ struct BulletSimulator::World {
     Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();  ///< object frame -> body frame
     Eigen::Vector3d planned_origin = Eigen::Vector3d::Zero();    ///< body origin (centre of mass) as planned
     std::size_t object = 0;
+    btScalar mass = 0;
+    btVector3 inertia{0, 0, 0};
     bool fallen = false;
     bool moved = false;
-    geometry::GridMaps maps;  ///< the settled parts on the container grid
-    btTransform mapped_at;    ///< the pose the maps were made at
-    bool has_maps = false;
+    bool frozen = false;  ///< static until a moving object touches it (BulletConfig::freeze_at_rest)
+    /// The settled parts on the container grid; null while the planned maps describe it.
+    std::shared_ptr<const geometry::GridMaps> maps;
+    btTransform mapped_at;    ///< the pose `maps` were made at
   };
 
   btDefaultCollisionConfiguration configuration;
@@ -76,6 +119,8 @@ struct BulletSimulator::World {
   std::vector<std::unique_ptr<btRigidBody>> static_bodies;
   std::vector<std::unique_ptr<Body>> bodies;
   int last_steps = 0;
+  std::vector<Body*> to_wake;  ///< scratch of wake_touched(), kept to allocate once
+  Rng mass_rng{0};              ///< draws the mass scales (BulletConfig::mass_scale_min/max)
 
   World() {
     dynamics.setGravity(btVector3(0, 0, -kGravity));
@@ -85,6 +130,58 @@ struct BulletSimulator::World {
   ~World() {
     for (auto& b : bodies) dynamics.removeRigidBody(b->body.get());
     for (auto& s : static_bodies) dynamics.removeRigidBody(s.get());
+  }
+
+  // Switching a body between static and dynamic goes through removal and re-insertion: Bullet
+  // files a body as static or dynamic (broadphase group, island bookkeeping) when it is added.
+  void freeze(Body& b) {
+    dynamics.removeRigidBody(b.body.get());
+    b.body->setCollisionFlags(b.body->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    b.body->setMassProps(0, btVector3(0, 0, 0));
+    b.body->updateInertiaTensor();
+    b.body->setLinearVelocity(btVector3(0, 0, 0));
+    b.body->setAngularVelocity(btVector3(0, 0, 0));
+    dynamics.addRigidBody(b.body.get());
+    b.frozen = true;
+  }
+  void unfreeze(Body& b) {
+    dynamics.removeRigidBody(b.body.get());
+    b.body->setCollisionFlags(b.body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+    b.body->setMassProps(b.mass, b.inertia);
+    b.body->updateInertiaTensor();
+    dynamics.addRigidBody(b.body.get());
+    b.body->activate(true);
+    b.frozen = false;
+  }
+
+  /// Wakes every frozen body that a moving dynamic body touches: faster than `speed_m_s` at a
+  /// contact point no farther apart than `touch_m`.
+  void wake_touched(double speed_m_s, double touch_m) {
+    to_wake.clear();
+    const int manifolds = dispatcher.getNumManifolds();
+    for (int k = 0; k < manifolds; ++k) {
+      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(k);
+      const int a = manifold->getBody0()->getUserIndex(), c = manifold->getBody1()->getUserIndex();
+      if (a < 0 || c < 0) continue;
+      Body* first = bodies[static_cast<std::size_t>(a)].get();
+      Body* second = bodies[static_cast<std::size_t>(c)].get();
+      if (first->frozen == second->frozen) continue;
+      Body* frozen = first->frozen ? first : second;
+      const btRigidBody* moving = (first->frozen ? second : first)->body.get();
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        const btManifoldPoint& point = manifold->getContactPoint(p);
+        if (point.getDistance() > touch_m) continue;
+        const btVector3& at = first->frozen ? point.getPositionWorldOnB() : point.getPositionWorldOnA();
+        if (moving->getVelocityInLocalPoint(at - moving->getCenterOfMassPosition()).length() > speed_m_s) {
+          to_wake.push_back(frozen);
+          break;
+        }
+      }
+    }
+    // In body order, whatever order the manifolds came in, so stepping stays deterministic.
+    std::sort(to_wake.begin(), to_wake.end(), [](const Body* x, const Body* y) { return x->body->getUserIndex() < y->body->getUserIndex(); });
+    to_wake.erase(std::unique(to_wake.begin(), to_wake.end()), to_wake.end());
+    for (Body* b : to_wake) unfreeze(*b);
   }
 
   void add_static_box(const Eigen::Vector3d& half, const Eigen::Vector3d& centre, const BulletConfig& config) {
@@ -115,19 +212,28 @@ BulletSimulator::~BulletSimulator() = default;
 
 int BulletSimulator::last_settle_steps() const { return world_ ? world_->last_steps : 0; }
 
+double BulletSimulator::body_mass_kg(std::size_t i) const {
+  if (!world_ || i >= world_->bodies.size()) throw_internal("BulletSimulator::body_mass_kg: no body " + std::to_string(i));
+  return world_->bodies[i]->mass;
+}
+
 void BulletSimulator::step() {
   if (world_) world_->dynamics.stepSimulation(config_.time_step_s, 0, config_.time_step_s);
 }
 
 void BulletSimulator::wake_all() {
   if (!world_) return;
-  for (auto& b : world_->bodies) b->body->activate(true);
+  for (auto& b : world_->bodies) {
+    if (b->frozen) world_->unfreeze(*b);
+    b->body->activate(true);
+  }
 }
 
 void BulletSimulator::reset(const packing::PackingModel& model, const packing::PackingState&) {
   // A fresh world per episode: Bullet's caches and warm starts would otherwise carry over and
   // break determinism.
   world_ = std::make_unique<World>();
+  world_->mass_rng = Rng(config_.mass_seed);
   const auto& c = model.config();
   const double t = 0.05;  // wall thickness
   // A floor much larger than the container, so objects that fall out come to rest outside.
@@ -154,7 +260,11 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
     part_masses.push_back(geometry::surface_mass_properties(part));
     total_volume += part_masses.back().volume_m3;
   }
-  const double mass = std::max(model.object(placement.object).weight_kg, 1e-3);  // level 0 still has some mass
+  // Level 0 still has some mass. The scale is drawn only when it varies, so the default draws nothing.
+  const double scale = config_.mass_scale_min < config_.mass_scale_max
+                           ? world_->mass_rng.uniform(config_.mass_scale_min, config_.mass_scale_max)
+                           : config_.mass_scale_min;
+  const double mass = std::max(model.object(placement.object).weight_kg, 1e-3) * scale;
   // Each part is centred on its own centre of mass: Bullet combines the parts' masses at their
   // child origins, so the compound's centre of mass and inertia come out right.
   for (std::size_t k = 0; k < object.convex_parts.size(); ++k) {
@@ -192,27 +302,43 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   body->body = std::make_unique<btRigidBody>(info);
   body->body->setSleepingThresholds(config_.rest_linear_m_s, config_.rest_angular_rad_s);
   body->body->setUserIndex(static_cast<int>(world_->bodies.size()));
+  body->mass = mass;
+  body->inertia = inertia;
   body->compound = std::move(compound);
   world_->dynamics.addRigidBody(body->body.get());
   world_->bodies.push_back(std::move(body));
 
-  // Step until everything is at rest for rest_steps consecutive steps, or the limit.
+  world_->last_steps = settle();
+  state.apply(model, placement);
+  return read_back(model, state);
+}
+
+int BulletSimulator::settle() {
+  // Step until every dynamic object is at rest for rest_steps consecutive steps, or the limit.
   int calm = 0, steps = 0;
   while (steps < config_.max_steps && calm < config_.rest_steps) {
     world_->dynamics.stepSimulation(config_.time_step_s, 0, config_.time_step_s);
     ++steps;
+    if (config_.freeze_at_rest) world_->wake_touched(config_.wake_speed_m_s, config_.touch_m);
     bool at_rest = true;
     for (const auto& b : world_->bodies) {
-      if (b->fallen || !b->body->isActive()) continue;
-      at_rest = at_rest && b->body->getLinearVelocity().length() < config_.rest_linear_m_s &&
-                b->body->getAngularVelocity().length() < config_.rest_angular_rad_s;
+      if (b->fallen || b->frozen || !b->body->isActive()) continue;
+      at_rest = at_rest && resting(*b->body, config_);
     }
     calm = at_rest ? calm + 1 : 0;
   }
-  world_->last_steps = steps;
+  // Objects at rest stay static until something moving touches them: the next placement then
+  // simulates the few objects it disturbs instead of the whole connected pile.
+  if (config_.freeze_at_rest) {
+    for (auto& b : world_->bodies) {
+      if (!b->frozen && (!b->body->isActive() || resting(*b->body, config_))) world_->freeze(*b);
+    }
+  }
+  return steps;
+}
 
+packing::StepOutcome BulletSimulator::read_back(const packing::PackingModel& model, packing::PackingState& state) {
   // Read back, count, and rebuild the heightmap from the settled parts.
-  state.apply(model, placement);
   packing::StepOutcome outcome;
   const auto& c = model.config();
   std::vector<float> hc(c.cells(), 0.0f);
@@ -234,34 +360,38 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
       b.moved = true;
       ++outcome.moved;
     }
-    if (b.fallen) continue;
+    if (b.fallen) {
+      placed[i].settled_maps = b.maps;
+      continue;
+    }
     // An object that settled within 2 mm and 1 degree of its plan keeps its planned maps:
     // rasterising a pose off by the collision margins would only add slivers at cell borders.
     const Eigen::Isometry3d planned_pose = packing::placement_pose(model, placed[i].placement);
     const double turn = Eigen::AngleAxisd(planned_pose.linear().transpose() * placed[i].pose.linear()).angle();
     if ((placed[i].pose.translation() - planned_pose.translation()).norm() < 2e-3 && turn < M_PI / 180) {
-      const auto& planned_maps = model.object(b.object).orientations[static_cast<std::size_t>(placed[i].placement.orientation)].maps;
-      b.maps = {placed[i].placement.x, placed[i].placement.y, placed[i].placement.z_m, planned_maps};
-      b.has_maps = false;  // re-check next time: it may still be pushed
-    } else if (!b.has_maps || !(now == b.mapped_at)) {
+      b.maps.reset();
+    } else if (!b.maps || !(now == b.mapped_at)) {
       const auto& parts = model.object(b.object).object->convex_parts;
       std::vector<geometry::TriangleMesh> world_parts;
       for (const auto& part : parts) world_parts.push_back(part.transformed(placed[i].pose));
       std::vector<const geometry::TriangleMesh*> pointers;
       for (const auto& part : world_parts) pointers.push_back(&part);
-      b.maps = geometry::rasterize_on_grid(pointers, c.cell_m);
+      b.maps = std::make_shared<const geometry::GridMaps>(geometry::rasterize_on_grid(pointers, c.cell_m));
       b.mapped_at = now;
-      b.has_maps = true;
     }
-    const auto& m = b.maps;
-    for (int u = 0; u < m.maps.nx; ++u) {
+    placed[i].settled_maps = b.maps;
+    const geometry::GridMaps planned{placed[i].placement.x, placed[i].placement.y, placed[i].placement.z_m, {}};
+    const geometry::GridMaps& m = b.maps ? *b.maps : planned;
+    const geometry::HeightMaps& maps =
+        b.maps ? b.maps->maps : model.object(b.object).orientations[static_cast<std::size_t>(placed[i].placement.orientation)].maps;
+    for (int u = 0; u < maps.nx; ++u) {
       const int x = m.x + u;
       if (x < 0 || x >= nx) continue;
-      for (int v = 0; v < m.maps.ny; ++v) {
+      for (int v = 0; v < maps.ny; ++v) {
         const int y = m.y + v;
-        if (y < 0 || y >= ny || !m.maps.covers(u, v)) continue;
+        if (y < 0 || y >= ny || !maps.covers(u, v)) continue;
         float& cell = hc[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
-        cell = std::max(cell, m.z + m.maps.top[m.maps.index(u, v)]);
+        cell = std::max(cell, m.z + maps.top[maps.index(u, v)]);
       }
     }
   }
@@ -269,12 +399,14 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   return outcome;
 }
 
-std::optional<packing::SettledScene> BulletSimulator::settled_scene(const packing::PackingModel&,
-                                                                    const packing::PackingState&) const {
+std::optional<std::vector<double>> BulletSimulator::contact_loads(const packing::PackingModel&, const packing::PackingState& state) {
   if (!world_) return std::nullopt;
-  packing::SettledScene scene;
-  for (const auto& b : world_->bodies) scene.footprints.push_back({b->maps.x, b->maps.y, b->maps.z, b->maps.maps});
-  scene.contact_load_kg.assign(world_->bodies.size(), 0.0);
+  if (state.placed().size() != world_->bodies.size()) throw_internal("BulletSimulator::contact_loads: the state is not this scene's");
+  // Frozen objects exchange no impulses: wake every object and let the contact impulses build up
+  // over rest_steps steps of the scene at rest. The poses the state records are not changed.
+  wake_all();
+  for (int k = 0; k < config_.rest_steps; ++k) step();
+  std::vector<double> loads(world_->bodies.size(), 0.0);
   // Normal impulses of the last step between two objects: the lower one carries the vertical
   // part of the force the upper one presses on it with. Walls and floor carry no load here.
   const int manifolds = world_->dispatcher.getNumManifolds();
@@ -286,11 +418,11 @@ std::optional<packing::SettledScene> BulletSimulator::settled_scene(const packin
       const btManifoldPoint& point = manifold->getContactPoint(p);
       const double force = point.getAppliedImpulse() / config_.time_step_s;
       const double nz = point.m_normalWorldOnB.z();  // from body 1 towards body 0
-      if (nz > 0) scene.contact_load_kg[static_cast<std::size_t>(b)] += force * nz / kGravity;   // 0 rests on 1
-      if (nz < 0) scene.contact_load_kg[static_cast<std::size_t>(a)] += force * -nz / kGravity;  // 1 rests on 0
+      if (nz > 0) loads[static_cast<std::size_t>(b)] += force * nz / kGravity;   // 0 rests on 1
+      if (nz < 0) loads[static_cast<std::size_t>(a)] += force * -nz / kGravity;  // 1 rests on 0
     }
   }
-  return scene;
+  return loads;
 }
 
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const BulletConfig& config) {

@@ -8,7 +8,7 @@ namespace opapack::viz {
 PackedScene packed_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
                          const packing::MetricsConfig& config) {
   const auto& placed = episode.final_state.placed();
-  const auto graph = packing::final_support_graph(model, placed, episode.settled, config.contact_tolerance_m);
+  const auto graph = packing::scene_support_graph(model, placed, config.contact_tolerance_m);
   PackedScene scene;
   const auto& container = model.config();
   scene.container_m = {container.width_m, container.length_m, container.height_m};
@@ -29,7 +29,7 @@ PackedScene packed_scene(const packing::PackingModel& model, const packing::Epis
     object.load_kg = graph.load_kg[i];
     object.inside = p.inside;
     object.planned_pose = packing::placement_pose(model, p.placement);
-    if (episode.settled) object.settled_pose = p.pose;
+    if (episode.contact_load_kg) object.settled_pose = p.pose;  // a physics simulator settled the scene
     scene.objects.push_back(std::move(object));
   }
   for (const auto& pair : packing::close_pairs(model, placed, config.close_distance_m)) {

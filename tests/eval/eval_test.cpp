@@ -35,7 +35,11 @@ json stable_part(json report) {
   for (const char* key : {"commit", "opapack_version", "machine"}) report.erase(key);
   for (auto& [name, method] : report["methods"].items()) {
     method.erase("decision_ms");
-    for (auto& row : method["sequences"]) row.erase("decision_ms");
+    method.erase("settle_ms");
+    for (auto& row : method["sequences"]) {
+      row.erase("decision_ms");
+      row.erase("settle_ms");
+    }
   }
   return report;
 }

@@ -44,7 +44,8 @@ TEST(Experiment, TablesMatchTheirGoldenFiles) {
   EXPECT_EQ(j.at("format"), "opapack-experiment");
   ASSERT_EQ(j.at("rows").size(), 4u);
   EXPECT_EQ(j.at("rows")[3].at("paper").at("avoidance_accuracy").get<double>(), 0.95);  // the paper's OPA-Pack average
-  EXPECT_FALSE(j.at("rows")[0].contains("paper"));  // no per-subset figures in the paper's text we hold
+  EXPECT_EQ(j.at("rows")[1].at("paper").at("avoidance_accuracy").get<double>(), 0.97);  // the paper's OPA-Pack on kitchen
+  EXPECT_TRUE(j.at("rows")[0].contains("settle_ms"));  // table2 runs in physics
   EXPECT_TRUE(j.contains("commit"));
   EXPECT_TRUE(j.at("machine").contains("host"));
   EXPECT_THROW(find_experiment("table9"), Error);

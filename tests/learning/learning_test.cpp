@@ -21,6 +21,8 @@
 #include "opapack/learning/trainer.hpp"
 #include "opapack/packing/candidates.hpp"
 #include "opapack/packing/runner.hpp"
+#include "opapack/sim/bullet_simulator.hpp"
+#include "opapack/catalog/shapes.hpp"
 #include "test_support.hpp"
 
 namespace opapack::learning {
@@ -238,10 +240,11 @@ TEST(Reward, CompactnessTermIsThetaTimesTheVolumeShare) {
   s.catalog.add(test::box_object("box", {0.04, 0.05, 0.02}));
   s.finish();
   s.place(0, 0, 0);
-  const auto r = step_reward(*s.model, s.state->placed(), 0, std::nullopt, RewardConfig{});
+  AvoidancePairs pairs;
+  const auto r = step_reward(*s.model, s.state->placed(), 0, pairs, RewardConfig{});
   EXPECT_NEAR(r.compactness, 10.0 * 0.04 * 0.05 * 0.02 / 0.001, 1e-9);
   EXPECT_EQ(r.fragile_loaded, 0);
-  EXPECT_FALSE(r.close_to_avoided);
+  EXPECT_FALSE(r.avoidance_broken);
   EXPECT_NEAR(r.total(), r.compactness, 1e-12);
 }
 
@@ -255,14 +258,15 @@ TEST(Reward, WeightOnAFragileObjectCostsLambdaTimesTheNormalisedWeight) {
   s.place(1, 0, 0);
   s.place(2, 0, 0);
   const RewardConfig reward;
-  const auto r = step_reward(*s.model, s.state->placed(), 2, std::nullopt, reward);
+  AvoidancePairs pairs;
+  const auto r = step_reward(*s.model, s.state->placed(), 2, pairs, reward);
   EXPECT_EQ(r.fragile_loaded, 1);  // through the plate
   const double w = s.model->object(2).weight_kg / (0.001 * 1000.0);
   EXPECT_NEAR(r.fragility, 20.0 * w, 1e-9);
   EXPECT_NEAR(s.model->object(2).weight_kg, 0.04 * 0.04 * 0.02 * 7800.0, 1e-9);
   // The plate rests directly on the glass; switching lambda off removes the term.
-  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 1, std::nullopt, reward).fragile_loaded, 1);
-  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 2, std::nullopt, {10, 0, 0.2}).fragility, 0.0);
+  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 1, pairs, reward).fragile_loaded, 1);
+  EXPECT_EQ(step_reward(*s.model, s.state->placed(), 2, pairs, {10, 0, 0.2}).fragility, 0.0);
 }
 
 TEST(Reward, AvoidanceTermNeedsAnAvoidedObjectWithinDClose) {
@@ -272,17 +276,48 @@ TEST(Reward, AvoidanceTermNeedsAnAvoidedObjectWithinDClose) {
   s.catalog.add(test::box_object("towel_far", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
   s.catalog.add(test::box_object("cup", {0.03, 0.03, 0.02}));
   s.finish();
-  s.place(0, 0, 0);  // knife at x 0-3 cm
-  s.place(3, 3, 0);  // cup touching the knife: no rule relates them
-  s.place(1, 0, 3);  // towel touching the knife along y
-  s.place(2, 5, 5);  // towel 2 cm from the knife diagonally and more
   const RewardConfig reward;
-  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 1, std::nullopt, reward).close_to_avoided);
-  const auto near = step_reward(*s.model, s.state->placed(), 2, std::nullopt, reward);
-  EXPECT_TRUE(near.close_to_avoided);
+  AvoidancePairs pairs;
+  const auto step = [&](std::size_t index, int x, int y) {
+    s.place(index, x, y);
+    return step_reward(*s.model, s.state->placed(), s.state->placed().size() - 1, pairs, reward);
+  };
+  EXPECT_FALSE(step(0, 0, 0).avoidance_broken);  // knife at x 0-3 cm
+  EXPECT_FALSE(step(3, 3, 0).avoidance_broken);  // cup touching the knife: no rule relates them
+  const auto near = step(1, 0, 3);               // towel touching the knife along y
+  EXPECT_TRUE(near.avoidance_broken);
   EXPECT_NEAR(near.avoidance, 0.2, 1e-12);
-  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 3, std::nullopt, reward).close_to_avoided);
-  EXPECT_THROW(step_reward(*s.model, s.state->placed(), 4, std::nullopt, reward), Error);
+  EXPECT_FALSE(step(2, 5, 5).avoidance_broken);  // towel 2 cm from the knife diagonally and more
+  EXPECT_EQ(pairs.size(), 1u);
+  EXPECT_THROW(step_reward(*s.model, s.state->placed(), 4, pairs, reward), Error);
+}
+
+TEST(Reward, AStepThatPushesTwoPackedObjectsTogetherIsCharged) {
+  Scene s;
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("cup", {0.03, 0.03, 0.02}));
+  s.finish();
+  const RewardConfig reward;
+  AvoidancePairs pairs;
+  s.place(0, 0, 0);
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 0, pairs, reward).avoidance_broken);
+  s.place(1, 6, 0);  // 3 cm from the knife
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 1, pairs, reward).avoidance_broken);
+  // The cup lands far from both, but settling pushes the towel to 5 mm from the knife, as a
+  // physics simulator records it: the step that did it is charged, once.
+  s.place(2, 0, 6);
+  s.state->placed_mutable()[1].pose.translation().x() -= 0.025;
+  const auto pushed = step_reward(*s.model, s.state->placed(), 2, pairs, reward);
+  EXPECT_TRUE(pushed.avoidance_broken);
+  EXPECT_NEAR(pushed.avoidance, reward.beta, 1e-12);
+  EXPECT_EQ(pairs.size(), 1u);
+  // Nothing changes in the next step: no new pair, no charge.
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 2, pairs, reward).avoidance_broken);
+  // The towel falls out of the box: its pair is gone.
+  s.state->placed_mutable()[1].inside = false;
+  EXPECT_FALSE(step_reward(*s.model, s.state->placed(), 2, pairs, reward).avoidance_broken);
+  EXPECT_EQ(pairs.size(), 0u);
 }
 
 TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
@@ -308,7 +343,7 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   EXPECT_NEAR(o.maps[2 * cells + 1 * cells], 0.02 / 0.10, 1e-6);     // the sharp map over the knife
   EXPECT_EQ(o.maps[2 * cells], 0.0f);                                // no soft object packed
   // H_G and the towel's H_D^b agree with packing's reference maps (metres there, units of H here).
-  const auto planned = packing::planned_footprints(*s.model, s.state->placed());
+  const auto planned = packing::scene_footprints(*s.model, s.state->placed());
   const auto hg = packing::fragility_heightmap(*s.model, s.state->placed(), planned);
   const auto hd = packing::avoidance_heightmap(*s.model, s.state->placed(), planned, s.catalog.objects()[2].properties);
   for (std::size_t k = 0; k < cells; ++k) {
@@ -353,6 +388,69 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
 
 // The clearance summary, brute force: every orientation and offset, the place-feature test on the
 // grown footprint, against the observer's windowed maxima.
+// In physics mode the next decision sees where things came to rest: a fragile, edible ball put on
+// the edge of a tower rolls off, and the observation shows it on the floor in H_C, H_G and the
+// edible partner map, and nothing of it where it was planned.
+TEST(Observation, AnObjectThatRollsAwayIsSeenWhereItCameToRest) {
+  catalog::Catalog catalog;
+  catalog.add(test::box_object("cube", {0.03, 0.03, 0.03}));
+  catalog::CatalogObject ball;
+  ball.id = ball.name = "egg";
+  ball.category = "ball";
+  ball.subset = "kitchen";
+  ball.source = "test";
+  ball.properties = with({properties::Flag::kFragile, properties::Flag::kEdible});
+  ball.convex_parts.push_back(catalog::shapes::ellipsoid(0.02, 0.02, 0.02, Vector3d::Zero(), 10, 20));
+  ball.mesh = ball.convex_parts.front();
+  catalog::finalize_object(ball);
+  catalog.add(ball);
+  catalog.add(test::box_object("bleach", {0.03, 0.03, 0.03}, with({properties::Flag::kHouseholdChemical})));
+  packing::ContainerConfig container;
+  container.width_m = container.length_m = 0.30;
+  container.height_m = 0.20;
+  const packing::PackingModel model(catalog, container, std::vector<std::size_t>{}, 1);
+  packing::PackingState state(model, {0, 0, 0, 1, 2}, 5);
+  sim::BulletSimulator simulator;
+  simulator.reset(model, state);
+  const auto place = [&](std::size_t object, int orientation, int x, int y) {
+    const auto& maps = model.object(object).orientations[static_cast<std::size_t>(orientation)].maps;
+    simulator.place(model, state, {object, orientation, x, y, packing::placement_height(state.heightmap(), state.ny(), maps, x, y)});
+    state.consume(0);
+  };
+  for (int k = 0; k < 3; ++k) place(0, 0, 13, 13);  // a 9 cm tower over cells 13-15
+  place(1, 0, 15, 15);                              // the egg overlaps its corner by one cell
+  const auto& egg = state.placed()[3];
+  ASSERT_NE(egg.settled_maps, nullptr);
+  const Vector3d rest = egg.pose.translation();
+  ASSERT_LT(rest.z(), 0.025);  // on the floor
+
+  const ObjectTable table = build_object_table(model, 8);
+  Observer observer(model, table);
+  observer.reset(state);
+  BufferObservation o;
+  observer.observe(state, o);
+  const int ny = model.config().ny();
+  const std::size_t cells = model.config().cells();
+  const auto cell = [&](int x, int y) { return static_cast<std::size_t>(x * ny + y); };
+  const int rx = static_cast<int>(rest.x() / 0.01), ry = static_cast<int>(rest.y() / 0.01);
+  const std::size_t edible = 2 + 3;  // kPartnerFlags: soft, sharp, medicine, edible, ...
+  ASSERT_EQ(kPartnerFlags[3], properties::Flag::kEdible);
+  for (const std::size_t map : {std::size_t{0}, std::size_t{1}, edible}) {
+    EXPECT_NEAR(o.maps[map * cells + cell(rx, ry)], 0.04 / 0.20, 0.01) << "map " << map << " at the egg's rest";
+  }
+  // Where it was planned (cells 15-18, beyond the tower), H_G and the edible map are empty.
+  for (int x = 16; x < 19; ++x) {
+    for (int y = 16; y < 19; ++y) {
+      if (std::abs(x - rx) <= 2 && std::abs(y - ry) <= 2) continue;
+      EXPECT_EQ(o.maps[1 * cells + cell(x, y)], 0.0f) << x << "," << y;
+      EXPECT_EQ(o.maps[edible * cells + cell(x, y)], 0.0f) << x << "," << y;
+    }
+  }
+  // The observation's maps are packing's maps of the scene as it is.
+  const auto hg = packing::fragility_heightmap(model, state.placed(), packing::scene_footprints(model, state.placed()));
+  for (std::size_t k = 0; k < cells; ++k) ASSERT_NEAR(o.maps[cells + k], static_cast<double>(hg[k]) / 0.20, 1e-6) << k;
+}
+
 TEST(Observation, ClearanceSummaryMatchesABruteForceOverEveryOffset) {
   Scene s;
   s.catalog.add(test::box_object("knife", {0.03, 0.01, 0.02}, with({properties::Flag::kSharp})));
@@ -634,6 +732,42 @@ TEST(Training, SameSeedSameModel) {
   const auto pa = ma.net->parameters(), pb = mb.net->parameters();
   ASSERT_EQ(pa.size(), pb.size());
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+}
+
+// Physics training, with a randomised world per episode and both environments' settles on two
+// threads, gives the same model for the same seed, and another model for another seed.
+TEST(Training, SameSeedSameModelInRandomisedPhysics) {
+  test::TempDir a, b, c;
+  TinyProblem first(a.path()), second(b.path()), other(c.path());
+  for (TinyProblem* run : {&first, &second, &other}) {
+    run->config.physics = "bullet";
+    run->config.workers = 2;
+    run->config.max_env_steps = 300;
+    run->config.randomization.friction_min = 0.3;
+    run->config.randomization.friction_max = 0.9;
+    run->config.randomization.mass_scale_min = 0.8;
+    run->config.randomization.mass_scale_max = 1.2;
+  }
+  other.config.seed = 4;
+  train(first.catalog, first.config);
+  train(second.catalog, second.config);
+  train(other.catalog, other.config);
+  auto ma = load_model(a / "model.pt"), mb = load_model(b / "model.pt"), mc = load_model(c / "model.pt");
+  const auto pa = ma.net->parameters(), pb = mb.net->parameters(), pc = mc.net->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+    differs = differs || !torch::equal(pa[i], pc[i]);
+  }
+  EXPECT_TRUE(differs);
+  const auto recorded = nlohmann::json::parse(test::read_file(a / "train.json"));
+  EXPECT_EQ(recorded["hyperparameters"]["physics_randomization"]["friction"], nlohmann::json::array({0.3, 0.9}));
+  // Randomising a world that is not simulated is refused.
+  test::TempDir refused;
+  TinyProblem no_physics(refused.path() / "run");
+  no_physics.config.randomization.friction_max = 0.9;
+  EXPECT_THROW(train(no_physics.catalog, no_physics.config), Error);
 }
 
 TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {

@@ -372,7 +372,7 @@ TEST(Metrics, LoadsSplitByContactArea) {
   state.apply(model, {2, oc, 0, 0, placement_height(state.heightmap(), state.ny(), model.object(2).orientations[0].maps, 0, 0)});
   std::vector<double> weights;
   for (const auto& p : state.placed()) weights.push_back(model.object(p.placement.object).weight_kg);
-  const SupportGraph g = support_graph(planned_footprints(model, state.placed()), weights, 0.001);
+  const SupportGraph g = support_graph(scene_footprints(model, state.placed()), weights, 0.001);
   const double plank = weights[2], cube = weights[3];
   EXPECT_NEAR(g.load_kg[3], 0.0, 1e-12);
   EXPECT_NEAR(g.load_kg[2], cube, 1e-12);
@@ -521,7 +521,7 @@ TEST(PropertyMaps, FragilityAndAvoidanceHeights) {
   ASSERT_GE(ok, 0);
   state.apply(model, {0, og, 0, 0, 0.0f});
   state.apply(model, {1, ok, 5, 5, 0.0f});
-  const auto footprints = final_footprints(model, state.placed(), std::nullopt);
+  const auto footprints = scene_footprints(model, state.placed());
   const auto hg = fragility_heightmap(model, state.placed(), footprints);
   const auto hd = avoidance_heightmap(model, state.placed(), footprints, bread);
   const int ny = model.config().ny();

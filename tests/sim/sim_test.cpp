@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "opapack/catalog/shapes.hpp"
+#include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/property_maps.hpp"
@@ -46,8 +47,17 @@ Placement at(const PackingModel& model, const PackingState& state, std::size_t o
 
 double lowest_point(const catalog::CatalogObject& o, const Eigen::Isometry3d& pose) { return o.mesh.transformed(pose).bounds().min.z(); }
 
-class Physics : public ::testing::Test {
+std::string settle_mode_name(const ::testing::TestParamInfo<bool>& mode) { return mode.param ? "frozen_at_rest" : "full"; }
+
+// Every analytic case runs in both settle modes: objects at rest frozen (the default) and the
+// full reference, so the speed-up is held to the same rest heights.
+class Physics : public ::testing::TestWithParam<bool> {
  protected:
+  BulletConfig config() const {
+    BulletConfig c;
+    c.freeze_at_rest = GetParam();
+    return c;
+  }
   void SetUp() override {
     properties::Properties heavy, plate_props;
     heavy.density_level = 5;
@@ -62,10 +72,10 @@ class Physics : public ::testing::Test {
   catalog::Catalog catalog;
 };
 
-TEST_F(Physics, ABoxDroppedOnTheFloorRestsAtTheAnalyticHeight) {
+TEST_P(Physics, ABoxDroppedOnTheFloorRestsAtTheAnalyticHeight) {
   const PackingModel model(catalog, ContainerConfig{0.2, 0.2, 0.2, 0.01});
   PackingState state(model, {});
-  BulletSimulator sim;
+  BulletSimulator sim(config());
   sim.reset(model, state);
   const int o = axis_aligned(model, 0, 4, 4);
   ASSERT_GE(o, 0);
@@ -77,10 +87,10 @@ TEST_F(Physics, ABoxDroppedOnTheFloorRestsAtTheAnalyticHeight) {
   EXPECT_LT(sim.last_settle_steps(), 1200);
 }
 
-TEST_F(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
+TEST_P(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
   const PackingModel model(catalog, ContainerConfig{0.2, 0.2, 0.2, 0.01});
   PackingState physical(model, {}), planned(model, {});
-  BulletSimulator sim;
+  BulletSimulator sim(config());
   sim.reset(model, physical);
   const int o = axis_aligned(model, 0, 4, 4);
   for (const auto& [x, y] : std::vector<std::pair<int, int>>{{2, 2}, {2, 2}, {6, 2}, {3, 3}}) {
@@ -92,8 +102,8 @@ TEST_F(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
   EXPECT_NEAR(lowest_point(catalog.objects()[0], physical.placed()[3].pose), 0.04, 1e-3);
   EXPECT_EQ(physical.heightmap(), planned.heightmap());
   // So do the property maps the learned policy sees.
-  const auto settled = packing::final_footprints(model, physical.placed(), sim.settled_scene(model, physical));
-  const auto plan = packing::final_footprints(model, planned.placed(), std::nullopt);
+  const auto settled = packing::scene_footprints(model, physical.placed());
+  const auto plan = packing::scene_footprints(model, planned.placed());
   properties::Properties soft;
   soft.soft = true;
   EXPECT_EQ(packing::avoidance_heightmap(model, physical.placed(), settled, soft),
@@ -101,65 +111,83 @@ TEST_F(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
   EXPECT_EQ(packing::fragility_heightmap(model, physical.placed(), settled), std::vector<float>(model.config().cells(), 0.0f));
 }
 
-TEST_F(Physics, ABallAtTheEdgeOfATowerFallsOffAndCountsAsMoved) {
+TEST_P(Physics, ABallAtTheEdgeOfATowerRollsOffAndTheStateShowsWhereItLies) {
   const PackingModel model(catalog, ContainerConfig{0.3, 0.3, 0.2, 0.01});
   PackingState state(model, {});
-  BulletSimulator sim;
+  BulletSimulator sim(config());
   sim.reset(model, state);
   const int cube = axis_aligned(model, 1, 3, 3);
   for (int k = 0; k < 3; ++k) sim.place(model, state, at(model, state, 1, cube, 13, 13));
   // The ball's 4-cell footprint overlaps the tower's corner by one cell.
-  int moved = 0;
-  moved += sim.place(model, state, at(model, state, 2, 0, 15, 15)).moved;
-  EXPECT_EQ(moved, 1);
-  EXPECT_LT(lowest_point(catalog.objects()[2], state.placed()[3].pose), 0.05);  // it rolled off the 9 cm tower
-  EXPECT_TRUE(state.placed()[3].inside);
+  const Placement over = at(model, state, 2, 0, 15, 15);
+  ASSERT_GT(over.z_m, 0.08f);  // on the tower
+  EXPECT_EQ(sim.place(model, state, over).moved, 1);
+  const auto& ball_placed = state.placed()[3];
+  EXPECT_TRUE(ball_placed.inside);
+  EXPECT_NEAR(lowest_point(catalog.objects()[2], ball_placed.pose), 0.0, 1e-3);  // it rolled off the 9 cm tower onto the floor
+  // The state holds the maps of where it lies, and the heightmap shows it there, 4 cm high,
+  // beside the tower, which still stands 9 cm high.
+  ASSERT_NE(ball_placed.settled_maps, nullptr);
+  EXPECT_EQ(packing::scene_footprints(model, state.placed())[3].maps, &ball_placed.settled_maps->maps);
+  const Eigen::Vector3d centre = ball_placed.pose.translation();
+  const auto cell = [&](double x, double y) {
+    return static_cast<std::size_t>(static_cast<int>(x / 0.01) * state.ny() + static_cast<int>(y / 0.01));
+  };
+  EXPECT_NEAR(state.heightmap()[cell(centre.x(), centre.y())], 0.04, 2e-3);
+  EXPECT_NEAR(state.heightmap()[cell(0.145, 0.145)], 0.09, 2e-3);
+  EXPECT_GT((centre.head<2>() - Eigen::Vector2d(0.145, 0.145)).norm(), 0.035);  // clear of the tower
 }
 
-TEST_F(Physics, AnObjectReleasedOverTheWallFallsOut) {
+TEST_P(Physics, AnObjectReleasedOverTheWallFallsOut) {
   const PackingModel model(catalog, ContainerConfig{0.1, 0.1, 0.1, 0.01});
   PackingState state(model, {});
-  BulletSimulator sim;
+  BulletSimulator sim(config());
   sim.reset(model, state);
   const int o = axis_aligned(model, 1, 3, 3);
   // Hanging 2 of its 3 cells over the wall, on top of it.
   const auto outcome = sim.place(model, state, Placement{1, o, -2, 4, 0.1f});
   EXPECT_EQ(outcome.fallen, 1);
   EXPECT_FALSE(state.placed()[0].inside);
-  const auto scene = sim.settled_scene(model, state);
-  ASSERT_TRUE(scene.has_value());
+  EXPECT_TRUE(packing::scene_footprints(model, state.placed())[0].nx == 0);
   for (float h : state.heightmap()) EXPECT_EQ(h, 0.0f);
 }
 
-TEST_F(Physics, ContactLoadOnAPlateMatchesTheWeightOnIt) {
+TEST_P(Physics, ContactLoadOnAPlateMatchesTheWeightOnIt) {
   const PackingModel model(catalog, ContainerConfig{0.2, 0.2, 0.2, 0.01});
   PackingState state(model, {});
-  BulletSimulator sim;
+  BulletSimulator sim(config());
   sim.reset(model, state);
   sim.place(model, state, at(model, state, 3, axis_aligned(model, 3, 12, 12), 4, 4));
   sim.place(model, state, at(model, state, 4, axis_aligned(model, 4, 6, 6), 7, 7));
-  const auto scene = sim.settled_scene(model, state);
-  ASSERT_TRUE(scene.has_value());
+  const auto loads = sim.contact_loads(model, state);
+  ASSERT_TRUE(loads.has_value());
   const double weight = model.object(4).weight_kg;
   EXPECT_NEAR(weight, 0.216e-3 * 7800, 1e-9);
-  EXPECT_NEAR(scene->contact_load_kg[0], weight, 0.05 * weight);
-  EXPECT_NEAR(scene->contact_load_kg[1], 0.0, 1e-9);
+  EXPECT_NEAR((*loads)[0], weight, 0.05 * weight);
+  EXPECT_NEAR((*loads)[1], 0.0, 1e-9);
   // The geometric load from the settled scene agrees.
-  packing::EpisodeResult episode{state, state.placed().empty() ? std::vector<Placement>{} : std::vector<Placement>{}, {}, 0, 0, scene, false};
+  packing::EpisodeResult episode{state, {}, {}, {}, 0, 0, loads, false};
   const auto metrics = packing::compute_metrics(model, episode);
   EXPECT_NEAR(metrics.pressure_fragile_kg, weight, 1e-6);
   EXPECT_NEAR(metrics.pressure_fragile_contact_kg, weight, 0.05 * weight);
 }
 
-TEST(PhysicsEpisodes, SameSequenceSameSettledPosesToTheByte) {
+INSTANTIATE_TEST_SUITE_P(SettleModes, Physics, ::testing::Values(true, false),
+                         settle_mode_name);
+
+class PhysicsEpisodes : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PhysicsEpisodes, SameSequenceSameSettledPosesToTheByte) {
   const catalog::Catalog builtin = catalog::builtin_catalog();
   const PackingModel model(builtin, ContainerConfig{}, builtin.subset_indices("kitchen"));
   Rng rng(4);
   const auto sequence = packing::make_sequence(model.indices(), 25, rng);
   std::vector<std::vector<Eigen::Isometry3d>> runs;
+  BulletConfig config;
+  config.freeze_at_rest = GetParam();
   for (int run = 0; run < 2; ++run) {
     auto policy = packing::make_heuristic("minz");
-    BulletSimulator sim;
+    BulletSimulator sim(config);
     const auto episode = packing::run_episode(model, sequence, *policy, sim);
     std::vector<Eigen::Isometry3d> poses;
     for (const auto& p : episode.final_state.placed()) poses.push_back(p.pose);
@@ -170,6 +198,63 @@ TEST(PhysicsEpisodes, SameSequenceSameSettledPosesToTheByte) {
   for (std::size_t i = 0; i < runs[0].size(); ++i) {
     EXPECT_EQ(runs[0][i].matrix(), runs[1][i].matrix()) << i;
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(SettleModes, PhysicsEpisodes, ::testing::Values(true, false),
+                         settle_mode_name);
+
+TEST(PhysicsRandomization, DrawsStayInsideTheRangesAndFollowTheSeed) {
+  PhysicsRandomization ranges;
+  ranges.friction_min = 0.3;
+  ranges.friction_max = 0.9;
+  ranges.restitution_min = 0.0;
+  ranges.restitution_max = 0.2;
+  ranges.mass_scale_min = 0.8;
+  ranges.mass_scale_max = 1.25;
+  ASSERT_TRUE(ranges.varies());
+  double lowest = 1, highest = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const BulletConfig c = randomized({}, ranges, seed);
+    EXPECT_GE(c.friction, 0.3);
+    EXPECT_LT(c.friction, 0.9);
+    EXPECT_GE(c.restitution, 0.0);
+    EXPECT_LT(c.restitution, 0.2);
+    lowest = std::min(lowest, c.friction);
+    highest = std::max(highest, c.friction);
+    const BulletConfig again = randomized({}, ranges, seed);
+    EXPECT_EQ(c.friction, again.friction);
+    EXPECT_EQ(c.restitution, again.restitution);
+    EXPECT_EQ(c.mass_seed, again.mass_seed);
+  }
+  EXPECT_LT(lowest, 0.35);  // the draws cover the range
+  EXPECT_GT(highest, 0.85);
+  EXPECT_NE(randomized({}, ranges, 1).friction, randomized({}, ranges, 2).friction);
+
+  // Each object's mass is its weight times a scale in range, the same for the same seed.
+  catalog::Catalog catalog;
+  catalog.add(test::box_object("box", {0.04, 0.04, 0.02}));
+  const PackingModel model(catalog, ContainerConfig{0.3, 0.3, 0.2, 0.01});
+  const auto masses = [&](std::uint64_t seed) {
+    PackingState state(model, {});
+    BulletSimulator sim(randomized({}, ranges, seed));
+    sim.reset(model, state);
+    std::vector<double> out;
+    for (int k = 0; k < 6; ++k) {
+      sim.place(model, state, at(model, state, 0, 0, 4 * k, 4 * k));
+      out.push_back(sim.body_mass_kg(static_cast<std::size_t>(k)));
+    }
+    return out;
+  };
+  const auto first = masses(7);
+  EXPECT_EQ(first, masses(7));
+  EXPECT_NE(first, masses(8));
+  const double weight = model.object(0).weight_kg;
+  for (const double m : first) {
+    EXPECT_GE(m, 0.8 * weight);
+    EXPECT_LT(m, 1.25 * weight);
+  }
+  ranges.friction_min = 1.0;  // min above max
+  EXPECT_THROW(randomized({}, ranges, 0), Error);
 }
 
 }  // namespace

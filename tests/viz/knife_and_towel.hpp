@@ -35,7 +35,7 @@ struct KnifeAndTowel {
     place(0, 0, 0);
     place(1, 0, 0);
     place(0, 6, 6);
-    episode_ = std::make_unique<packing::EpisodeResult>(packing::EpisodeResult{.final_state = state, .placements = {}, .decision_ms = {}, .settled = std::nullopt});
+    episode_ = std::make_unique<packing::EpisodeResult>(packing::EpisodeResult{.final_state = state, .placements = {}, .decision_ms = {}, .settle_ms = {}, .contact_load_kg = std::nullopt});
   }
 };
 

@@ -22,7 +22,8 @@ namespace opapack::eval {
 /// Method names this build can run, in the order of the method table.
 std::vector<std::string> available_methods();
 /// A fresh policy for a method: a heuristic, a learned method (its model is read from
-/// `<models_dir>/<method>/model.pt`), or `name=path/to/model.pt` for any model file. Learned
+/// `<models_dir>/<method>/model.pt`; `irbpp` and `opa` are trained in physics, `irbpp-nophys`
+/// and `opa-nophys` without), or `name=path/to/model.pt` for any model file. Learned
 /// policies take the run's d_close (`close_distance_m`, metres) for their avoidance features.
 /// @throws Error(kUsage) naming the method and the known ones; Error(kInput) naming the model
 /// file when it is missing or not a model.
@@ -32,6 +33,9 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method, const st
 struct PhysicsParameters {
   double friction = 0.6;
   double restitution = 0.05;
+  /// "fast": objects at rest stay static until something moving touches them; "full": every
+  /// object touching the pile is simulated at every step (the reference; about 5x slower).
+  std::string settle = "fast";
 };
 
 /// Physics modes this build has: "none" (planned poses are final) and "bullet" (sim module).
@@ -74,6 +78,7 @@ struct MethodSummary {
   double pressure_fragile_kg = 0;  ///< mean over sequences that packed a fragile object
   double objects_packed = 0;
   double decision_ms = 0;          ///< mean over all decisions
+  double settle_ms = 0;            ///< mean wall time of one placement's settle, over all placements (physics)
   double close_avoidance_pairs = 0;
   std::size_t sequences_with_fragile = 0;
   double fallen = 0;                       ///< mean objects per sequence that fell out (physics)

@@ -46,6 +46,9 @@ struct ExperimentConfig {
   std::filesystem::path out;    ///< folder for the tables, plots and per-sequence records
   RunConfig run;                ///< container, metrics, models, cache; subset and physics come from the experiment
   std::vector<std::string> methods;  ///< empty: the experiment's own
+  /// "none" or "bullet" instead of the experiment's own physics mode; empty: its own. The
+  /// physics parameters (friction, restitution, settle mode) come from `run`.
+  std::string physics;
   std::size_t workers = 0;      ///< 0: one per core (timing uses one)
   bool progress = true;
 };

@@ -108,8 +108,9 @@ class Observer {
   Observer(const packing::PackingModel& model, const ObjectTable& table, const ObserverOptions& options = {});
   /// Starts an episode.
   void reset(const packing::PackingState& state);
-  /// The state's maps and buffer features. Planned footprints give H_G and the partner maps
-  /// (in physics mode H_C is the settled one, the property maps stay planned).
+  /// The state's maps and buffer features. H_C is the state's heightmap and H_G and the partner
+  /// maps come from packing::scene_footprints, so in physics mode all of them show the settled
+  /// scene.
   void observe(const packing::PackingState& state, BufferObservation& out);
   /// The candidate placements of buffer slot `slot` and their features; empty when none fits.
   /// `observation` must come from observe() of the same state (its offset maps are reused).

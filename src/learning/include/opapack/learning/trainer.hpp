@@ -19,6 +19,7 @@
 #include "opapack/learning/config.hpp"
 #include "opapack/packing/container.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/sim/bullet_simulator.hpp"
 
 namespace opapack::learning {
 
@@ -37,6 +38,9 @@ struct TrainConfig {
   double hours = 2.0;             ///< total training time over all resumed runs
   std::uint64_t max_env_steps = 0;  ///< stop after this many environment steps in total; 0: no limit
   std::string physics = "none";   ///< "none" or "bullet"
+  /// Physics only: ranges the friction and restitution of each episode and each object's mass
+  /// scale are drawn from (seeded by `seed` and the episode number). Fixed ranges: the defaults.
+  sim::PhysicsRandomization randomization;
   std::size_t envs = 8;           ///< environments stepped in parallel
   std::size_t workers = 0;        ///< threads; 0: one per core
   std::size_t sequence_length = 100;

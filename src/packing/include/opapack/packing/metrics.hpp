@@ -45,10 +45,10 @@ struct SupportGraph {
 SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std::vector<double>& weights_kg,
                            double contact_tolerance_m);
 
-/// The support graph of the final scene: the settled footprints when `settled` holds a physics
-/// scene, else the planned ones; objects that fell out weigh nothing and rest on nothing.
-SupportGraph final_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                 const std::optional<SettledScene>& settled, double contact_tolerance_m);
+/// The support graph of the scene (scene_footprints: settled where a simulator moved objects);
+/// objects that fell out weigh nothing and rest on nothing.
+SupportGraph scene_support_graph(const PackingModel& model, const std::vector<PlacedObject>& placed,
+                                 double contact_tolerance_m);
 
 /// Indices of the objects that receive any part of object `b`'s weight, directly or through
 /// the objects below it (for the N_frag term of the reward).
@@ -116,6 +116,8 @@ struct SequenceMetrics {
   double pressure_fragile_contact_kg = std::numeric_limits<double>::quiet_NaN();
   double decision_ms = 0;  ///< mean wall time per decision
   int decisions = 0;
+  double settle_ms = 0;  ///< mean wall time of the simulator's execution of a placement (physics: the settle)
+  int settles = 0;       ///< placements executed
   int fallen = 0;
   int moved = 0;
   /// From an AvoidanceAudit when the run audits avoidance, else -1: placements that broke an
@@ -124,8 +126,10 @@ struct SequenceMetrics {
   int unsafe_forced = -1;
 };
 
-/// Grid footprints of the placed objects from their placements (no physics: final = planned).
-std::vector<GridFootprint> planned_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed);
+/// Grid footprints of the placed objects where they are: each object's settled maps when a
+/// simulator recorded them (PlacedObject::settled_maps), else its planned maps at its placement.
+/// Objects that fell out get an empty footprint. The footprints point into `placed` and `model`.
+std::vector<GridFootprint> scene_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed);
 
 SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& episode, const MetricsConfig& config = {});
 

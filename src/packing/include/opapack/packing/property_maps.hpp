@@ -12,11 +12,6 @@
 
 namespace opapack::packing {
 
-/// Grid footprints of the placed objects in the final scene: the settled ones when `settled`
-/// holds a physics scene, else the planned ones. Objects that fell out get an empty footprint.
-std::vector<GridFootprint> final_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                            const std::optional<SettledScene>& settled);
-
 /// Raises `map` (nx x ny, index x * ny + y) to the footprint's top times `scale` over its
 /// covered cells inside the grid.
 void raise_to_top(const GridFootprint& footprint, int nx, int ny, float scale, float* map);

@@ -19,9 +19,12 @@ struct EpisodeResult {
   PackingState final_state;
   std::vector<Placement> placements;  ///< in placement order
   std::vector<double> decision_ms;    ///< wall time of every decide() call, the last failed one included
+  std::vector<double> settle_ms;      ///< wall time of every Simulator::place() call
   int fallen = 0;
   int moved = 0;
-  std::optional<SettledScene> settled;  ///< from a physics simulator, for the metrics
+  /// Per placed object, from a physics simulator at the end (Simulator::contact_loads); nullopt
+  /// without physics, where the planned poses are final.
+  std::optional<std::vector<double>> contact_load_kg;
   bool ended_by_no_fit = false;       ///< false when the sequence and buffer ran out
 };
 

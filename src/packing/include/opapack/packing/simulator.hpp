@@ -16,29 +16,19 @@ struct StepOutcome {
   int moved = 0;   ///< objects that, during this step, first ended more than 2 cm from where they were placed
 };
 
-/// An object's surfaces on the container grid after settling (container frame, metres): the
-/// maps of its settled convex parts with their footprint's first cell at (x, y).
-struct SettledFootprint {
-  int x = 0, y = 0;
-  float z = 0;  ///< height of the maps' zero
-  geometry::HeightMaps maps;
-};
-
-/// What a physics simulator knows about the final scene, for the metrics.
-struct SettledScene {
-  std::vector<SettledFootprint> footprints;  ///< per placed object, in placement order
-  std::vector<double> contact_load_kg;       ///< per placed object: vertical contact force from objects above it / g
-};
-
 class Simulator {
  public:
   virtual ~Simulator() = default;
   virtual std::string name() const = 0;
   virtual void reset(const PackingModel& model, const PackingState& state) = 0;
-  /// Executes a placement: records the object in `state` and updates its heightmap.
+  /// Executes a placement: records the object in `state` and updates its heightmap. A physics
+  /// simulator also moves every placed object of `state` to where it came to rest (pose,
+  /// `inside`, `settled_maps`) and rebuilds the heightmap from the settled scene.
   virtual StepOutcome place(const PackingModel& model, PackingState& state, const Placement& placement) = 0;
-  /// The settled scene after the last placement; nullopt when poses are the planned ones.
-  virtual std::optional<SettledScene> settled_scene(const PackingModel& model, const PackingState& state) const = 0;
+  /// Per placed object of `state`, the vertical contact force it receives from objects above
+  /// it, divided by g (kg), measured on the scene at rest; nullopt when poses are the planned
+  /// ones. May step the simulation to measure, without moving what `state` records.
+  virtual std::optional<std::vector<double>> contact_loads(const PackingModel& model, const PackingState& state) = 0;
 };
 
 /// No physics: the planned pose is the final pose and the heightmap follows the object maps.
@@ -50,7 +40,7 @@ class NoPhysics final : public Simulator {
     state.apply(model, placement);
     return {};
   }
-  std::optional<SettledScene> settled_scene(const PackingModel&, const PackingState&) const override { return std::nullopt; }
+  std::optional<std::vector<double>> contact_loads(const PackingModel&, const PackingState&) override { return std::nullopt; }
 };
 
 }  // namespace opapack::packing

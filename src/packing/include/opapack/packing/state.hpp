@@ -4,11 +4,13 @@
 /// and the position in the sequence. Small and copyable; owned by one episode.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "opapack/core/rng.hpp"
+#include "opapack/geometry/raster.hpp"
 #include "opapack/packing/model.hpp"
 
 namespace opapack::packing {
@@ -30,6 +32,11 @@ struct PlacedObject {
   Placement placement;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< object frame -> container frame
   bool inside = true;  ///< false once it fell out of the container (physics mode)
+  /// Where a physics simulator saw it come to rest: the maps of its settled convex parts on the
+  /// container grid (geometry::rasterize_on_grid). Null while the planned maps at the placement
+  /// describe it (no physics, or it settled within 2 mm and 1 degree of its plan). Shared, so
+  /// copying a state stays cheap.
+  std::shared_ptr<const geometry::GridMaps> settled_maps;
 };
 
 /// Cells [x0, x1) x [y0, y1) of the container grid.

@@ -3,12 +3,16 @@
 /// Physics for every placement, in Bullet (double precision). The container is a static floor
 /// and four walls; each object is a rigid compound of its convex parts, with its catalog weight
 /// as mass and the inertia of its parts. A placed object is released just above its planned
-/// pose and the scene is stepped at a fixed 1/240 s until every object is at rest (or a step
-/// limit). Afterwards every object's pose is read back, the container heightmap is rebuilt by
-/// rasterising the settled convex parts (the core's conservative rule), and objects that fell
-/// out or moved more than 2 cm are counted. Single-threaded and inserted in a fixed order, so
-/// the same sequence gives the same settled poses to the byte.
+/// pose and the scene is stepped at a fixed 1/240 s until every simulated object is at rest (or
+/// a step limit). Objects at rest are static until an object moving faster than a wake speed
+/// touches them (BulletConfig::freeze_at_rest), so a settle simulates the objects a placement
+/// disturbs, not the whole pile. Afterwards every object's pose is read back into the state
+/// with its settled maps, the container heightmap is rebuilt by rasterising the settled convex
+/// parts (the core's conservative rule), and objects that fell out or moved more than 2 cm are
+/// counted. Single-threaded and inserted in a fixed order, so the same sequence gives the same
+/// settled poses to the byte.
 
+#include <cstdint>
 #include <memory>
 
 #include "opapack/packing/simulator.hpp"
@@ -29,9 +33,38 @@ struct BulletConfig {
   int max_steps = 480;            ///< at most 2 s per placement
   double moved_threshold_m = 0.02;  ///< a settled object this far from its planned position has moved
   double margin_m = 0.0002;       ///< Bullet collision margin of every shape (it pads the shapes)
+  /// Objects at rest after a settle become static, and one wakes when an object moving faster
+  /// than wake_speed_m_s (at the contact point) comes within touch_m of it. Off: every object
+  /// touching the pile is simulated at every step (the reference the fast mode is checked against).
+  bool freeze_at_rest = true;
+  double wake_speed_m_s = 0.01;
+  double touch_m = 0.0005;
+  /// Each object's mass is its catalog weight times a scale drawn uniformly from
+  /// [mass_scale_min, mass_scale_max] (domain randomisation; 1 and 1: the catalog weight), by a
+  /// generator seeded with mass_seed at reset(), in placement order.
+  double mass_scale_min = 1.0, mass_scale_max = 1.0;
+  std::uint64_t mass_seed = 0;
   /// @throws Error(kUsage) naming the field and value when one is out of range.
   void validate() const;
 };
+
+/// Ranges of domain randomisation, for training a policy that does not rely on one world: the
+/// friction and restitution of an episode and the mass scale of each object are drawn
+/// uniformly from them. A range whose ends are equal fixes the value.
+struct PhysicsRandomization {
+  double friction_min = 0.6, friction_max = 0.6;
+  double restitution_min = 0.05, restitution_max = 0.05;
+  double mass_scale_min = 1.0, mass_scale_max = 1.0;
+  /// Whether any range has width.
+  bool varies() const;
+  /// @throws Error(kUsage) naming the range when an end is out of range or min > max.
+  void validate() const;
+};
+
+/// `base` with an episode's friction and restitution drawn from `ranges` by a generator seeded
+/// with `seed`, and the mass-scale range with a seed for the per-object draws. The same seed
+/// gives the same config.
+BulletConfig randomized(const BulletConfig& base, const PhysicsRandomization& ranges, std::uint64_t seed);
 
 class BulletSimulator final : public packing::Simulator {
  public:
@@ -44,17 +77,22 @@ class BulletSimulator final : public packing::Simulator {
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override;
   packing::StepOutcome place(const packing::PackingModel& model, packing::PackingState& state,
                              const packing::Placement& placement) override;
-  std::optional<packing::SettledScene> settled_scene(const packing::PackingModel& model,
-                                                     const packing::PackingState& state) const override;
+  /// Wakes every object and steps rest_steps more steps to measure the contact impulses: call it
+  /// after the last placement. @throws Error(kInternal) when `state` is not this scene's.
+  std::optional<std::vector<double>> contact_loads(const packing::PackingModel& model, const packing::PackingState& state) override;
 
   /// Steps taken by the last placement's settle (for benchmarks and tests).
   int last_settle_steps() const;
+  /// The simulated mass of placed object `i` (placement order), kg. @throws Error(kInternal) out of range.
+  double body_mass_kg(std::size_t i) const;
   /// Advances the scene one fixed step (for benchmarks).
   void step();
-  /// Wakes every sleeping object, so the next steps simulate all of them (for benchmarks).
+  /// Wakes every sleeping or static object, so the next steps simulate all of them.
   void wake_all();
 
  private:
+  int settle();  ///< steps until at rest; returns the steps taken
+  packing::StepOutcome read_back(const packing::PackingModel& model, packing::PackingState& state);
   struct World;
   BulletConfig config_;
   std::unique_ptr<World> world_;
