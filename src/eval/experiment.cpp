@@ -47,6 +47,15 @@ const PaperFigure* paper_figure(const ExperimentSpec& spec, const std::string& s
   return nullptr;
 }
 
+json variants_json(const ExperimentSpec& spec) {
+  json out = json::array();
+  for (const auto& v : spec.variants) {
+    out.push_back({{"label", v.label}, {"friction", v.parameters.friction}, {"restitution", v.parameters.restitution},
+                   {"settle", v.parameters.settle}});
+  }
+  return out;
+}
+
 // What must match for a run to resume another: everything that changes the sequences or metrics.
 json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
   const auto& k = c.run.container;
@@ -64,7 +73,8 @@ json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
                                                         : json{{"friction", c.run.physics_parameters.friction},
                                                                {"restitution", c.run.physics_parameters.restitution},
                                                                {"settle", c.run.physics_parameters.settle}}},
-          {"models_dir", c.run.models_dir.string()}};
+          {"models_dir", c.run.models_dir.string()},
+          {"variants", variants_json(spec)}};
 }
 
 void check_same_run(const std::filesystem::path& file, const json& recorded, const json& wanted) {
@@ -181,12 +191,13 @@ const std::vector<ExperimentSpec>& experiments() {
        {{"hardware_stationery", "opa"}, paper(0.392, 0.9400, 3.76)},
        {{"daily_necessities", "opa"}, paper(0.415, 0.9400, 3.52)},
        {{"kitchen", "opa"}, paper(0.434, 0.9700, 3.45)}}};
+    // The rungs were trained without physics, so the ladder is compared without it.
     ExperimentSpec table3{"table3", "Table III: the ablation ladder (+R_fragility, +R_avoidance, +property embedding, +map encoders)",
-                          kPaperSubsets, true, {"irbpp", "irbpp-rf", "irbpp-rf-ra", "opa-prop", "opa"}, "none", false,
-      {{{"average", "irbpp"}, paper(0.420, 0.5233, 5.07)},
-       {{"hardware_stationery", "irbpp"}, paper(0.400, 0.6450, 6.55)},
-       {{"daily_necessities", "irbpp"}, paper(0.418, 0.5250, 4.30)},
-       {{"kitchen", "irbpp"}, paper(0.443, 0.4000, 4.36)},
+                          kPaperSubsets, true, {"irbpp-nophys", "irbpp-rf", "irbpp-rf-ra", "opa-prop", "opa-nophys"}, "none", false,
+      {{{"average", "irbpp-nophys"}, paper(0.420, 0.5233, 5.07)},
+       {{"hardware_stationery", "irbpp-nophys"}, paper(0.400, 0.6450, 6.55)},
+       {{"daily_necessities", "irbpp-nophys"}, paper(0.418, 0.5250, 4.30)},
+       {{"kitchen", "irbpp-nophys"}, paper(0.443, 0.4000, 4.36)},
        {{"average", "irbpp-rf"}, paper(0.419, 0.8333, 4.45)},
        {{"hardware_stationery", "irbpp-rf"}, paper(0.384, 0.8200, 4.73)},
        {{"daily_necessities", "irbpp-rf"}, paper(0.439, 0.8650, 4.89)},
@@ -199,10 +210,10 @@ const std::vector<ExperimentSpec>& experiments() {
        {{"hardware_stationery", "opa-prop"}, paper(0.391, 0.9150, 4.26)},
        {{"daily_necessities", "opa-prop"}, paper(0.406, 0.9400, 3.76)},
        {{"kitchen", "opa-prop"}, paper(0.440, 0.9200, 3.56)},
-       {{"average", "opa"}, paper(0.413, 0.9500, 3.58)},
-       {{"hardware_stationery", "opa"}, paper(0.392, 0.9400, 3.76)},
-       {{"daily_necessities", "opa"}, paper(0.415, 0.9400, 3.52)},
-       {{"kitchen", "opa"}, paper(0.434, 0.9700, 3.45)}}};
+       {{"average", "opa-nophys"}, paper(0.413, 0.9500, 3.58)},
+       {{"hardware_stationery", "opa-nophys"}, paper(0.392, 0.9400, 3.76)},
+       {{"daily_necessities", "opa-nophys"}, paper(0.415, 0.9400, 3.52)},
+       {{"kitchen", "opa-nophys"}, paper(0.434, 0.9700, 3.45)}}};
     ExperimentSpec table5{"table5", "Table V: real scanned objects (YCB)", {"ycb"}, false, table2_methods, "bullet", false,
       {{{"ycb", "dbl"}, paper(0.441, 0.8300, 1.75)},
        {{"ycb", "hm"}, paper(0.430, 0.8600, 1.51)},
@@ -213,7 +224,18 @@ const std::vector<ExperimentSpec>& experiments() {
                            false, table2_methods, "bullet", false, {}};
     ExperimentSpec timing{"timing", "Decision and settle time per method (one worker, so nothing shares a core)", {"all"}, false,
                           table2_methods, "bullet", true, {}};
-    return std::vector<ExperimentSpec>{table2, table3, table5, physics, timing};
+    // The shipped irbpp and opa in worlds that differ from the one they were trained around.
+    const auto world = [](const std::string& label, double friction, double restitution) {
+      PhysicsParameters p;
+      p.friction = friction;
+      p.restitution = restitution;
+      return PhysicsVariant{label, p};
+    };
+    ExperimentSpec robustness{"robustness", "Robustness: the learned methods in perturbed physics", kPaperSubsets, true,
+                              {"irbpp", "opa"}, "bullet", false, {},
+                              {world("default", 0.6, 0.05), world("friction_0.3", 0.3, 0.05), world("friction_0.9", 0.9, 0.05),
+                               world("restitution_0.2", 0.6, 0.2)}};
+    return std::vector<ExperimentSpec>{table2, table3, table5, physics, timing, robustness};
   }();
   return specs;
 }
@@ -256,34 +278,42 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
   ExperimentResult result;
   result.config = config;
   result.spec = spec;
-  for (const auto& subset : spec.subsets) {
-    EvalConfig eval;
-    eval.run = config.run;
-    eval.run.subset = subset;
-    eval.run.seed = config.seed;
-    eval.run.physics = spec.physics;
-    eval.methods = spec.methods;
-    eval.sequences = config.sequences;
-    eval.workers = spec.one_worker ? 1 : config.workers;
-    eval.progress = config.progress;
-    SequenceLog log(config.out / "sequences" / (subset + ".jsonl"), spec.methods);
-    result.resumed_sequences += log.size();
-    EvalHooks hooks;
-    hooks.known = [&](std::size_t m, std::size_t i) { return log.known(m, i); };
-    hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics& metrics) { log.append(spec.methods[m], i, metrics); };
-    EvalReport report = run_evaluation(catalog, eval, hooks);
-    for (std::size_t m = 0; m < spec.methods.size(); ++m) {
-      report.methods[m].name = spec.methods[m];
-      result.cells.push_back({subset, spec.methods[m], std::move(report.methods[m])});
-    }
-  }
-  if (spec.average) {
-    for (const auto& method : spec.methods) {
-      std::vector<const MethodSummary*> rows;
-      for (const auto& cell : result.cells) {
-        if (cell.method == method) rows.push_back(&cell.summary);
+  const std::vector<PhysicsVariant> worlds =
+      spec.variants.empty() ? std::vector<PhysicsVariant>{{"", config.run.physics_parameters}} : spec.variants;
+  for (const auto& world : worlds) {
+    const auto records = world.label.empty() ? config.out / "sequences" : config.out / "sequences" / world.label;
+    std::filesystem::create_directories(records);
+    const std::size_t first_cell = result.cells.size();
+    for (const auto& subset : spec.subsets) {
+      EvalConfig eval;
+      eval.run = config.run;
+      eval.run.subset = subset;
+      eval.run.seed = config.seed;
+      eval.run.physics = spec.physics;
+      eval.run.physics_parameters = world.parameters;
+      eval.methods = spec.methods;
+      eval.sequences = config.sequences;
+      eval.workers = spec.one_worker ? 1 : config.workers;
+      eval.progress = config.progress;
+      SequenceLog log(records / (subset + ".jsonl"), spec.methods);
+      result.resumed_sequences += log.size();
+      EvalHooks hooks;
+      hooks.known = [&](std::size_t m, std::size_t i) { return log.known(m, i); };
+      hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics& metrics) { log.append(spec.methods[m], i, metrics); };
+      EvalReport report = run_evaluation(catalog, eval, hooks);
+      for (std::size_t m = 0; m < spec.methods.size(); ++m) {
+        report.methods[m].name = spec.methods[m];
+        result.cells.push_back({subset, spec.methods[m], world.label, std::move(report.methods[m])});
       }
-      result.cells.push_back({"average", method, mean_over(method, rows)});
+    }
+    if (spec.average) {
+      for (const auto& method : spec.methods) {
+        std::vector<const MethodSummary*> rows;
+        for (std::size_t c = first_cell; c < result.cells.size(); ++c) {
+          if (result.cells[c].method == method) rows.push_back(&result.cells[c].summary);
+        }
+        result.cells.push_back({"average", method, world.label, mean_over(method, rows)});
+      }
     }
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -297,14 +327,17 @@ std::string experiment_markdown(const ExperimentResult& result) {
      << result.config.sequences << " sequences of " << result.config.run.sequence_length << " objects per subset, seed "
      << result.config.seed << ", physics " << result.spec.physics << ", buffer " << result.config.run.episode.buffer_size
      << ", d_close " << fixed(result.config.run.metrics.close_distance_m * 100.0, 1) << " cm. Paper: its figure where it reports one.\n\n";
-  md << "| subset | method | compactness | avoid. acc. | press. on frag. (kg) |";
+  const bool variants = !result.spec.variants.empty();
+  md << (variants ? "| physics " : "") << "| subset | method | compactness | avoid. acc. | press. on frag. (kg) |";
   if (physics) md << " contact press. (kg) | fallen | moved | settle (ms) |";
-  md << " packed | decision (ms) | paper compactness | paper avoid. acc. | paper press. (kg) |\n|---|---|---|---|---|";
+  md << " packed | decision (ms) | paper compactness | paper avoid. acc. | paper press. (kg) |\n" << (variants ? "|---" : "")
+     << "|---|---|---|---|---|";
   if (physics) md << "---|---|---|---|";
   md << "---|---|---|---|---|\n";
   for (const auto& cell : result.cells) {
     const auto& s = cell.summary;
     const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method);
+    if (variants) md << "| " << cell.variant << " ";
     md << "| " << cell.subset << " | " << cell.method << " | " << fixed(s.compactness, 3) << " | " << percent(s.avoidance_accuracy)
        << " | " << fixed(s.pressure_fragile_kg, 2) << " |";
     if (physics) {
@@ -319,7 +352,7 @@ std::string experiment_markdown(const ExperimentResult& result) {
 
 std::string experiment_csv(const ExperimentResult& result) {
   std::ostringstream csv;
-  csv << "subset,method,compactness,avoidance_accuracy,pressure_fragile_kg,pressure_fragile_contact_kg,fallen,moved,"
+  csv << "variant,subset,method,compactness,avoidance_accuracy,pressure_fragile_kg,pressure_fragile_contact_kg,fallen,moved,"
          "objects_packed,decision_ms,settle_ms,sequences,paper_compactness,paper_avoidance_accuracy,paper_pressure_fragile_kg\n";
   const bool physics = result.spec.physics != "none";
   for (const auto& cell : result.cells) {
@@ -327,7 +360,7 @@ std::string experiment_csv(const ExperimentResult& result) {
     const PaperFigure* p = paper_figure(result.spec, cell.subset, cell.method);
     const PaperFigure none;
     const PaperFigure& f = p ? *p : none;
-    csv << cell.subset << ',' << cell.method << ',' << fixed(s.compactness, 6) << ',' << fixed(s.avoidance_accuracy, 6) << ','
+    csv << cell.variant << ',' << cell.subset << ',' << cell.method << ',' << fixed(s.compactness, 6) << ',' << fixed(s.avoidance_accuracy, 6) << ','
         << fixed(s.pressure_fragile_kg, 6) << ',' << (physics ? fixed(s.pressure_fragile_contact_kg, 6) : "") << ','
         << (physics ? fixed(s.fallen, 4) : "") << ',' << (physics ? fixed(s.moved, 4) : "") << ',' << fixed(s.objects_packed, 4) << ','
         << fixed(s.decision_ms, 4) << ',' << (physics ? fixed(s.settle_ms, 4) : "") << ','
@@ -344,6 +377,7 @@ json experiment_json(const ExperimentResult& result) {
     const auto& s = cell.summary;
     json row = {{"subset", cell.subset},
                 {"method", cell.method},
+                {"variant", cell.variant},
                 {"compactness", s.compactness},
                 {"avoidance_accuracy", s.avoidance_accuracy},
                 {"pressure_fragile_kg", s.pressure_fragile_kg},
@@ -419,17 +453,26 @@ void write_experiment(const ExperimentResult& result) {
   std::vector<viz::BarPanel> panels;
   for (const PlotMetric& metric : metrics) {
     viz::BarPanel panel{metric.title, metric.title, groups, {}};
-    for (const auto& subset : subsets) {
-      viz::BarSeries series{subset, std::vector<double>(groups.size(), std::nan(""))};
+    // One bar per subset; with physics variants, one per variant on the average (or the only subset).
+    const bool by_variant = !result.spec.variants.empty();
+    std::vector<std::string> keys;
+    if (by_variant) {
+      for (const auto& v : result.spec.variants) keys.push_back(v.label);
+    } else {
+      keys = subsets;
+    }
+    const std::string summary_row = result.spec.average ? "average" : subsets.front();
+    for (const auto& key : keys) {
+      viz::BarSeries series{key, std::vector<double>(groups.size(), std::nan(""))};
       for (const auto& cell : result.cells) {
-        if (cell.subset != subset) continue;
+        if (by_variant ? (cell.variant != key || cell.subset != summary_row) : cell.subset != key) continue;
         const auto g = static_cast<std::size_t>(std::find(groups.begin(), groups.end(), cell.method) - groups.begin());
         series.values[g] = metric.ours(cell.summary);
       }
       panel.series.push_back(std::move(series));
     }
     if (metric.paper && !result.spec.paper.empty()) {
-      const std::string where = result.spec.average ? "average" : subsets.front();
+      const std::string& where = summary_row;
       viz::BarSeries series{"paper (" + where + ")", std::vector<double>(groups.size(), std::nan(""))};
       for (std::size_t g = 0; g < groups.size(); ++g) {
         if (const PaperFigure* p = paper_figure(result.spec, where, groups[g])) series.values[g] = metric.paper(*p);

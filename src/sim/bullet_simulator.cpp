@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <string>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
+#include "opapack/geometry/hull.hpp"
+#include "opapack/geometry/mass.hpp"
 #include "opapack/geometry/raster.hpp"
 
 namespace opapack::sim {
@@ -56,10 +59,61 @@ void BulletConfig::validate() const {
   if (!(restitution >= 0) || restitution > 1) throw_usage("physics restitution " + std::to_string(restitution) + " must be in 0..1");
   if (!(release_height_m >= 0)) throw_usage("physics release height " + std::to_string(release_height_m) + " m must be >= 0");
   if (rest_steps < 1 || max_steps < 1) throw_usage("physics rest steps and step limit must be at least 1");
+  if (max_parts < 1) throw_usage("physics max parts " + std::to_string(max_parts) + " must be at least 1");
   if (!(mass_scale_min > 0) || !(mass_scale_max >= mass_scale_min) || !std::isfinite(mass_scale_max)) {
     throw_usage("physics mass scale range " + std::to_string(mass_scale_min) + ".." + std::to_string(mass_scale_max) +
                 " must be positive with min <= max");
   }
+}
+
+std::vector<geometry::TriangleMesh> simulation_parts(const std::vector<geometry::TriangleMesh>& parts, int max_parts) {
+  if (max_parts < 1) throw_usage("physics max parts " + std::to_string(max_parts) + " must be at least 1");
+  if (parts.size() <= static_cast<std::size_t>(max_parts)) return parts;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  std::vector<double> volumes;
+  for (const auto& part : parts) {
+    points.push_back(part.vertices);
+    volumes.push_back(geometry::surface_mass_properties(part).volume_m3);
+  }
+  const auto joint = [&](std::size_t i, std::size_t j) {
+    std::vector<Eigen::Vector3d> all = points[i];
+    all.insert(all.end(), points[j].begin(), points[j].end());
+    return geometry::convex_hull(all, "simulation parts");
+  };
+  const auto added = [&](std::size_t i, std::size_t j) { return joint(i, j).volume_m3() - volumes[i] - volumes[j]; };
+  // cost[i][j], i < j: the volume merging i and j adds; recomputed only for the merged part.
+  const std::size_t n = parts.size();
+  std::vector<std::vector<double>> cost(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) cost[i][j] = added(i, j);
+  }
+  std::vector<bool> alive(n, true);
+  for (std::size_t remaining = n; remaining > static_cast<std::size_t>(max_parts); --remaining) {
+    std::size_t best_i = 0, best_j = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; alive[i] && j < n; ++j) {
+        if (alive[j] && cost[i][j] < best) {
+          best = cost[i][j];
+          best_i = i;
+          best_j = j;
+        }
+      }
+    }
+    const geometry::ConvexHull merged = joint(best_i, best_j);
+    points[best_i] = merged.mesh.vertices;
+    volumes[best_i] = merged.volume_m3();
+    alive[best_j] = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!alive[k] || k == best_i) continue;
+      cost[std::min(k, best_i)][std::max(k, best_i)] = added(std::min(k, best_i), std::max(k, best_i));
+    }
+  }
+  std::vector<geometry::TriangleMesh> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (alive[i]) out.push_back(points[i] == parts[i].vertices ? parts[i] : geometry::convex_hull(points[i], "simulation parts").mesh);
+  }
+  return out;
 }
 
 bool PhysicsRandomization::varies() const {
@@ -124,6 +178,8 @@ struct BulletSimulator::World {
 
   World() {
     dynamics.setGravity(btVector3(0, 0, -kGravity));
+    // Static objects never move: only simulated objects need their bounds recomputed each step.
+    dynamics.setForceUpdateAllAabbs(false);
     // Deep, heavily loaded stacks jitter with the default 10 solver iterations.
     dynamics.getSolverInfo().m_numIterations = 30;
   }
@@ -233,6 +289,11 @@ void BulletSimulator::reset(const packing::PackingModel& model, const packing::P
   // A fresh world per episode: Bullet's caches and warm starts would otherwise carry over and
   // break determinism.
   world_ = std::make_unique<World>();
+  // The parts cache is keyed by catalog index, valid only for the catalog it was filled from.
+  if (parts_catalog_ != &model.catalog()) {
+    parts_.clear();
+    parts_catalog_ = &model.catalog();
+  }
   world_->mass_rng = Rng(config_.mass_seed);
   const auto& c = model.config();
   const double t = 0.05;  // wall thickness
@@ -250,13 +311,16 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   const auto& object = *model.object(placement.object).object;
   auto body = std::make_unique<World::Body>();
   body->object = placement.object;
+  auto cached = parts_.find(placement.object);
+  if (cached == parts_.end()) cached = parts_.emplace(placement.object, simulation_parts(object.convex_parts, config_.max_parts)).first;
+  const std::vector<geometry::TriangleMesh>& convex_parts = cached->second;
 
   // The compound of the convex parts, re-centred on its principal axes.
-  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(object.convex_parts.size()));
+  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(convex_parts.size()));
   std::vector<btScalar> masses;
   std::vector<geometry::MassProperties> part_masses;
   double total_volume = 0;
-  for (const auto& part : object.convex_parts) {
+  for (const auto& part : convex_parts) {
     part_masses.push_back(geometry::surface_mass_properties(part));
     total_volume += part_masses.back().volume_m3;
   }
@@ -267,8 +331,8 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   const double mass = std::max(model.object(placement.object).weight_kg, 1e-3) * scale;
   // Each part is centred on its own centre of mass: Bullet combines the parts' masses at their
   // child origins, so the compound's centre of mass and inertia come out right.
-  for (std::size_t k = 0; k < object.convex_parts.size(); ++k) {
-    const auto& part = object.convex_parts[k];
+  for (std::size_t k = 0; k < convex_parts.size(); ++k) {
+    const auto& part = convex_parts[k];
     const auto& part_mass = part_masses[k];
     auto hull = std::make_unique<btConvexHullShape>();
     for (const auto& v : part.vertices) hull->addPoint(to_bt(Eigen::Vector3d(v - part_mass.center_of_mass_m)), false);

@@ -34,10 +34,10 @@ TEST(Experiment, TablesMatchTheirGoldenFiles) {
   r.config.name = "table2";
   r.config.sequences = 200;
   r.config.seed = 2026;
-  r.cells = {{"kitchen", "hm", summary(0.35, 0.25, 0.42, 26.25, 0.71)},
-             {"kitchen", "opa", summary(0.509, 1.0, 0.06, 24.75, 1.3)},
-             {"average", "hm", summary(0.35, 0.25, 0.42, 26.25, 0.71)},
-             {"average", "opa", summary(0.509, 1.0, 0.06, 24.75, 1.3)}};
+  r.cells = {{"kitchen", "hm", "", summary(0.35, 0.25, 0.42, 26.25, 0.71)},
+             {"kitchen", "opa", "", summary(0.509, 1.0, 0.06, 24.75, 1.3)},
+             {"average", "hm", "", summary(0.35, 0.25, 0.42, 26.25, 0.71)},
+             {"average", "opa", "", summary(0.509, 1.0, 0.06, 24.75, 1.3)}};
   expect_golden(experiment_markdown(r), "experiment_table2.md");
   expect_golden(experiment_csv(r), "experiment_table2.csv");
   const auto j = experiment_json(r);
@@ -132,6 +132,32 @@ TEST(Experiment, AnInterruptedRunResumesToTheSameTable) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
     EXPECT_NE(std::string(e.what()).find("seed = 9, not 10"), std::string::npos) << e.what();
   }
+}
+
+TEST(Experiment, RobustnessMeasuresEverySubsetInEveryPhysicsVariant) {
+  const catalog::Catalog catalog = tiny_catalog();
+  test::TempDir dir;
+  auto config = tiny_config(dir / "robust");
+  config.name = "robustness";
+  config.sequences = 2;
+  config.methods = {"dbl"};
+  const auto r = run_experiment(catalog, config);
+  const auto& variants = find_experiment("robustness").variants;
+  ASSERT_EQ(variants.size(), 4u);
+  EXPECT_EQ(variants[1].parameters.friction, 0.3);
+  EXPECT_EQ(variants[3].parameters.restitution, 0.2);
+  ASSERT_EQ(r.cells.size(), 4u * 4u);  // (3 subsets + average) per variant
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    EXPECT_EQ(r.cells[4 * v].variant, variants[v].label);
+    EXPECT_EQ(r.cells[4 * v + 3].subset, "average");
+    EXPECT_TRUE(std::filesystem::exists(dir / "robust" / "sequences" / variants[v].label / "kitchen.jsonl")) << variants[v].label;
+  }
+  const std::string md = experiment_markdown(r);
+  EXPECT_NE(md.find("| physics | subset | method |"), std::string::npos) << md.substr(0, 400);
+  EXPECT_NE(md.find("| friction_0.9 | average | dbl |"), std::string::npos);
+  EXPECT_EQ(experiment_csv(r).rfind("variant,subset,method,", 0), 0u);
+  // Resumed with the same settings, every record is read back.
+  EXPECT_EQ(run_experiment(catalog, config).resumed_sequences, 4u * 3u * 2u);
 }
 
 TEST(Experiment, AMissingModelFailsBeforeTheRunFolderExists) {

@@ -3,6 +3,7 @@
 #include "opapack/catalog/shapes.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
+#include "opapack/geometry/mass.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/property_maps.hpp"
 #include "opapack/packing/runner.hpp"
@@ -255,6 +256,30 @@ TEST(PhysicsRandomization, DrawsStayInsideTheRangesAndFollowTheSeed) {
   }
   ranges.friction_min = 1.0;  // min above max
   EXPECT_THROW(randomized({}, ranges, 0), Error);
+}
+
+TEST(SimulationParts, MergesThePartsWhoseJointHullAddsTheLeastVolume) {
+  const auto cube = [](double x) { return catalog::shapes::box(0.01, 0.01, 0.01, Vector3d(x, 0, 0)); };
+  // Two touching cubes and one 4 cm away: merging the touching pair adds nothing.
+  const std::vector<geometry::TriangleMesh> parts = {cube(0.0), cube(0.05), cube(0.01)};
+  EXPECT_EQ(simulation_parts(parts, 3).size(), 3u);  // at most max_parts: unchanged
+  const auto merged = simulation_parts(parts, 2);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_NEAR(merged[0].bounds().extents().x(), 0.02, 1e-9);  // the touching pair
+  EXPECT_NEAR(merged[0].bounds().min.x(), 0.0, 1e-9);
+  EXPECT_NEAR(merged[1].bounds().min.x(), 0.05, 1e-9);       // the far cube, untouched
+  EXPECT_EQ(merged[1].vertices, parts[1].vertices);
+  // A row of six touching cubes merged into three keeps its volume, the same way every time.
+  std::vector<geometry::TriangleMesh> row;
+  for (int k = 0; k < 6; ++k) row.push_back(cube(0.01 * k));
+  const auto three = simulation_parts(row, 3);
+  ASSERT_EQ(three.size(), 3u);
+  double volume = 0;
+  for (const auto& part : three) volume += geometry::surface_mass_properties(part).volume_m3;
+  EXPECT_NEAR(volume, 6e-6, 1e-12);
+  const auto again = simulation_parts(row, 3);
+  for (std::size_t i = 0; i < three.size(); ++i) EXPECT_EQ(three[i].vertices, again[i].vertices);
+  EXPECT_THROW(simulation_parts(row, 0), Error);
 }
 
 }  // namespace

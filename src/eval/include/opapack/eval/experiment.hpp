@@ -23,6 +23,12 @@ struct PaperFigure {
   double pressure_fragile_kg = std::nan("");
 };
 
+/// A world the experiment's methods are measured in: physics parameters under a label.
+struct PhysicsVariant {
+  std::string label;  ///< also the name of its records' folder: letters, digits, '_', '.'
+  PhysicsParameters parameters;
+};
+
 struct ExperimentSpec {
   std::string name, title;
   std::vector<std::string> subsets;  ///< each evaluated on its own sequences
@@ -32,9 +38,11 @@ struct ExperimentSpec {
   bool one_worker = false;  ///< timing: decisions are timed without a second worker beside them
   /// The paper's figures, by (subset or "average", method).
   std::vector<std::pair<std::pair<std::string, std::string>, PaperFigure>> paper;
+  /// Physics worlds to measure every subset in (robustness); empty: the run's own parameters only.
+  std::vector<PhysicsVariant> variants = {};
 };
 
-/// table2, table3, table5, physics, timing.
+/// table2, table3, table5, physics, timing, robustness.
 const std::vector<ExperimentSpec>& experiments();
 /// @throws Error(kUsage) "unknown experiment 'X' (known: ...)".
 const ExperimentSpec& find_experiment(const std::string& name);
@@ -55,6 +63,7 @@ struct ExperimentConfig {
 
 struct ExperimentCell {
   std::string subset, method;  ///< subset is "average" for the mean row
+  std::string variant;         ///< PhysicsVariant::label, empty without variants
   MethodSummary summary;       ///< per_sequence is empty for the mean row
 };
 
@@ -67,7 +76,7 @@ struct ExperimentResult {
 };
 
 /// Runs (or resumes) an experiment. Every finished (subset, method, sequence) is appended to
-/// `<out>/sequences/<subset>.jsonl` as it completes; a run started again with the same
+/// `<out>/sequences/<subset>.jsonl` (`<out>/sequences/<variant>/<subset>.jsonl` with variants) as it completes; a run started again with the same
 /// configuration skips those. `<out>/experiment.json` records the configuration.
 /// @throws Error(kUsage) for an unknown experiment or method, or when `<out>` holds a run of
 /// another configuration (naming the field that differs); Error(kInput) for an empty subset or a

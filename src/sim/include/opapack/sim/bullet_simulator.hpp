@@ -14,6 +14,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
+#include <vector>
 
 #include "opapack/packing/simulator.hpp"
 
@@ -44,9 +46,20 @@ struct BulletConfig {
   /// generator seeded with mass_seed at reset(), in placement order.
   double mass_scale_min = 1.0, mass_scale_max = 1.0;
   std::uint64_t mass_seed = 0;
+  /// An object with more convex parts is simulated with this many (simulation_parts): a scan
+  /// decomposed into 16 parts costs about 7 times more per step than with 4. Built-in objects
+  /// and the YCB scans' provided decompositions have at most 4.
+  int max_parts = 4;
   /// @throws Error(kUsage) naming the field and value when one is out of range.
   void validate() const;
 };
+
+/// The convex parts an object is simulated with: `parts` when there are at most `max_parts`,
+/// else parts merged two at a time, each time the pair whose joint convex hull adds the least
+/// volume, until `max_parts` remain. Merging fills some of the space between the merged parts,
+/// the price of a cheaper contact test; the packing model keeps every part. Deterministic.
+/// @throws Error(kUsage) when max_parts < 1.
+std::vector<geometry::TriangleMesh> simulation_parts(const std::vector<geometry::TriangleMesh>& parts, int max_parts);
 
 /// Ranges of domain randomisation, for training a policy that does not rely on one world: the
 /// friction and restitution of an episode and the mass scale of each object are drawn
@@ -96,6 +109,9 @@ class BulletSimulator final : public packing::Simulator {
   struct World;
   BulletConfig config_;
   std::unique_ptr<World> world_;
+  /// simulation_parts per catalog index, computed once per simulator.
+  std::unordered_map<std::size_t, std::vector<geometry::TriangleMesh>> parts_;
+  const catalog::Catalog* parts_catalog_ = nullptr;
 };
 
 /// A simulator by physics mode: "none" (planned poses are final) or "bullet" with `config`.
