@@ -50,8 +50,7 @@ const PaperFigure* paper_figure(const ExperimentSpec& spec, const std::string& s
 json variants_json(const ExperimentSpec& spec) {
   json out = json::array();
   for (const auto& v : spec.variants) {
-    out.push_back({{"label", v.label}, {"friction", v.parameters.friction}, {"restitution", v.parameters.restitution},
-                   {"settle", v.parameters.settle}});
+    out.push_back({{"label", v.label}, {"friction", v.parameters.friction}, {"restitution", v.parameters.restitution}});
   }
   return out;
 }
@@ -290,7 +289,9 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
       eval.run.subset = subset;
       eval.run.seed = config.seed;
       eval.run.physics = spec.physics;
-      eval.run.physics_parameters = world.parameters;
+      // A variant sets the world (friction, restitution); the settle mode stays the run's.
+      eval.run.physics_parameters.friction = world.parameters.friction;
+      eval.run.physics_parameters.restitution = world.parameters.restitution;
       eval.methods = spec.methods;
       eval.sequences = config.sequences;
       eval.workers = spec.one_worker ? 1 : config.workers;

@@ -69,15 +69,12 @@ void BulletConfig::validate() const {
 std::vector<geometry::TriangleMesh> simulation_parts(const std::vector<geometry::TriangleMesh>& parts, int max_parts) {
   if (max_parts < 1) throw_usage("physics max parts " + std::to_string(max_parts) + " must be at least 1");
   if (parts.size() <= static_cast<std::size_t>(max_parts)) return parts;
-  std::vector<std::vector<Eigen::Vector3d>> points;
+  std::vector<geometry::TriangleMesh> meshes = parts;
   std::vector<double> volumes;
-  for (const auto& part : parts) {
-    points.push_back(part.vertices);
-    volumes.push_back(geometry::surface_mass_properties(part).volume_m3);
-  }
+  for (const auto& part : parts) volumes.push_back(geometry::surface_mass_properties(part).volume_m3);
   const auto joint = [&](std::size_t i, std::size_t j) {
-    std::vector<Eigen::Vector3d> all = points[i];
-    all.insert(all.end(), points[j].begin(), points[j].end());
+    std::vector<Eigen::Vector3d> all = meshes[i].vertices;
+    all.insert(all.end(), meshes[j].vertices.begin(), meshes[j].vertices.end());
     return geometry::convex_hull(all, "simulation parts");
   };
   const auto added = [&](std::size_t i, std::size_t j) { return joint(i, j).volume_m3() - volumes[i] - volumes[j]; };
@@ -101,7 +98,7 @@ std::vector<geometry::TriangleMesh> simulation_parts(const std::vector<geometry:
       }
     }
     const geometry::ConvexHull merged = joint(best_i, best_j);
-    points[best_i] = merged.mesh.vertices;
+    meshes[best_i] = merged.mesh;
     volumes[best_i] = merged.volume_m3();
     alive[best_j] = false;
     for (std::size_t k = 0; k < n; ++k) {
@@ -111,7 +108,7 @@ std::vector<geometry::TriangleMesh> simulation_parts(const std::vector<geometry:
   }
   std::vector<geometry::TriangleMesh> out;
   for (std::size_t i = 0; i < n; ++i) {
-    if (alive[i]) out.push_back(points[i] == parts[i].vertices ? parts[i] : geometry::convex_hull(points[i], "simulation parts").mesh);
+    if (alive[i]) out.push_back(std::move(meshes[i]));
   }
   return out;
 }

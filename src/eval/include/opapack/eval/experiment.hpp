@@ -23,7 +23,8 @@ struct PaperFigure {
   double pressure_fragile_kg = std::nan("");
 };
 
-/// A world the experiment's methods are measured in: physics parameters under a label.
+/// A world the experiment's methods are measured in: its friction and restitution under a
+/// label (the settle mode is the run's).
 struct PhysicsVariant {
   std::string label;  ///< also the name of its records' folder: letters, digits, '_', '.'
   PhysicsParameters parameters;
