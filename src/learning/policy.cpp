@@ -1,5 +1,6 @@
 #include "opapack/learning/policy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -13,7 +14,9 @@ namespace {
 class LearnedPolicy final : public packing::Policy {
  public:
   LearnedPolicy(LoadedModel model, std::string name, double close_distance_m)
-      : net_(std::move(model.net)), name_(std::move(name)), close_distance_m_(close_distance_m) {}
+      : net_(std::move(model.net)),
+        name_(std::move(name)),
+        close_distance_m_(feature_close_distance(model.metadata, close_distance_m)) {}
   std::string name() const override { return name_; }
 
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
@@ -75,6 +78,15 @@ std::filesystem::path default_models_dir() {
 
 std::filesystem::path model_path(const std::filesystem::path& models_dir, const std::string& method) {
   return models_dir / method / "model.pt";
+}
+
+double feature_close_distance(const nlohmann::json& metadata, double run_close_distance_m) {
+  // A model trained with a d_close above the metric's has learned to keep that wider gap (so
+  // that it survives settling); its features must keep showing it that wider band. Models
+  // written before d_close was recorded have no field and take the run's.
+  const auto trained = metadata.find("close_distance_m");
+  if (trained == metadata.end() || !trained->is_number()) return run_close_distance_m;
+  return std::max(run_close_distance_m, trained->get<double>());
 }
 
 nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata; }

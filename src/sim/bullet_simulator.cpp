@@ -155,6 +155,7 @@ struct BulletSimulator::World {
     bool fallen = false;
     bool moved = false;
     bool frozen = false;  ///< static until a moving object touches it (BulletConfig::freeze_at_rest)
+    int calm_steps = 0;   ///< consecutive steps at rest while dynamic
     /// The settled parts on the container grid; null while the planned maps describe it.
     std::shared_ptr<const geometry::GridMaps> maps;
     btTransform mapped_at;    ///< the pose `maps` were made at
@@ -205,6 +206,7 @@ struct BulletSimulator::World {
     dynamics.addRigidBody(b.body.get());
     b.body->activate(true);
     b.frozen = false;
+    b.calm_steps = 0;
   }
 
   /// Wakes every frozen body that a moving dynamic body touches: faster than `speed_m_s` at a
@@ -376,20 +378,27 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
 
 int BulletSimulator::settle() {
   // Step until every dynamic object is at rest for rest_steps consecutive steps, or the limit.
+  // In fast mode each object is made static as soon as it has been at rest that long, while the
+  // others still move: a quiet neighbour then costs no contact work until something moving
+  // touches it again (a rolling scan no longer keeps the whole pile it touched dynamic).
   int calm = 0, steps = 0;
   while (steps < config_.max_steps && calm < config_.rest_steps) {
     world_->dynamics.stepSimulation(config_.time_step_s, 0, config_.time_step_s);
     ++steps;
     if (config_.freeze_at_rest) world_->wake_touched(config_.wake_speed_m_s, config_.touch_m);
     bool at_rest = true;
-    for (const auto& b : world_->bodies) {
-      if (b->fallen || b->frozen || !b->body->isActive()) continue;
-      at_rest = at_rest && resting(*b->body, config_);
+    for (auto& b : world_->bodies) {
+      if (b->frozen) continue;
+      const bool still = !b->body->isActive() || resting(*b->body, config_);
+      b->calm_steps = still ? b->calm_steps + 1 : 0;
+      if (config_.freeze_at_rest && b->calm_steps >= config_.rest_steps) {
+        world_->freeze(*b);
+        continue;
+      }
+      if (!b->fallen && b->body->isActive()) at_rest = at_rest && still;
     }
     calm = at_rest ? calm + 1 : 0;
   }
-  // Objects at rest stay static until something moving touches them: the next placement then
-  // simulates the few objects it disturbs instead of the whole connected pile.
   if (config_.freeze_at_rest) {
     for (auto& b : world_->bodies) {
       if (!b->frozen && (!b->body->isActive() || resting(*b->body, config_))) world_->freeze(*b);

@@ -604,6 +604,16 @@ TEST(ModelFile, RoundTripKeepsOutputsAndMetadata) {
   EXPECT_TRUE(torch::equal(net->objects(in.objects).q, loaded.net->objects(in.objects).q));
 }
 
+TEST(LearnedPolicy, FeaturesKeepTheWiderGapAModelWasTrainedFor) {
+  // Trained at 1.5 cm, measured at 1 cm: the features keep showing the 1.5 cm band it learned.
+  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", 0.015}}, 0.01), 0.015);
+  // A run that counts wider pairs than the model was trained for widens the features with it.
+  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", 0.01}}, 0.02), 0.02);
+  // Models from before d_close was recorded take the run's.
+  EXPECT_DOUBLE_EQ(feature_close_distance(nlohmann::json::object(), 0.01), 0.01);
+  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", "1 cm"}}, 0.01), 0.01);
+}
+
 TEST(ModelFile, BadFilesAreInputErrorsNamingTheFile) {
   test::TempDir dir;
   test::write_file(dir / "junk.pt", "not a model");

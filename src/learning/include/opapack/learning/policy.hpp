@@ -23,11 +23,18 @@ std::filesystem::path model_path(const std::filesystem::path& models_dir, const 
 /// @throws Error(kInput) naming the file when it is missing or not an opapack model.
 nlohmann::json read_model_metadata(const std::filesystem::path& model_file);
 
+/// The d_close (metres) a learned policy's avoidance features use in a run whose metrics
+/// count pairs within `run_close_distance_m`: the larger of that and the d_close the model was
+/// trained with (`metadata["close_distance_m"]`, when recorded).
+double feature_close_distance(const nlohmann::json& metadata, double run_close_distance_m);
+
 /// The policy of a model file, named `name` in reports. It picks the object with the highest
 /// object Q among those that fit, then the candidate placement with the highest placement Q;
 /// it masks no placement by rule. Inference runs with one intra-op thread (parallel evaluation
 /// runs one policy per worker) in inference mode. Its avoidance features test "within
-/// `close_distance_m`" (metres, d_close of the run's metrics; the models are trained at 1 cm).
+/// feature_close_distance(metadata, close_distance_m)" (metres; `close_distance_m` is the
+/// d_close of the run's metrics): a model trained to keep wider gaps than the metric counts
+/// keeps seeing that wider band.
 /// @throws Error(kInput) naming the file when it is missing or not an opapack model;
 /// Error(kUsage) when close_distance_m is not positive and finite.
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,

@@ -35,7 +35,8 @@ struct BulletConfig {
   int max_steps = 480;            ///< at most 2 s per placement
   double moved_threshold_m = 0.02;  ///< a settled object this far from its planned position has moved
   double margin_m = 0.0002;       ///< Bullet collision margin of every shape (it pads the shapes)
-  /// Objects at rest after a settle become static, and one wakes when an object moving faster
+  /// An object at rest for rest_steps consecutive steps becomes static, during a settle as soon
+  /// as it is (while others still move) and at its end, and one wakes when an object moving faster
   /// than wake_speed_m_s (at the contact point) comes within touch_m of it. Off: every object
   /// touching the pile is simulated at every step (the reference the fast mode is checked against).
   bool freeze_at_rest = true;
