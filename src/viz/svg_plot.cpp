@@ -15,6 +15,7 @@ namespace {
 constexpr double kPanelWidth = 420, kPanelHeight = 300, kLeft = 62, kRight = 16, kTop = 34, kBottom = 46, kTitle = 36;
 // Room right of the last panel column: the last x tick label is centred on the panel's edge.
 constexpr double kFigurePad = 24;
+constexpr double kLabelCharWidth = 6.5;  // of the 12 px sans-serif labels, about 0.55 em
 // Colour-blind-safe palette (Okabe-Ito).
 constexpr const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000"};
 const char* series_colour(std::size_t index) { return kColours[index % (sizeof kColours / sizeof kColours[0])]; }
@@ -223,6 +224,7 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
     for (const BarSeries& series : panel.series) {
       for (const double v : series.values) ry.add(v);
     }
+    if (ry.hi - ry.lo < 1e-12) ry.hi = ry.lo + 1;  // all bars zero: an axis from 0 up, not around 0
     ry.hi += (ry.hi - ry.lo) * 0.08 * static_cast<double>(panel.series.size());  // room for the legend
     ry.settle();
     const auto sy = [&](double v) { return box.y0 - (v - ry.lo) / (ry.hi - ry.lo) * (box.y0 - box.y1); };
@@ -230,9 +232,15 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
     draw_frame(svg, box, panel.title, "", panel.y_label, ry);
     const double group_width = (box.x1 - box.x0) / static_cast<double>(std::max<std::size_t>(panel.groups.size(), 1));
     const double bar_width = group_width * 0.8 / static_cast<double>(std::max<std::size_t>(panel.series.size(), 1));
+    // Group names wider than their slot (12 px sans-serif, about 6.5 px a character) alternate
+    // between two lines, so neighbours do not run into each other.
+    std::size_t longest = 0;
+    for (const auto& group : panel.groups) longest = std::max(longest, group.size());
+    const bool staggered = kLabelCharWidth * static_cast<double>(longest) > group_width * 0.95;
     for (std::size_t g = 0; g < panel.groups.size(); ++g) {
       const double gx = box.x0 + group_width * static_cast<double>(g);
-      svg += "<text x=\"" + coordinate(gx + group_width / 2) + "\" y=\"" + coordinate(box.y0 + 16) + "\" text-anchor=\"middle\">" +
+      const double label_y = box.y0 + 16 + (staggered && g % 2 == 1 ? 14 : 0);
+      svg += "<text x=\"" + coordinate(gx + group_width / 2) + "\" y=\"" + coordinate(label_y) + "\" text-anchor=\"middle\">" +
              escape(panel.groups[g]) + "</text>\n";
       for (std::size_t b = 0; b < panel.series.size(); ++b) {
         const double v = panel.series[b].values[g];

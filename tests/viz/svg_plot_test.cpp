@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <set>
+#include <vector>
 
 #include "opapack/core/error.hpp"
 #include "opapack/viz/svg_plot.hpp"
@@ -44,6 +46,39 @@ TEST(SvgPlot, AxesTickAtRoundSteps) {
   const std::string steps = svg_panels({{"p", "environment steps", "y", {{"s", {0, 400000}, {0, 1}}}}}, 1, "t");
   EXPECT_NE(steps.find(">200,000</text>"), std::string::npos);
   EXPECT_EQ(steps.find("e+05"), std::string::npos);
+}
+
+TEST(SvgPlot, BarsThatAreAllZeroGetAnAxisFromZeroUp) {
+  const std::string svg = svg_bar_panels({{"fallen", "objects", {"a", "b"}, {{"s", {0.0, 0.0}}}}}, 1, "t");
+  EXPECT_NE(svg.find(">1</text>"), std::string::npos) << svg;
+  EXPECT_EQ(svg.find(">-0.5</text>"), std::string::npos) << svg;
+  EXPECT_EQ(svg.find(">-"), std::string::npos) << svg;
+}
+
+TEST(SvgPlot, LongGroupNamesAlternateBetweenTwoLines) {
+  const auto label_rows = [](const std::string& svg) {
+    std::vector<std::string> ys;
+    const std::regex label("<text x=\"[0-9.]+\" y=\"([0-9.]+)\" text-anchor=\"middle\">(m[0-9])</text>");
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator(); ++it) ys.push_back((*it)[1]);
+    return ys;
+  };
+  // Eight short names fit their slots: one line.
+  std::vector<std::string> groups;
+  for (int g = 0; g < 8; ++g) groups.push_back("m" + std::to_string(g));
+  BarPanel panel{"p", "y", groups, {{"s", std::vector<double>(8, 1.0)}}};
+  const auto short_rows = label_rows(svg_bar_panels({panel}, 1, "t"));
+  ASSERT_EQ(short_rows.size(), 8u);
+  EXPECT_EQ(std::set<std::string>(short_rows.begin(), short_rows.end()).size(), 1u);
+  // The same eight, padded past their slot's width (8 slots of about 43 px), take two lines.
+  for (auto& g : panel.groups) g = g + std::string(12, ' ');
+  const std::string svg = svg_bar_panels({panel}, 1, "t");
+  std::vector<std::string> rows;
+  const std::regex label("<text x=\"[0-9.]+\" y=\"([0-9.]+)\" text-anchor=\"middle\">m[0-9] +</text>");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator(); ++it) rows.push_back((*it)[1]);
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_NE(rows[0], rows[1]);
+  EXPECT_EQ(rows[0], rows[2]);
+  EXPECT_EQ(rows[1], rows[3]);
 }
 
 TEST(SvgPlot, AOnePanelFigureIsWideEnoughForItsTitle) {
