@@ -58,6 +58,53 @@ class LearnedPolicy final : public packing::Policy {
     }
   }
 
+  // Scores follow the two-stage choice of decide(): a choice's score is its object's Q plus the
+  // placement's advantage over that object's best placement, so each object's best choice
+  // scores its object Q and the ranking's first is decide()'s. As no choice of an object scores
+  // above its object Q, objects are visited best first and the search stops at the first object
+  // that cannot enter the ranking.
+  void rank(const packing::PackingModel& model, const packing::PackingState& state, std::size_t count,
+            const packing::ChoiceFilter& admissible, std::vector<packing::ScoredChoice>& out) override {
+    out.clear();
+    if (count == 0) return;
+    observer_->observe(state, observation_);
+    if (!observation_.any_fits()) return;
+    c10::InferenceMode guard;
+    const int nx = model.config().nx(), ny = model.config().ny();
+    const ObjectOutput objects = net_->objects(make_object_batch(table_, {&observation_}, nx, ny));
+    const torch::Tensor q = objects.q[0].contiguous();
+    const float* object_q = q.data_ptr<float>();
+    slot_order_.clear();
+    for (std::size_t slot = 0; slot < observation_.count; ++slot) {
+      if (object_q[slot] > kMaskedQ * 0.5f) slot_order_.push_back(slot);
+    }
+    std::stable_sort(slot_order_.begin(), slot_order_.end(), [&](std::size_t a, std::size_t b) { return object_q[a] > object_q[b]; });
+    const auto full_and_above = [&](double score) { return out.size() == count && score <= out.back().score; };
+    for (const std::size_t slot : slot_order_) {
+      if (full_and_above(object_q[slot])) break;
+      observer_->observe_candidates(state, observation_, slot, candidates_);
+      if (candidates_.size() == 0) continue;
+      const torch::Tensor placement_q =
+          net_->placements(objects.tokens[0][static_cast<std::int64_t>(slot)].unsqueeze(0), make_placement_batch({&candidates_})).q[0].contiguous();
+      const float* pq = placement_q.data_ptr<float>();
+      const int best = argmax_valid(pq, candidates_.size());
+      if (best < 0) continue;
+      candidate_order_.resize(candidates_.size());
+      for (std::size_t i = 0; i < candidate_order_.size(); ++i) candidate_order_[i] = i;
+      std::stable_sort(candidate_order_.begin(), candidate_order_.end(), [&](std::size_t a, std::size_t b) { return pq[a] > pq[b]; });
+      for (const std::size_t i : candidate_order_) {
+        if (pq[i] <= kMaskedQ * 0.5f) break;
+        const double score = static_cast<double>(object_q[slot]) + static_cast<double>(pq[i]) - static_cast<double>(pq[best]);
+        if (full_and_above(score)) break;
+        if (!admissible(slot, candidates_.placements[i])) continue;
+        if (out.size() == count) out.pop_back();
+        const auto at = std::upper_bound(out.begin(), out.end(), score,
+                                         [](double value, const packing::ScoredChoice& c) { return value > c.score; });
+        out.insert(at, packing::ScoredChoice{slot, candidates_.placements[i], score});
+      }
+    }
+  }
+
  private:
   OpaNet net_;
   std::string name_;
@@ -67,6 +114,7 @@ class LearnedPolicy final : public packing::Policy {
   std::unique_ptr<Observer> observer_;
   BufferObservation observation_;
   CandidateObservation candidates_;
+  std::vector<std::size_t> slot_order_, candidate_order_;
 };
 
 }  // namespace

@@ -26,6 +26,44 @@ class HeuristicPolicy final : public Policy {
     offsets_.reset(model, state);
   }
 
+  void rank(const PackingModel& model, const PackingState& state, std::size_t count, const ChoiceFilter& admissible,
+            std::vector<ScoredChoice>& out) override {
+    out.clear();
+    ranked_.clear();
+    if (count == 0) return;
+    const auto& buffer = state.buffer();
+    offsets_.update(model, state);
+    for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
+      const ObjectModel& object = model.object(buffer[slot].object);
+      for (std::size_t o = 0; o < object.orientations.size(); ++o) {
+        const auto& maps = object.orientations[o].maps;
+        const float limit = z_limit(lid_m_, maps);
+        const FootprintCells& footprint = object.footprints[o];
+        const float* z = offsets_.z(slot, o);
+        const float* covered = offsets_.covered_sum(slot, o);
+        const CellRect all = offset_range(nx_, ny_, maps);
+        for (int x = all.x0; x < all.x1; ++x) {
+          for (int y = all.y0; y < all.y1; ++y) {
+            const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(x) * ny_ + y;
+            if (z[k] > limit) continue;
+            const float increase = covered ? heightmap_increase(footprint, z[k], covered[k]) : 0.0f;
+            const Key key = make_key(z[k], increase, x, y);
+            // As in decide(): among equal keys the first in scan order ranks first.
+            if (ranked_.size() == count && !(key < ranked_.back().first)) continue;
+            const Placement placement{buffer[slot].object, static_cast<int>(o), x, y, z[k]};
+            if (!admissible(slot, placement)) continue;
+            if (ranked_.size() == count) ranked_.pop_back();
+            const auto at = std::upper_bound(ranked_.begin(), ranked_.end(), key,
+                                             [](const Key& a, const std::pair<Key, ScoredChoice>& b) { return a < b.first; });
+            ranked_.insert(at, {key, ScoredChoice{slot, placement, 0.0}});
+            if (rule_ == Rule::kFirstFit && ranked_.size() == count) return emit(out);
+          }
+        }
+      }
+    }
+    emit(out);
+  }
+
   Decision decide(const PackingModel& model, const PackingState& state) override {
     const auto& buffer = state.buffer();
     offsets_.update(model, state);
@@ -76,8 +114,16 @@ class HeuristicPolicy final : public Policy {
     return {};
   }
 
+  void emit(std::vector<ScoredChoice>& out) const {
+    for (std::size_t i = 0; i < ranked_.size(); ++i) {
+      out.push_back(ranked_[i].second);
+      out.back().score = -static_cast<double>(i);
+    }
+  }
+
   Rule rule_;
   std::string name_;
+  std::vector<std::pair<Key, ScoredChoice>> ranked_;  // best first
   BufferOffsetMaps offsets_;
   int nx_ = 0, ny_ = 0;
   double lid_m_ = 0;

@@ -817,6 +817,62 @@ TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {
   EXPECT_FALSE(std::filesystem::exists(back_dir / "run"));  // a refused start leaves no folder
 }
 
+TEST(Inference, RankingStartsWithTheDecisionAndFollowsObjectThenPlacementValues) {
+  // An untrained opa net: any weights must give a ranking consistent with its decisions.
+  test::TempDir dir;
+  catalog::Catalog catalog;
+  catalog.add(test::box_object("cube", {0.04, 0.04, 0.04}));
+  catalog.add(test::box_object("plank", {0.09, 0.03, 0.02}));
+  catalog.add(test::box_object("bleach", {0.03, 0.05, 0.06}, with({properties::Flag::kHouseholdChemical})));
+  catalog.add(test::box_object("bread", {0.06, 0.05, 0.04}, with({properties::Flag::kEdible, properties::Flag::kSoft})));
+  packing::ContainerConfig container;
+  container.width_m = container.length_m = 0.16;
+  container.height_m = 0.12;
+  torch::manual_seed(5);
+  OpaNet net(make_train_config("opa").net, container.nx(), container.ny());
+  save_model(net, {{"method", "opa"}, {"close_distance_m", 0.01}}, dir / "model.pt");
+  auto policy = load_policy(dir / "model.pt", "opa");
+  const packing::PackingModel model(catalog, container, std::vector<std::size_t>{}, 1);
+  Rng rng(8);
+  packing::PackingState state(model, packing::make_sequence(model.indices(), 20, rng), 4);
+  policy->reset(model, state);
+  packing::NoPhysics physics;
+  const packing::ChoiceFilter any = [](std::size_t, const packing::Placement&) { return true; };
+  std::vector<packing::ScoredChoice> ranked, refused_first;
+  int steps = 0;
+  while (!state.buffer().empty()) {
+    policy->rank(model, state, 8, any, ranked);
+    const auto d = policy->decide(model, state);
+    if (d.status != packing::DecisionStatus::kPlace) {
+      EXPECT_TRUE(ranked.empty());
+      break;
+    }
+    ASSERT_FALSE(ranked.empty());
+    EXPECT_EQ(ranked[0].buffer_slot, d.buffer_slot) << "step " << steps;
+    EXPECT_EQ(ranked[0].placement, d.placement) << "step " << steps;
+    for (std::size_t i = 0; i < ranked.size(); ++i) {
+      EXPECT_TRUE(state.is_valid(model, ranked[i].placement));
+      if (i > 0) {
+        EXPECT_LE(ranked[i].score, ranked[i - 1].score);
+      }
+    }
+    // Refusing the first choice moves the second up, with the same score.
+    const auto first = ranked[0];
+    policy->rank(model, state, 1,
+                 [&](std::size_t slot, const packing::Placement& p) { return !(slot == first.buffer_slot && p == first.placement); },
+                 refused_first);
+    if (ranked.size() > 1) {
+      ASSERT_EQ(refused_first.size(), 1u);
+      EXPECT_EQ(refused_first[0].placement, ranked[1].placement) << "step " << steps;
+      EXPECT_FLOAT_EQ(static_cast<float>(refused_first[0].score), static_cast<float>(ranked[1].score));
+    }
+    physics.place(model, state, d.placement);
+    state.consume(d.buffer_slot);
+    ++steps;
+  }
+  EXPECT_GT(steps, 5);
+}
+
 TEST(Inference, SameModelSameDecisions) {
   test::TempDir dir;
   TinyProblem tiny(dir.path());

@@ -209,6 +209,81 @@ TEST_P(HeuristicReference, DecisionsMatchBruteForceEveryStep) {
   }
 }
 
+
+// Every valid choice in the heuristic's order (ties in scan order): the reference for rank().
+std::vector<std::pair<std::size_t, Placement>> reference_ranking(const PackingModel& model, const PackingState& state, const std::string& rule) {
+  std::vector<std::tuple<std::tuple<double, double, double>, std::size_t, Placement>> all;
+  for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
+    const std::size_t object = state.buffer()[slot].object;
+    const auto& os = model.object(object).orientations;
+    for (std::size_t o = 0; o < os.size(); ++o) {
+      const auto& maps = os[o].maps;
+      for (int x = 0; x + maps.nx <= state.nx(); ++x) {
+        for (int y = 0; y + maps.ny <= state.ny(); ++y) {
+          const float z = placement_height(state.heightmap(), state.ny(), maps, x, y);
+          const Placement p{object, static_cast<int>(o), x, y, z};
+          if (!state.is_valid(model, p)) continue;
+          std::tuple<double, double, double> key{};
+          if (rule == "dbl") key = {z, x, y};
+          if (rule == "minz") key = {z, 0, 0};
+          all.emplace_back(key, slot, p);
+        }
+      }
+    }
+  }
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+  std::vector<std::pair<std::size_t, Placement>> out;
+  for (const auto& [key, slot, p] : all) out.emplace_back(slot, p);
+  return out;
+}
+
+TEST_P(HeuristicReference, RankingMatchesBruteForceAndStartsWithTheDecision) {
+  const std::string rule = GetParam();
+  const PackingModel& model = builtin_model();
+  Rng rng(3);
+  PackingState state(model, make_sequence(model.indices(), 25, rng));
+  auto policy = make_heuristic(rule);
+  policy->reset(model, state);
+  NoPhysics physics;
+  const ChoiceFilter any = [](std::size_t, const Placement&) { return true; };
+  std::vector<ScoredChoice> ranked, next;
+  int steps = 0;
+  while (!state.buffer().empty()) {
+    policy->rank(model, state, 6, any, ranked);
+    const Decision d = policy->decide(model, state);
+    if (d.status != DecisionStatus::kPlace) {
+      EXPECT_TRUE(ranked.empty());
+      break;
+    }
+    ASSERT_FALSE(ranked.empty());
+    EXPECT_EQ(ranked[0].buffer_slot, d.buffer_slot) << rule << " step " << steps;
+    EXPECT_EQ(ranked[0].placement, d.placement) << rule << " step " << steps;
+    for (std::size_t i = 0; i < ranked.size(); ++i) {
+      EXPECT_TRUE(state.is_valid(model, ranked[i].placement));
+      EXPECT_EQ(ranked[i].score, -static_cast<double>(i));
+    }
+    if (rule != "hm") {  // hm's float sums may order near-ties differently
+      const auto reference = reference_ranking(model, state, rule);
+      ASSERT_EQ(ranked.size(), std::min<std::size_t>(6, reference.size()));
+      for (std::size_t i = 0; i < ranked.size(); ++i) {
+        EXPECT_EQ(ranked[i].buffer_slot, reference[i].first) << rule << " step " << steps << " rank " << i;
+        EXPECT_EQ(ranked[i].placement, reference[i].second) << rule << " step " << steps << " rank " << i;
+      }
+    }
+    // A filter that refuses the best choice moves the second one up.
+    const Placement refused = ranked[0].placement;
+    policy->rank(model, state, 1, [&](std::size_t slot, const Placement& p) { return !(slot == ranked[0].buffer_slot && p == refused); }, next);
+    if (ranked.size() > 1) {
+      ASSERT_EQ(next.size(), 1u);
+      EXPECT_EQ(next[0].placement, ranked[1].placement) << rule << " step " << steps;
+    }
+    physics.place(model, state, d.placement);
+    state.consume(d.buffer_slot);
+    ++steps;
+  }
+  EXPECT_GT(steps, 5);
+}
+
 INSTANTIATE_TEST_SUITE_P(All, HeuristicReference, ::testing::Values("firstfit", "dbl", "minz", "hm"));
 
 // As a settled physics scene does, cells may also drop between decisions: the cached offset maps
