@@ -1,7 +1,8 @@
 // The four heuristics of the method table. Each searches every orientation and every grid
 // offset of every buffered object, on offset maps kept incrementally across steps
 // (BufferOffsetMaps), so a step costs |changed cells| x |footprint| per orientation instead of
-// |offsets| x |footprint|. All scratch is allocated in reset(), none in decide().
+// |offsets| x |footprint|. decide() is rank() for one choice. All scratch is allocated in
+// reset(), none in decide().
 #include <algorithm>
 #include <limits>
 
@@ -14,6 +15,9 @@ namespace {
 
 enum class Rule { kFirstFit, kDbl, kMinZ, kHm };
 
+// Rankings a search asks for are a few choices long: room for them is made once, in reset().
+constexpr std::size_t kRankReserve = 64;
+
 class HeuristicPolicy final : public Policy {
  public:
   HeuristicPolicy(Rule rule, std::string name) : rule_(rule), name_(std::move(name)), offsets_(rule == Rule::kHm) {}
@@ -24,6 +28,8 @@ class HeuristicPolicy final : public Policy {
     ny_ = model.config().ny();
     lid_m_ = model.config().height_m;
     offsets_.reset(model, state);
+    ranked_.reserve(kRankReserve);
+    decided_.reserve(kRankReserve);
   }
 
   void rank(const PackingModel& model, const PackingState& state, std::size_t count, const ChoiceFilter& admissible,
@@ -65,36 +71,13 @@ class HeuristicPolicy final : public Policy {
   }
 
   Decision decide(const PackingModel& model, const PackingState& state) override {
-    const auto& buffer = state.buffer();
-    offsets_.update(model, state);
-    Decision best;
-    Key best_key{};
-    for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
-      const ObjectModel& object = model.object(buffer[slot].object);
-      for (std::size_t o = 0; o < object.orientations.size(); ++o) {
-        const auto& maps = object.orientations[o].maps;
-        const float limit = z_limit(lid_m_, maps);
-        const FootprintCells& footprint = object.footprints[o];
-        const float* z = offsets_.z(slot, o);
-        const float* covered = offsets_.covered_sum(slot, o);
-        const CellRect all = offset_range(nx_, ny_, maps);
-        for (int x = all.x0; x < all.x1; ++x) {
-          for (int y = all.y0; y < all.y1; ++y) {
-            const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(x) * ny_ + y;
-            if (z[k] > limit) continue;
-            const float increase = covered ? heightmap_increase(footprint, z[k], covered[k]) : 0.0f;
-            const Key key = make_key(z[k], increase, x, y);
-            if (best.status == DecisionStatus::kPlace && !(key < best_key)) continue;
-            best_key = key;
-            best.status = DecisionStatus::kPlace;
-            best.buffer_slot = slot;
-            best.placement = {buffer[slot].object, static_cast<int>(o), x, y, z[k]};
-            if (rule_ == Rule::kFirstFit) return best;
-          }
-        }
-      }
-    }
-    return best;
+    rank(model, state, 1, accept_all_, decided_);
+    Decision decision;
+    if (decided_.empty()) return decision;
+    decision.status = DecisionStatus::kPlace;
+    decision.buffer_slot = decided_.front().buffer_slot;
+    decision.placement = decided_.front().placement;
+    return decision;
   }
 
  private:
@@ -124,6 +107,8 @@ class HeuristicPolicy final : public Policy {
   Rule rule_;
   std::string name_;
   std::vector<std::pair<Key, ScoredChoice>> ranked_;  // best first
+  std::vector<ScoredChoice> decided_;
+  const ChoiceFilter accept_all_ = [](std::size_t, const Placement&) { return true; };
   BufferOffsetMaps offsets_;
   int nx_ = 0, ny_ = 0;
   double lid_m_ = 0;

@@ -11,6 +11,7 @@
 #include "opapack/packing/offsets.hpp"
 #include "opapack/packing/property_maps.hpp"
 #include "opapack/packing/runner.hpp"
+#include "opapack/packing/safety.hpp"
 #include "test_support.hpp"
 
 namespace opapack::packing {
@@ -516,6 +517,46 @@ TEST(AvoidanceAudit, ToldApartByWhetherASafePlacementExisted) {
     EXPECT_EQ(audit.forced(), width > 0.05 ? 0 : 1) << width;
     EXPECT_FALSE(compute_metrics(model, episode).avoidance_ok);
   }
+}
+
+// Hard safety never makes a breaking placement (checked by the exact distance after every
+// step), and where the method's own choice is safe it keeps it.
+TEST(HardSafety, NeverBreaksAnAvoidancePairAndKeepsSafeChoices) {
+  const PackingModel& model = builtin_model();
+  int kept = 0, replaced = 0;
+  for (const std::string method : {"minz", "dbl", "firstfit"}) {
+    for (std::uint64_t seed : {21u, 22u}) {
+      Rng rng(seed);
+      PackingState state(model, make_sequence(model.indices(), 30, rng));
+      HardSafetyPolicy safe(make_heuristic(method), 0.01);
+      auto plain = make_heuristic(method);
+      EXPECT_EQ(safe.name(), method + "+hard");
+      safe.reset(model, state);
+      plain->reset(model, state);
+      NoPhysics physics;
+      while (!state.buffer().empty()) {
+        const Decision d = safe.decide(model, state);
+        const Decision own = plain->decide(model, state);
+        if (d.status != DecisionStatus::kPlace) break;
+        ASSERT_TRUE(state.is_valid(model, d.placement));
+        if (own.status == DecisionStatus::kPlace && !breaks_avoidance(model, state, own.placement, 0.01)) {
+          EXPECT_EQ(d.placement, own.placement) << method << " seed " << seed;
+          ++kept;
+        } else {
+          ++replaced;
+        }
+        physics.place(model, state, d.placement);
+        state.consume(d.buffer_slot);
+        const auto& placed = state.placed();
+        ASSERT_FALSE(near_avoided_object(model, placed.back(), placed, 0.01, placed.size() - 1)) << method << " seed " << seed;
+      }
+      for (const auto& pair : close_pairs(model, state.placed(), 0.01)) EXPECT_EQ(pair.avoidance_mask, 0u) << method << " seed " << seed;
+    }
+  }
+  EXPECT_GT(kept, 20);
+  EXPECT_GT(replaced, 0);  // the test exercised the filter
+  EXPECT_THROW(HardSafetyPolicy(nullptr, 0.01), Error);
+  EXPECT_THROW(HardSafetyPolicy(make_heuristic("minz"), 0.0), Error);
 }
 
 // On real packings, the close-pair test agrees with brute force over dense surface samples
