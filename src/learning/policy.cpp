@@ -32,37 +32,16 @@ class LearnedPolicy final : public packing::Policy {
   }
 
   packing::Decision decide(const packing::PackingModel& model, const packing::PackingState& state) override {
-    packing::Decision decision;
-    observer_->observe(state, observation_);
-    if (!observation_.any_fits()) return decision;
-    c10::InferenceMode guard;
-    const int nx = model.config().nx(), ny = model.config().ny();
-    const ObjectOutput objects = net_->objects(make_object_batch(table_, {&observation_}, nx, ny));
-    const torch::Tensor q = objects.q[0].contiguous();
-    std::vector<float> object_q(q.data_ptr<float>(), q.data_ptr<float>() + q.numel());
-    for (;;) {
-      const int slot = argmax_valid(object_q.data(), observation_.count);
-      if (slot < 0) return decision;
-      observer_->observe_candidates(state, observation_, static_cast<std::size_t>(slot), candidates_);
-      if (candidates_.size() == 0) {
-        object_q[static_cast<std::size_t>(slot)] = kMaskedQ;
-        continue;
-      }
-      const torch::Tensor placement_q =
-          net_->placements(objects.tokens[0][slot].unsqueeze(0), make_placement_batch({&candidates_})).q[0].contiguous();
-      const int best = argmax_valid(placement_q.data_ptr<float>(), candidates_.size());
-      decision.status = packing::DecisionStatus::kPlace;
-      decision.buffer_slot = static_cast<std::size_t>(slot);
-      decision.placement = candidates_.placements[static_cast<std::size_t>(best)];
-      return decision;
-    }
+    return packing::first_ranked(*this, model, state, decided_);
   }
 
-  // Scores follow the two-stage choice of decide(): a choice's score is its object's Q plus the
-  // placement's advantage over that object's best placement, so each object's best choice
-  // scores its object Q and the ranking's first is decide()'s. As no choice of an object scores
-  // above its object Q, objects are visited best first and the search stops at the first object
-  // that cannot enter the ranking.
+  // The policy's choice is two-stage: the object with the highest object Q among those with a
+  // candidate, then its candidate with the highest placement Q (ties: the first). A choice's
+  // score is its object's Q plus the placement's advantage over that object's best placement,
+  // so each object's best choice scores its object Q and the ranking's first is that choice.
+  // As no choice of an object scores above its object Q, objects are visited best first and
+  // the search stops at the first object that cannot enter the ranking; a ranking of one
+  // evaluates the candidates of the chosen object only.
   void rank(const packing::PackingModel& model, const packing::PackingState& state, std::size_t count,
             const packing::ChoiceFilter& admissible, std::vector<packing::ScoredChoice>& out) override {
     out.clear();
@@ -89,18 +68,26 @@ class LearnedPolicy final : public packing::Policy {
       const float* pq = placement_q.data_ptr<float>();
       const int best = argmax_valid(pq, candidates_.size());
       if (best < 0) continue;
-      candidate_order_.resize(candidates_.size());
-      for (std::size_t i = 0; i < candidate_order_.size(); ++i) candidate_order_[i] = i;
-      std::stable_sort(candidate_order_.begin(), candidate_order_.end(), [&](std::size_t a, std::size_t b) { return pq[a] > pq[b]; });
-      for (const std::size_t i : candidate_order_) {
-        if (pq[i] <= kMaskedQ * 0.5f) break;
+      const auto offer = [&](std::size_t i) {
         const double score = static_cast<double>(object_q[slot]) + static_cast<double>(pq[i]) - static_cast<double>(pq[best]);
-        if (full_and_above(score)) break;
-        if (!admissible(slot, candidates_.placements[i])) continue;
+        if (full_and_above(score)) return false;  // nor can any later candidate of this object
+        if (!admissible(slot, candidates_.placements[i])) return true;
         if (out.size() == count) out.pop_back();
         const auto at = std::upper_bound(out.begin(), out.end(), score,
                                          [](double value, const packing::ScoredChoice& c) { return value > c.score; });
         out.insert(at, packing::ScoredChoice{slot, candidates_.placements[i], score});
+        return true;
+      };
+      // The best candidate first: when the ranking is then full down to its score (a ranking of
+      // one, as decide() asks for), the others need not be sorted.
+      if (!offer(static_cast<std::size_t>(best)) || full_and_above(object_q[slot])) continue;
+      candidate_order_.clear();
+      for (std::size_t i = 0; i < candidates_.size(); ++i) {
+        if (i != static_cast<std::size_t>(best) && pq[i] > kMaskedQ * 0.5f) candidate_order_.push_back(i);
+      }
+      std::stable_sort(candidate_order_.begin(), candidate_order_.end(), [&](std::size_t a, std::size_t b) { return pq[a] > pq[b]; });
+      for (const std::size_t i : candidate_order_) {
+        if (!offer(i)) break;
       }
     }
   }
@@ -115,6 +102,7 @@ class LearnedPolicy final : public packing::Policy {
   BufferObservation observation_;
   CandidateObservation candidates_;
   std::vector<std::size_t> slot_order_, candidate_order_;
+  std::vector<packing::ScoredChoice> decided_;
 };
 
 }  // namespace

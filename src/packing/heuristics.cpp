@@ -54,7 +54,7 @@ class HeuristicPolicy final : public Policy {
             if (z[k] > limit) continue;
             const float increase = covered ? heightmap_increase(footprint, z[k], covered[k]) : 0.0f;
             const Key key = make_key(z[k], increase, x, y);
-            // As in decide(): among equal keys the first in scan order ranks first.
+            // Among equal keys the first in scan order ranks first (first-fit is scan order).
             if (ranked_.size() == count && !(key < ranked_.back().first)) continue;
             const Placement placement{buffer[slot].object, static_cast<int>(o), x, y, z[k]};
             if (!admissible(slot, placement)) continue;
@@ -70,15 +70,7 @@ class HeuristicPolicy final : public Policy {
     emit(out);
   }
 
-  Decision decide(const PackingModel& model, const PackingState& state) override {
-    rank(model, state, 1, accept_all_, decided_);
-    Decision decision;
-    if (decided_.empty()) return decision;
-    decision.status = DecisionStatus::kPlace;
-    decision.buffer_slot = decided_.front().buffer_slot;
-    decision.placement = decided_.front().placement;
-    return decision;
-  }
+  Decision decide(const PackingModel& model, const PackingState& state) override { return first_ranked(*this, model, state, decided_); }
 
  private:
   // Lexicographic score; smaller is better. The scan order breaks remaining ties.
@@ -108,7 +100,6 @@ class HeuristicPolicy final : public Policy {
   std::string name_;
   std::vector<std::pair<Key, ScoredChoice>> ranked_;  // best first
   std::vector<ScoredChoice> decided_;
-  const ChoiceFilter accept_all_ = [](std::size_t, const Placement&) { return true; };
   BufferOffsetMaps offsets_;
   int nx_ = 0, ny_ = 0;
   double lid_m_ = 0;

@@ -29,13 +29,7 @@ void HardSafetyPolicy::rank(const PackingModel& model, const PackingState& state
 }
 
 Decision HardSafetyPolicy::decide(const PackingModel& model, const PackingState& state) {
-  rank(model, state, 1, [](std::size_t, const Placement&) { return true; }, ranked_);
-  Decision decision;
-  if (ranked_.empty()) return decision;
-  decision.status = DecisionStatus::kPlace;
-  decision.buffer_slot = ranked_.front().buffer_slot;
-  decision.placement = ranked_.front().placement;
-  return decision;
+  return first_ranked(*this, model, state, ranked_);
 }
 
 }  // namespace opapack::packing

@@ -837,11 +837,10 @@ TEST(Inference, RankingStartsWithTheDecisionAndFollowsObjectThenPlacementValues)
   packing::PackingState state(model, packing::make_sequence(model.indices(), 20, rng), 4);
   policy->reset(model, state);
   packing::NoPhysics physics;
-  const packing::ChoiceFilter any = [](std::size_t, const packing::Placement&) { return true; };
   std::vector<packing::ScoredChoice> ranked, refused_first;
   int steps = 0;
   while (!state.buffer().empty()) {
-    policy->rank(model, state, 8, any, ranked);
+    policy->rank(model, state, 8, packing::admit_all(), ranked);
     const auto d = policy->decide(model, state);
     if (d.status != packing::DecisionStatus::kPlace) {
       EXPECT_TRUE(ranked.empty());

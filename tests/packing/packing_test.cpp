@@ -148,9 +148,10 @@ double hm_increase(const PackingState& state, const geometry::HeightMaps& maps, 
   return sum;
 }
 
-Reference reference_decision(const PackingModel& model, const PackingState& state, const std::string& rule) {
-  Reference best;
-  std::tuple<double, double, double> best_key{};
+// Every valid choice of every object, orientation and offset in the heuristic's order (ties in
+// scan order), each with the first part of its key as its score.
+std::vector<Reference> reference_ranking(const PackingModel& model, const PackingState& state, const std::string& rule) {
+  std::vector<std::pair<std::tuple<double, double, double>, Reference>> all;
   for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
     const std::size_t object = state.buffer()[slot].object;
     const auto& os = model.object(object).orientations;
@@ -165,15 +166,20 @@ Reference reference_decision(const PackingModel& model, const PackingState& stat
           if (rule == "dbl") key = {z, x, y};
           if (rule == "minz") key = {z, 0, 0};
           if (rule == "hm") key = {hm_increase(state, maps, x, y, z), 0, 0};
-          if (best.found && !(key < best_key)) continue;
-          best = {true, slot, p, std::get<0>(key)};
-          best_key = key;
-          if (rule == "firstfit") return best;
+          all.push_back({key, {true, slot, p, std::get<0>(key)}});
         }
       }
     }
   }
-  return best;
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Reference> out;
+  for (const auto& entry : all) out.push_back(entry.second);
+  return out;
+}
+
+Reference reference_decision(const PackingModel& model, const PackingState& state, const std::string& rule) {
+  const auto ranking = reference_ranking(model, state, rule);
+  return ranking.empty() ? Reference{} : ranking.front();
 }
 
 class HeuristicReference : public ::testing::TestWithParam<std::string> {};
@@ -211,33 +217,6 @@ TEST_P(HeuristicReference, DecisionsMatchBruteForceEveryStep) {
 }
 
 
-// Every valid choice in the heuristic's order (ties in scan order): the reference for rank().
-std::vector<std::pair<std::size_t, Placement>> reference_ranking(const PackingModel& model, const PackingState& state, const std::string& rule) {
-  std::vector<std::tuple<std::tuple<double, double, double>, std::size_t, Placement>> all;
-  for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
-    const std::size_t object = state.buffer()[slot].object;
-    const auto& os = model.object(object).orientations;
-    for (std::size_t o = 0; o < os.size(); ++o) {
-      const auto& maps = os[o].maps;
-      for (int x = 0; x + maps.nx <= state.nx(); ++x) {
-        for (int y = 0; y + maps.ny <= state.ny(); ++y) {
-          const float z = placement_height(state.heightmap(), state.ny(), maps, x, y);
-          const Placement p{object, static_cast<int>(o), x, y, z};
-          if (!state.is_valid(model, p)) continue;
-          std::tuple<double, double, double> key{};
-          if (rule == "dbl") key = {z, x, y};
-          if (rule == "minz") key = {z, 0, 0};
-          all.emplace_back(key, slot, p);
-        }
-      }
-    }
-  }
-  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
-  std::vector<std::pair<std::size_t, Placement>> out;
-  for (const auto& [key, slot, p] : all) out.emplace_back(slot, p);
-  return out;
-}
-
 TEST_P(HeuristicReference, RankingMatchesBruteForceAndStartsWithTheDecision) {
   const std::string rule = GetParam();
   const PackingModel& model = builtin_model();
@@ -246,11 +225,10 @@ TEST_P(HeuristicReference, RankingMatchesBruteForceAndStartsWithTheDecision) {
   auto policy = make_heuristic(rule);
   policy->reset(model, state);
   NoPhysics physics;
-  const ChoiceFilter any = [](std::size_t, const Placement&) { return true; };
   std::vector<ScoredChoice> ranked, next;
   int steps = 0;
   while (!state.buffer().empty()) {
-    policy->rank(model, state, 6, any, ranked);
+    policy->rank(model, state, 6, admit_all(), ranked);
     const Decision d = policy->decide(model, state);
     if (d.status != DecisionStatus::kPlace) {
       EXPECT_TRUE(ranked.empty());
@@ -267,8 +245,8 @@ TEST_P(HeuristicReference, RankingMatchesBruteForceAndStartsWithTheDecision) {
       const auto reference = reference_ranking(model, state, rule);
       ASSERT_EQ(ranked.size(), std::min<std::size_t>(6, reference.size()));
       for (std::size_t i = 0; i < ranked.size(); ++i) {
-        EXPECT_EQ(ranked[i].buffer_slot, reference[i].first) << rule << " step " << steps << " rank " << i;
-        EXPECT_EQ(ranked[i].placement, reference[i].second) << rule << " step " << steps << " rank " << i;
+        EXPECT_EQ(ranked[i].buffer_slot, reference[i].slot) << rule << " step " << steps << " rank " << i;
+        EXPECT_EQ(ranked[i].placement, reference[i].placement) << rule << " step " << steps << " rank " << i;
       }
     }
     // A filter that refuses the best choice moves the second one up.

@@ -51,6 +51,13 @@ class Policy {
                     std::vector<ScoredChoice>& out) = 0;
 };
 
+/// A filter that admits every choice.
+const ChoiceFilter& admit_all();
+
+/// decide() by ranking, for policies whose choice is their ranking's first: the first of
+/// `policy.rank(model, state, 1, admit_all(), scratch)`, or kNoPlacement when it is empty.
+Decision first_ranked(Policy& policy, const PackingModel& model, const PackingState& state, std::vector<ScoredChoice>& scratch);
+
 /// The heuristics of the method table: "firstfit", "dbl", "minz", "hm".
 const std::vector<std::string>& heuristic_names();
 /// @throws Error(kUsage) "unknown method 'X' (known: ...)" for any other name.
