@@ -69,8 +69,22 @@ void add_catalog_option(CLI::App& app, CommonOptions& common) {
   app.add_option("--catalog", common.catalogs, "Extra catalog file (.json or .csv); repeatable");
 }
 
+// --safety, --lookahead-depth, --lookahead-width and --rules (read by apply_rules).
+void add_safety_options(CLI::App& app, eval::RunConfig& run) {
+  app.add_option("--safety", run.safety,
+                 "none (each method alone) or hard (no placement breaks an avoidance or load rule; plans ahead, puts aside)")
+      ->capture_default_str();
+  app.add_option("--lookahead-depth", run.safety_options.lookahead_depth,
+                 "Hard safety: placements looked at per branch, the choice included (1: the one-step mask), 1..4")
+      ->capture_default_str();
+  app.add_option("--lookahead-width", run.safety_options.lookahead_width, "Hard safety: safe choices tried per search node, 1..16")
+      ->capture_default_str();
+  app.add_option("--rules", run.rules_file, "Rules file (JSON, docs/cli.md): avoidance pairs and load limits, added to or replacing the defaults");
+}
+
 void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run) {
   add_catalog_option(app, common);
+  add_safety_options(app, run);
   app.add_option("--subset", run.subset, "kitchen, hardware_stationery, daily_necessities, all, or ycb once imported")
       ->capture_default_str();
   app.add_option("--seed", run.seed, "Seed of the sequence generator")->capture_default_str();
@@ -93,6 +107,7 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
 }
 
 void apply_container(const CommonOptions& common, eval::RunConfig& run) {
+  if (!run.rules_file.empty()) run.rules = packing::load_rules(run.rules_file);
   run.cache_dir = catalog::data_home() / "cache";
   run.container.width_m = common.container_cm[0] / 100.0;
   run.container.length_m = common.container_cm[1] / 100.0;
@@ -103,6 +118,13 @@ void apply_container(const CommonOptions& common, eval::RunConfig& run) {
 catalog::Catalog load_catalog(const CommonOptions& common) {
   std::vector<fs::path> extra(common.catalogs.begin(), common.catalogs.end());
   return catalog::load_default_catalog(extra);
+}
+
+// The files a run reads, which no output may replace.
+std::vector<std::string> inputs_of(const CommonOptions& common, const eval::RunConfig& run) {
+  auto inputs = common.catalogs;
+  if (!run.rules_file.empty()) inputs.push_back(run.rules_file);
+  return inputs;
 }
 
 // Refuses to write over a file that was given as an input.
@@ -406,8 +428,8 @@ struct PackOutputs {
 
 int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string& method, const PackOutputs& outputs) {
   apply_container(common, run);
-  check_output(outputs.json, common.catalogs);
-  for (const auto* file : {&outputs.html, &outputs.gltf, &outputs.png}) check_output(*file, common.catalogs);
+  check_output(outputs.json, inputs_of(common, run));
+  for (const auto* file : {&outputs.html, &outputs.gltf, &outputs.png}) check_output(*file, inputs_of(common, run));
   const auto cat = load_catalog(common);
   const auto result = eval::run_pack(cat, run, method);
   const std::string& out = outputs.json;
@@ -431,6 +453,11 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
                 m.fallen, m.moved,
                 std::isnan(m.pressure_fragile_contact_kg) ? "n/a" : format_number(m.pressure_fragile_contact_kg, 2).c_str());
   }
+  if (run.safety == "hard") {
+    std::string ids;
+    for (const auto& id : m.set_aside_ids) ids += (ids.empty() ? "" : ", ") + id;
+    std::printf("hard safety: %zu set aside%s\n", m.set_aside_ids.size(), ids.empty() ? "" : (" (" + ids + ")").c_str());
+  }
   if (!out.empty()) std::printf("wrote %s\n", out.c_str());
   for (const auto* file : {&outputs.html, &outputs.gltf, &outputs.png}) {
     if (!file->empty()) std::printf("wrote %s\n", file->c_str());
@@ -440,7 +467,7 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
 
 int cmd_eval(const CommonOptions& common, eval::EvalConfig config, const std::string& methods, const std::string& out) {
   apply_container(common, config.run);
-  check_output(out, common.catalogs);
+  check_output(out, inputs_of(common, config.run));
   config.methods.clear();
   std::stringstream list(methods);
   for (std::string m; std::getline(list, m, ',');) {
@@ -577,6 +604,7 @@ int main(int argc, char** argv) {
   experiment->add_option("--cell-cm", common.cell_cm, "Heightmap cell side in cm")->capture_default_str();
   experiment->add_option("--models", experiment_config.run.models_dir, "Folder of the learned methods' models")
       ->default_str(learning::default_models_dir().string());
+  add_safety_options(*experiment, experiment_config.run);
 
   learning::TrainConfig train_config;
   TrainOptions train_options;

@@ -65,8 +65,22 @@ std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, c
   return sim::make_simulator(physics, config);
 }
 
+std::unique_ptr<packing::Policy> make_run_policy(const std::string& method, const RunConfig& run) {
+  auto policy = make_policy(method, run.models_dir, run.metrics.close_distance_m);
+  if (run.safety == "none") return policy;
+  packing::SafetyOptions options = run.safety_options;
+  options.close_distance_m = run.metrics.close_distance_m;
+  return std::make_unique<packing::HardSafetyPolicy>(std::move(policy), options);
+}
+
 void RunConfig::validate() const {
   container.validate();
+  if (safety != "none" && safety != "hard") throw_usage("unknown safety mode '" + safety + "' (known: none, hard)");
+  if (safety == "hard") {
+    packing::SafetyOptions options = safety_options;
+    options.close_distance_m = metrics.close_distance_m;
+    options.validate();
+  }
   if (sequence_length == 0 || sequence_length > 100000) {
     throw_usage("sequence length " + std::to_string(sequence_length) + " must be in 1..100000");
   }
@@ -123,6 +137,7 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
     }
     s.fallen += m.fallen;
     s.moved += m.moved;
+    s.set_aside += static_cast<double>(m.set_aside_ids.size());
     if (m.unsafe_avoidable >= 0) {
       audited += 1;
       avoidable += m.unsafe_avoidable;
@@ -143,6 +158,7 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.pressure_fragile_contact_kg = s.sequences_with_fragile > 0 ? contact / static_cast<double>(s.sequences_with_fragile) : 0.0;
   s.fallen /= n;
   s.moved /= n;
+  s.set_aside /= n;
   s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
   s.settle_ms = settles > 0 ? settle_total / static_cast<double>(settles) : 0.0;
   if (audited > 0) {
@@ -157,6 +173,16 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
 namespace {
 
 json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+// In hard safety, the objects the episode ended with in the buffer for want of a safe place.
+void record_set_aside(const catalog::Catalog& catalog, const packing::PackingModel& model, const RunConfig& run,
+                      const packing::EpisodeResult& episode, packing::SequenceMetrics& metrics) {
+  if (run.safety != "hard") return;
+  const auto& state = episode.final_state;
+  for (const std::size_t slot : packing::unsafe_only_slots(model, state, run.metrics.close_distance_m)) {
+    metrics.set_aside_ids.push_back(catalog.objects()[state.buffer()[slot].object].id);
+  }
+}
 
 // Final poses of every placed object, for replay.
 json poses_json(const catalog::Catalog& catalog, const packing::PackingState& state) {
@@ -179,6 +205,11 @@ json run_config_json(const RunConfig& c) {
           {"restitution", c.physics_parameters.restitution},
           {"settle", c.physics_parameters.settle},
           {"buffer_size", c.episode.buffer_size},
+          {"safety", c.safety},
+          {"lookahead_depth", c.safety_options.lookahead_depth},
+          {"lookahead_width", c.safety_options.lookahead_width},
+          {"rules", packing::rules_json(c.rules)},
+          {"rules_file", c.rules_file},
           {"close_distance_m", c.metrics.close_distance_m},
           {"contact_tolerance_m", c.metrics.contact_tolerance_m},
           {"container", {{"width_m", c.container.width_m}, {"length_m", c.container.length_m},
@@ -198,10 +229,10 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
-  for (const auto& m : config.methods) make_policy(m, config.run.models_dir, config.run.metrics.close_distance_m);  // reject unknown names before any work
+  for (const auto& m : config.methods) make_run_policy(m, config.run);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
   const auto model = std::make_shared<packing::PackingModel>(
-      catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir);
+      catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir, config.run.rules);
   check_objects_fit(*model, config.run.subset);
 
   EvalReport report;
@@ -212,7 +243,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
   for (std::size_t w = 0; w < workers; ++w) {
-    for (const auto& m : config.methods) policies[w].push_back(make_policy(m, config.run.models_dir, config.run.metrics.close_distance_m));
+    for (const auto& m : config.methods) policies[w].push_back(make_run_policy(m, config.run));
     simulators[w] = make_simulator(config.run.physics, config.run.physics_parameters);
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
@@ -240,6 +271,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
       }
       const auto episode = packing::run_episode(*model, *sequence, *policies[w][m], *simulators[w], config.run.episode, inspect);
       rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
+      record_set_aside(catalog, *model, config.run, episode, rows[m][i]);
       if (config.audit_avoidance) {
         rows[m][i].unsafe_avoidable = audit.avoidable();
         rows[m][i].unsafe_forced = audit.forced();
@@ -277,7 +309,9 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"settle_ms", m.settle_ms},
           {"settles", m.settles},
           {"fallen", m.fallen},
-          {"moved", m.moved}};
+          {"moved", m.moved},
+          {"set_aside", m.set_aside_ids.size()},
+          {"set_aside_ids", m.set_aside_ids}};
   if (m.unsafe_avoidable >= 0) {
     j["unsafe_avoidable"] = m.unsafe_avoidable;
     j["unsafe_forced"] = m.unsafe_forced;
@@ -314,6 +348,13 @@ packing::SequenceMetrics metrics_from_json(const json& j, const std::string& sou
   }
   m.fallen = count("fallen");
   m.moved = count("moved");
+  if (j.contains("set_aside_ids")) {  // rows written before hard safety have none
+    const auto& ids = j["set_aside_ids"];
+    if (!ids.is_array() || std::any_of(ids.begin(), ids.end(), [](const json& v) { return !v.is_string(); })) {
+      throw_input(source, "field 'metrics.set_aside_ids' is not an array of ids: " + ids.dump());
+    }
+    m.set_aside_ids = ids.get<std::vector<std::string>>();
+  }
   if (j.contains("unsafe_avoidable")) {  // written by audited runs only
     m.unsafe_avoidable = count("unsafe_avoidable");
     m.unsafe_forced = count("unsafe_forced");
@@ -341,6 +382,7 @@ json report_json(const EvalReport& report) {
                        {"fallen", s.fallen},
                        {"moved", s.moved},
                        {"pressure_fragile_contact_kg", s.pressure_fragile_contact_kg},
+                       {"set_aside", s.set_aside},
                        {"sequences", rows}};
     if (report.config.run.physics != "none") methods[s.name]["settle_ms"] = s.settle_ms;
     if (!std::isnan(s.unsafe_avoidable)) {
@@ -380,6 +422,8 @@ std::string format_table(const EvalReport& report) {
     std::snprintf(line, sizeof line, " %16s %13s %18s", "unsafe avoidable", "unsafe forced", "failed forced only");
     out += line;
   }
+  const bool hard = report.config.run.safety == "hard";
+  if (hard) out += "  set aside";
   out += "\n";
   for (const auto& s : report.methods) {
     std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f", s.name.c_str(), s.compactness,
@@ -393,6 +437,10 @@ std::string format_table(const EvalReport& report) {
       std::snprintf(line, sizeof line, " %16.2f %13.2f %17.2f%%", s.unsafe_avoidable, s.unsafe_forced, 100 * s.failed_forced_only);
       out += line;
     }
+    if (hard) {
+      std::snprintf(line, sizeof line, " %10.2f", s.set_aside);
+      out += line;
+    }
     out += "\n";
   }
   return out;
@@ -400,14 +448,15 @@ std::string format_table(const EvalReport& report) {
 
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
   config.validate();
-  auto policy = make_policy(method, config.models_dir, config.metrics.close_distance_m);
+  auto policy = make_run_policy(method, config);
   auto simulator = make_simulator(config.physics, config.physics_parameters);
   auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
-                                                       config.cache_dir);
+                                                       config.cache_dir, config.rules);
   check_objects_fit(*model, config.subset);
   auto sequence = make_run_sequence(catalog, config, 0);
   auto episode = packing::run_episode(*model, sequence, *policy, *simulator, config.episode);
-  const auto metrics = packing::compute_metrics(*model, episode, config.metrics);
+  auto metrics = packing::compute_metrics(*model, episode, config.metrics);
+  record_set_aside(catalog, *model, config, episode, metrics);
   return PackResult{config, method, std::move(model), std::move(sequence), std::move(episode), metrics};
 }
 

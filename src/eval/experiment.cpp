@@ -58,7 +58,7 @@ json variants_json(const ExperimentSpec& spec) {
 // What must match for a run to resume another: everything that changes the sequences or metrics.
 json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
   const auto& k = c.run.container;
-  return {{"experiment", spec.name},
+  json out = {{"experiment", spec.name},
           {"sequences", c.sequences},
           {"seed", c.seed},
           {"sequence_length", c.run.sequence_length},
@@ -74,6 +74,14 @@ json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
                                                                {"settle", c.run.physics_parameters.settle}}},
           {"models_dir", c.run.models_dir.string()},
           {"variants", variants_json(spec)}};
+  // Recorded only when not the defaults, so that runs recorded before these existed resume.
+  if (c.run.safety != "none") {
+    out["safety"] = {{"mode", c.run.safety},
+                     {"lookahead_depth", c.run.safety_options.lookahead_depth},
+                     {"lookahead_width", c.run.safety_options.lookahead_width}};
+  }
+  if (!c.run.rules_file.empty()) out["rules"] = packing::rules_json(c.run.rules);
+  return out;
 }
 
 void check_same_run(const std::filesystem::path& file, const json& recorded, const json& wanted) {
@@ -257,7 +265,7 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
     }
   }
   // A missing model or unknown name must fail before the run folder exists, or it leaves an empty one behind.
-  for (const auto& method : spec.methods) make_policy(method, config.run.models_dir, config.run.metrics.close_distance_m);
+  for (const auto& method : spec.methods) make_run_policy(method, config.run);
   const auto start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(config.out / "sequences");
   const auto record = config.out / "experiment.json";

@@ -40,9 +40,15 @@ double convex_distance(const ConvexShape& a, const Eigen::Isometry3d& pose_a, co
   fcl::DistanceRequestd request;
   request.gjk_solver_type = fcl::GST_INDEP;
   request.enable_nearest_points = false;
-  fcl::DistanceResultd result;
-  fcl::distance(a.impl().shape.get(), ta, b.impl().shape.get(), tb, request, result);
-  return std::max(0.0, result.min_distance);
+  // FCL's GJK can stop early with a distance above the true one, and where it does depends on
+  // the order of the pair (a glue bottle 6.2 mm from a tomato came out at 13.8 mm the other
+  // way, with vertices 6.6 mm apart). Both orders, and the smaller, so distance(a, b) ==
+  // distance(b, a) and the metric and hard safety agree whatever order they ask in.
+  fcl::DistanceResultd ab, ba;
+  fcl::distance(a.impl().shape.get(), ta, b.impl().shape.get(), tb, request, ab);
+  if (ab.min_distance <= 0) return 0;
+  fcl::distance(b.impl().shape.get(), tb, a.impl().shape.get(), ta, request, ba);
+  return std::max(0.0, std::min(ab.min_distance, ba.min_distance));
 }
 
 }  // namespace opapack::geometry

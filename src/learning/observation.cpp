@@ -19,15 +19,18 @@ std::size_t cell_index(int x, int y, int ny) {
   return static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
 }
 
-/// The partner classes of an object: flags of the objects it must avoid.
-std::array<bool, kPartnerFlagCount> partner_classes(const properties::Properties& p) {
+/// The partner classes of an object: flags of the objects it must avoid by the rules that pair
+/// two properties of kPartnerFlags. Rules by category or id, and rules on other flags, have no
+/// partner map: the learned features do not see them (hard mode and the metrics do).
+std::array<bool, kPartnerFlagCount> partner_classes(const packing::PackingRules& rules, const properties::Properties& p) {
   std::array<bool, kPartnerFlagCount> out{};
-  for (const auto& rule : properties::avoidance_rules()) {
+  using Kind = packing::ObjectSelector::Kind;
+  for (const auto& rule : rules.avoid) {
+    if (rule.a.kind != Kind::kProperty || rule.b.kind != Kind::kProperty) continue;
+    const auto first = *properties::flag_from_name(rule.a.value), second = *properties::flag_from_name(rule.b.value);
     for (int f = 0; f < kPartnerFlagCount; ++f) {
       const auto flag = kPartnerFlags[static_cast<std::size_t>(f)];
-      if ((p.get(rule.first) && flag == rule.second) || (p.get(rule.second) && flag == rule.first)) {
-        out[static_cast<std::size_t>(f)] = true;
-      }
+      if ((p.get(first) && flag == second) || (p.get(second) && flag == first)) out[static_cast<std::size_t>(f)] = true;
     }
   }
   return out;
@@ -133,7 +136,7 @@ ObjectTable build_object_table(const packing::PackingModel& model, int points) {
                        {props.fragile ? 1.0f : 0.0f, props.soft ? 1.0f : 0.0f, props.sharp ? 1.0f : 0.0f,
                         static_cast<float>(props.density_level) / static_cast<float>(properties::kMaxDensityLevel),
                         static_cast<float>(object.volume_m3 * volume_scale)});
-    for (const bool partner : partner_classes(props)) table.partners.push_back(partner ? 1.0f : 0.0f);
+    for (const bool partner : partner_classes(model.rules(), props)) table.partners.push_back(partner ? 1.0f : 0.0f);
   }
   return table;
 }

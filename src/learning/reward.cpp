@@ -35,10 +35,9 @@ bool AvoidancePairs::update(const packing::PackingModel& model, const std::vecto
   std::erase_if(pairs_, [&](const auto& pair) { return is_changed(pair.first) || is_changed(pair.second); });
   for (const std::size_t i : changed_) {
     if (!placed[i].inside) continue;
-    const auto& properties = model.object(placed[i].placement.object).object->properties;
     for (std::size_t j = 0; j < placed.size(); ++j) {
       if (j == i || !placed[j].inside || (is_changed(j) && j < i)) continue;  // a changed pair is tested once
-      if (!properties::must_avoid(properties, model.object(placed[j].placement.object).object->properties)) continue;
+      if (!model.must_avoid(placed[i].placement.object, placed[j].placement.object)) continue;
       if (packing::object_distance(model, placed[i], placed[j], close_distance_m) <= close_distance_m) {
         pairs_.emplace_back(std::min(i, j), std::max(i, j));
       }

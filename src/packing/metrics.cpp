@@ -141,8 +141,7 @@ std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<
       const double distance = object_distance(model, placed[a], placed[b], close_distance_m);
       if (distance <= close_distance_m) {
         out.push_back({static_cast<int>(a), static_cast<int>(b), std::max(0.0, distance),
-                       properties::avoidance_mask(model.object(placed[a].placement.object).object->properties,
-                                                  model.object(placed[b].placement.object).object->properties)});
+                       model.avoidance_mask(placed[a].placement.object, placed[b].placement.object)});
       }
     }
   }
@@ -151,9 +150,9 @@ std::vector<ClosePair> close_pairs(const PackingModel& model, const std::vector<
 
 bool near_avoided_object(const PackingModel& model, const PlacedObject& object, const std::vector<PlacedObject>& placed,
                          double close_distance_m, std::size_t skip) {
-  const auto& properties = model.object(object.placement.object).object->properties;
+  if (!model.has_partners(object.placement.object)) return false;
   for (std::size_t j = 0; j < placed.size(); ++j) {
-    if (j == skip || !placed[j].inside || !properties::must_avoid(properties, model.object(placed[j].placement.object).object->properties)) continue;
+    if (j == skip || !placed[j].inside || !model.must_avoid(object.placement.object, placed[j].placement.object)) continue;
     if (object_distance(model, object, placed[j], close_distance_m) <= close_distance_m) return true;
   }
   return false;

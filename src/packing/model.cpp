@@ -39,8 +39,8 @@ void ContainerConfig::validate() const {
 
 PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
                            const std::vector<std::size_t>& catalog_indices, std::size_t workers,
-                           const std::filesystem::path& cache_dir)
-    : config_(config), catalog_(&catalog), indices_(catalog_indices) {
+                           const std::filesystem::path& cache_dir, PackingRules rules)
+    : config_(config), catalog_(&catalog), indices_(catalog_indices), rules_(std::move(rules)) {
   config_.validate();
   if (indices_.empty()) {
     indices_.resize(catalog.size());
@@ -78,6 +78,28 @@ PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfi
     m.volume_m3 = m.object->mass.volume_m3;
     m.weight_kg = m.object->weight_kg;
   });
+  if (rules_.avoid.size() > kMaxAvoidRules) throw_internal("PackingModel: more avoid rules than mask bits");
+  const std::size_t n = indices_.size();
+  avoid_.assign(n * n, 0);
+  has_partners_.assign(n, 0);
+  carries_nothing_.assign(n, 0);
+  // Per object, the sides of each rule it matches, so the pair loop is bit operations only.
+  std::vector<std::uint32_t> side_a(n, 0), side_b(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& object = *objects_[k].object;
+    for (std::size_t r = 0; r < rules_.avoid.size(); ++r) {
+      if (rules_.avoid[r].a.matches(object)) side_a[k] |= 1u << r;
+      if (rules_.avoid[r].b.matches(object)) side_b[k] |= 1u << r;
+    }
+    for (const auto& selector : rules_.nothing_on_top_of) carries_nothing_[k] = carries_nothing_[k] || selector.matches(object);
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) {
+      const std::uint32_t mask = (side_a[a] & side_b[b]) | (side_b[a] & side_a[b]);
+      avoid_[a * n + b] = mask;
+      if (mask != 0) has_partners_[a] = 1;
+    }
+  }
 }
 
 bool PackingModel::has(std::size_t catalog_index) const {

@@ -7,11 +7,11 @@ namespace opapack::packing {
 namespace {
 
 std::vector<float> max_top_of(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                              const std::vector<GridFootprint>& footprints, const std::function<bool(const properties::Properties&)>& keep) {
+                              const std::vector<GridFootprint>& footprints, const std::function<bool(std::size_t)>& keep) {
   const int nx = model.config().nx(), ny = model.config().ny();
   std::vector<float> map(model.config().cells(), 0.0f);
   for (std::size_t k = 0; k < placed.size(); ++k) {
-    if (!placed[k].inside || !keep(model.object(placed[k].placement.object).object->properties)) continue;
+    if (!placed[k].inside || !keep(placed[k].placement.object)) continue;
     raise_to_top(footprints[k], nx, ny, 1.0f, map.data());
   }
   return map;
@@ -34,13 +34,13 @@ void raise_to_top(const GridFootprint& f, int nx, int ny, float scale, float* ma
 
 std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                        const std::vector<GridFootprint>& footprints) {
-  return max_top_of(model, placed, footprints, [](const properties::Properties& p) { return p.fragile; });
+  return max_top_of(model, placed, footprints,
+                    [&model](std::size_t object) { return model.object(object).object->properties.fragile; });
 }
 
 std::vector<float> avoidance_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                       const std::vector<GridFootprint>& footprints, const properties::Properties& candidate) {
-  return max_top_of(model, placed, footprints,
-                    [&candidate](const properties::Properties& p) { return properties::must_avoid(candidate, p); });
+                                       const std::vector<GridFootprint>& footprints, std::size_t candidate) {
+  return max_top_of(model, placed, footprints, [&](std::size_t object) { return model.must_avoid(candidate, object); });
 }
 
 }  // namespace opapack::packing

@@ -77,9 +77,13 @@ void PackingState::set_heightmap(std::vector<float> hc) {
 }
 
 void PackingState::consume(std::size_t slot) {
-  if (slot >= buffer_.size()) throw_internal("PackingState::consume: no such buffer slot");
-  buffer_.erase(buffer_.begin() + static_cast<std::ptrdiff_t>(slot));
+  remove_from_buffer(slot);
   refill();
+}
+
+void PackingState::remove_from_buffer(std::size_t slot) {
+  if (slot >= buffer_.size()) throw_internal("PackingState: no buffer slot " + std::to_string(slot));
+  buffer_.erase(buffer_.begin() + static_cast<std::ptrdiff_t>(slot));
 }
 
 }  // namespace opapack::packing

@@ -345,7 +345,7 @@ TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   // H_G and the towel's H_D^b agree with packing's reference maps (metres there, units of H here).
   const auto planned = packing::scene_footprints(*s.model, s.state->placed());
   const auto hg = packing::fragility_heightmap(*s.model, s.state->placed(), planned);
-  const auto hd = packing::avoidance_heightmap(*s.model, s.state->placed(), planned, s.catalog.objects()[2].properties);
+  const auto hd = packing::avoidance_heightmap(*s.model, s.state->placed(), planned, 2);
   for (std::size_t k = 0; k < cells; ++k) {
     EXPECT_NEAR(o.maps[cells + k], static_cast<double>(hg[k]) / 0.10, 1e-6) << k;
     EXPECT_NEAR(o.maps[(2 + 1) * cells + k], static_cast<double>(hd[k]) / 0.10, 1e-6) << k;  // the towel avoids only the sharp class

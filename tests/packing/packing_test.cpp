@@ -10,6 +10,7 @@
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/offsets.hpp"
 #include "opapack/packing/property_maps.hpp"
+#include "opapack/packing/rules.hpp"
 #include "opapack/packing/runner.hpp"
 #include "opapack/packing/safety.hpp"
 #include "test_support.hpp"
@@ -497,18 +498,18 @@ TEST(AvoidanceAudit, ToldApartByWhetherASafePlacementExisted) {
   }
 }
 
-// Hard safety never makes a breaking placement (checked by the exact distance after every
-// step), and where the method's own choice is safe it keeps it.
-TEST(HardSafety, NeverBreaksAnAvoidancePairAndKeepsSafeChoices) {
+// Hard safety at depth 1 (the one-step mask) never makes a breaking placement (checked by the
+// exact distance after every step), and where the method's own choice is safe it keeps it.
+TEST(HardSafety, DepthOneIsTheMaskAndNeverBreaksAPair) {
   const PackingModel& model = builtin_model();
   int kept = 0, replaced = 0;
   for (const std::string method : {"minz", "dbl", "firstfit"}) {
     for (std::uint64_t seed : {21u, 22u}) {
       Rng rng(seed);
       PackingState state(model, make_sequence(model.indices(), 30, rng));
-      HardSafetyPolicy safe(make_heuristic(method), 0.01);
+      HardSafetyPolicy safe(make_heuristic(method), SafetyOptions{0.01, 1, 3});
       auto plain = make_heuristic(method);
-      EXPECT_EQ(safe.name(), method + "+hard");
+      EXPECT_EQ(safe.name(), method);
       safe.reset(model, state);
       plain->reset(model, state);
       NoPhysics physics;
@@ -533,8 +534,178 @@ TEST(HardSafety, NeverBreaksAnAvoidancePairAndKeepsSafeChoices) {
   }
   EXPECT_GT(kept, 20);
   EXPECT_GT(replaced, 0);  // the test exercised the filter
-  EXPECT_THROW(HardSafetyPolicy(nullptr, 0.01), Error);
-  EXPECT_THROW(HardSafetyPolicy(make_heuristic("minz"), 0.0), Error);
+  EXPECT_THROW(HardSafetyPolicy(nullptr, SafetyOptions{}), Error);
+  EXPECT_THROW(HardSafetyPolicy(make_heuristic("minz"), SafetyOptions{0.0, 2, 3}), Error);
+  EXPECT_THROW(HardSafetyPolicy(make_heuristic("minz"), SafetyOptions{0.01, 0, 3}), Error);
+  EXPECT_THROW(HardSafetyPolicy(make_heuristic("minz"), SafetyOptions{0.01, 2, 0}), Error);
+}
+
+// The objects of an episode are all accounted for: packed, in the buffer, or not yet seen.
+void expect_accounted(const PackingState& state, const std::string& where) {
+  std::multiset<std::size_t> seen;
+  for (const auto& p : state.placed()) seen.insert(p.placement.object);
+  for (const auto& b : state.buffer()) seen.insert(b.object);
+  for (std::size_t k = state.next_in_sequence(); k < state.sequence().size(); ++k) seen.insert(state.sequence()[k]);
+  EXPECT_EQ(seen, std::multiset<std::size_t>(state.sequence().begin(), state.sequence().end())) << where;
+}
+
+// Hard safety with lookahead, on random sequences, methods, depths and widths: the metric (in
+// its own pair order) never finds an avoided pair close, every object is accounted for, and the
+// episode only ends when no buffered object has a safe candidate; those with an unsafe one are
+// the objects set aside.
+TEST(HardSafety, RandomScenesNeverBreakAPairAndAccountForEveryObject) {
+  const PackingModel& model = builtin_model();
+  const std::vector<std::string> methods = {"minz", "dbl", "hm", "firstfit"};
+  int set_aside = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Rng rng(Rng::derive_seed(1616, seed));
+    const std::string method = methods[rng.uniform_index(methods.size())];
+    const SafetyOptions options{0.01, 1 + static_cast<int>(rng.uniform_index(3)), 1 + static_cast<int>(rng.uniform_index(3))};
+    const std::string where = method + " seed " + std::to_string(seed) + " depth " + std::to_string(options.lookahead_depth) +
+                              " width " + std::to_string(options.lookahead_width);
+    HardSafetyPolicy safe(make_heuristic(method), options);
+    NoPhysics physics;
+    const auto episode = run_episode(model, make_sequence(model.indices(), 60, rng), safe, physics);
+    for (const auto& pair : close_pairs(model, episode.final_state.placed(), 0.01)) EXPECT_EQ(pair.avoidance_mask, 0u) << where;
+    expect_accounted(episode.final_state, where);
+    const auto aside = unsafe_only_slots(model, episode.final_state, 0.01);
+    set_aside += static_cast<int>(aside.size());
+    std::vector<Placement> candidates;
+    for (std::size_t slot = 0; slot < episode.final_state.buffer().size(); ++slot) {
+      generate_candidates(model, episode.final_state, episode.final_state.buffer()[slot].object, candidates);
+      for (const auto& c : candidates) EXPECT_TRUE(breaks_avoidance(model, episode.final_state, c, 0.01 + 1e-5)) << where;
+      EXPECT_EQ(std::find(aside.begin(), aside.end(), slot) != aside.end(), !candidates.empty()) << where;
+    }
+  }
+  EXPECT_GT(set_aside, 0);  // the sequences ran into dead ends, so putting aside was exercised
+}
+
+// At depth 1 the search is the one-step mask: the method's best choice among the safe ones, for
+// every decision of an episode. Deeper, a choice is still one of the method's safe choices.
+TEST(HardSafety, LookaheadAtDepthOneEqualsTheMask) {
+  const PackingModel& model = builtin_model();
+  for (const int width : {1, 3}) {
+    Rng rng(42);
+    PackingState state(model, make_sequence(model.indices(), 40, rng));
+    HardSafetyPolicy depth_one(make_heuristic("minz"), SafetyOptions{0.01, 1, width});
+    HardSafetyPolicy deeper(make_heuristic("minz"), SafetyOptions{0.01, 3, width});
+    auto plain = make_heuristic("minz");
+    depth_one.reset(model, state);
+    deeper.reset(model, state);
+    plain->reset(model, state);
+    std::vector<ScoredChoice> mask;
+    NoPhysics physics;
+    while (!state.buffer().empty()) {
+      plain->rank(model, state, 8, [&](std::size_t, const Placement& p) { return is_safe_placement(model, state, p, 0.01); }, mask);
+      const Decision d = depth_one.decide(model, state);
+      const Decision ahead = deeper.decide(model, state);
+      ASSERT_EQ(d.status == DecisionStatus::kPlace, !mask.empty());
+      ASSERT_EQ(ahead.status, d.status);
+      if (mask.empty()) break;
+      EXPECT_EQ(d.placement, mask.front().placement);
+      EXPECT_EQ(d.buffer_slot, mask.front().buffer_slot);
+      if (width == 3) {
+        EXPECT_TRUE(std::any_of(mask.begin(), mask.begin() + std::min<std::ptrdiff_t>(3, static_cast<std::ptrdiff_t>(mask.size())),
+                                [&](const ScoredChoice& c) { return c.placement == ahead.placement; }));
+      }
+      physics.place(model, state, d.placement);
+      state.consume(d.buffer_slot);
+    }
+  }
+}
+
+// The user's rules drive the metric and hard safety: a towel beside a bottle of bleach is a
+// close avoidance pair only under a soft/household_chemical rule, and with "nothing on top of
+// fragile" and a load limit, hard safety stacks nothing on a glass, nor over the limit.
+TEST(Rules, DriveTheMetricAndHardSafety) {
+  properties::Properties towel, bleach, glass;
+  towel.soft = true;
+  bleach.household_chemical = true;
+  glass.fragile = true;
+  catalog::Catalog c;
+  c.add(test::box_object("towel", {0.04, 0.04, 0.02}, towel));
+  c.add(test::box_object("bleach", {0.04, 0.04, 0.06}, bleach));
+  c.add(test::box_object("glass", {0.06, 0.06, 0.03}, glass));
+  c.add(test::box_object("brick", {0.06, 0.06, 0.03}, {}));
+  const ContainerConfig container{0.1, 0.1, 0.1, 0.01};
+  const PackingModel plain(c, container);
+  PackingRules rules = parse_rules(nlohmann::json::parse(R"({"format": "opapack-rules", "version": 1,
+      "avoid": [{"a": {"property": "soft"}, "b": {"property": "household_chemical"}}],
+      "nothing_on_top_of": [{"id": "glass"}]})"), "rules.json");
+  ASSERT_EQ(rules.avoid.size(), 5u);  // the four defaults and the new pair
+  EXPECT_EQ(rules.avoid.back().name, "soft_household_chemical");
+  const PackingModel ruled(c, container, {}, 0, {}, rules);
+  EXPECT_FALSE(plain.must_avoid(0, 1));
+  EXPECT_TRUE(ruled.must_avoid(0, 1));
+  EXPECT_EQ(ruled.avoidance_mask(1, 0), 1u << 4);
+  EXPECT_TRUE(ruled.carries_nothing(2));
+  EXPECT_FALSE(ruled.carries_nothing(3));
+  for (const PackingModel* model : {&plain, &ruled}) {
+    PackingState state(*model, {});
+    state.apply(*model, {0, 0, 0, 0, 0.0f});
+    state.apply(*model, {1, 0, 4, 0, 0.0f});  // touching the towel
+    EpisodeResult episode{state, {}, {}, {}, 0, 0, std::nullopt, false};
+    EXPECT_EQ(compute_metrics(*model, episode).avoidance_ok, model == &plain);
+  }
+  // Hard safety under the rules: the brick may go on the floor beside the glass, never on it.
+  PackingState state(ruled, {2, 3, 3, 3, 3}, 5);
+  state.apply(ruled, {2, 0, 0, 0, 0.0f});
+  state.remove_from_buffer(0);
+  const auto on_glass = Placement{3, 0, 0, 0, 0.03f};
+  ASSERT_TRUE(state.is_valid(ruled, on_glass));
+  EXPECT_FALSE(is_safe_placement(ruled, state, on_glass, 0.01));
+  EXPECT_TRUE(is_safe_placement(plain, state, on_glass, 0.01));
+  // A load limit: the brick (6 x 6 x 3 cm at density level 2) is too heavy for a 0.01 kg limit.
+  PackingRules limit = default_rules();
+  limit.max_fragile_load_kg = 0.01;
+  const PackingModel limited(c, container, {}, 0, {}, limit);
+  EXPECT_FALSE(is_safe_placement(limited, state, on_glass, 0.01));
+  limit.max_fragile_load_kg = 100.0;
+  const PackingModel generous(c, container, {}, 0, {}, limit);
+  EXPECT_TRUE(is_safe_placement(generous, state, on_glass, 0.01));
+  HardSafetyPolicy safe(make_heuristic("minz"), SafetyOptions{0.01, 2, 3});
+  NoPhysics physics;
+  const auto episode = run_episode(ruled, {2, 3, 3, 3}, safe, physics, EpisodeConfig{1});
+  const auto graph = scene_support_graph(ruled, episode.final_state.placed(), 0.001);
+  EXPECT_EQ(graph.load_kg[0], 0.0);  // the glass, placed first, carries nothing
+  EXPECT_GE(episode.final_state.placed().size(), 2u);
+}
+
+// A rules file with a mistake is a one-line error naming the file, the field and the value.
+TEST(Rules, BadFilesNameTheFieldAndValue) {
+  const auto error_of = [](const std::string& text) {
+    try {
+      parse_rules(nlohmann::json::parse(text), "my_rules.json");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = R"({"format": "opapack-rules", "version": 1, )";
+  EXPECT_EQ(error_of(head + R"("avoid": [{"a": {"property": "sofft"}, "b": {"property": "edible"}}]})"),
+            "my_rules.json: field 'avoid[0].a.property': unknown property 'sofft' (known: soft, sharp, fragile, medicine, "
+            "edible, household_chemical, ignition, flammable)");
+  EXPECT_NE(error_of(head + R"("avoid": [{"a": {"property": "soft"}}]})").find("field 'avoid[0]'"), std::string::npos);
+  EXPECT_NE(error_of(head + R"("avoid": [{"a": {"colour": "red"}, "b": {"id": "x"}}]})").find("unknown selector 'colour'"),
+            std::string::npos);
+  EXPECT_EQ(error_of(head + R"("max_fragile_load_kg": -1})"),
+            "my_rules.json: field 'max_fragile_load_kg' must be a number >= 0 (kg), not -1");
+  EXPECT_NE(error_of(R"({"format": "opapack-rules", "version": 2})").find("field 'version' is 2"), std::string::npos);
+  EXPECT_NE(error_of(head + R"("avoids": []})").find("unknown field 'avoids'"), std::string::npos);
+  EXPECT_NE(error_of(head + R"("nothing_on_top_of": [{"id": ""}]})").find("nothing_on_top_of[0].id"), std::string::npos);
+  // The file format reads back to the same rules.
+  PackingRules rules = default_rules();
+  rules.max_fragile_load_kg = 1.5;
+  rules.nothing_on_top_of.push_back({ObjectSelector::Kind::kCategory, "egg_box"});
+  const PackingRules back = parse_rules(rules_json(rules), "round trip");
+  ASSERT_EQ(back.avoid.size(), rules.avoid.size());
+  for (std::size_t r = 0; r < rules.avoid.size(); ++r) {
+    EXPECT_EQ(back.avoid[r].a, rules.avoid[r].a);
+    EXPECT_EQ(back.avoid[r].b, rules.avoid[r].b);
+  }
+  EXPECT_EQ(back.max_fragile_load_kg, rules.max_fragile_load_kg);
+  EXPECT_EQ(back.nothing_on_top_of, rules.nothing_on_top_of);
 }
 
 // On real packings, the close-pair test agrees with brute force over dense surface samples
@@ -608,6 +779,8 @@ TEST(PropertyMaps, FragilityAndAvoidanceHeights) {
   catalog::Catalog c;
   c.add(test::box_object("glass", {0.02, 0.02, 0.05}, glass));
   c.add(test::box_object("knife", {0.03, 0.02, 0.01}, knife));
+  c.add(test::box_object("bread", {0.03, 0.03, 0.03}, bread));
+  c.add(test::box_object("plain", {0.03, 0.03, 0.03}, {}));
   const PackingModel model(c, ContainerConfig{0.1, 0.1, 0.1, 0.01});
   PackingState state(model, {});
   const int og = find_orientation(model, 0, 2, 2, 0.05), ok = find_orientation(model, 1, 3, 2, 0.01);
@@ -617,14 +790,14 @@ TEST(PropertyMaps, FragilityAndAvoidanceHeights) {
   state.apply(model, {1, ok, 5, 5, 0.0f});
   const auto footprints = scene_footprints(model, state.placed());
   const auto hg = fragility_heightmap(model, state.placed(), footprints);
-  const auto hd = avoidance_heightmap(model, state.placed(), footprints, bread);
+  const auto hd = avoidance_heightmap(model, state.placed(), footprints, 2);  // for the bread
   const int ny = model.config().ny();
   EXPECT_NEAR(hg[0], 0.05, 1e-6);
   EXPECT_NEAR(hg[static_cast<std::size_t>(1 * ny + 1)], 0.05, 1e-6);
   EXPECT_EQ(hg[static_cast<std::size_t>(5 * ny + 5)], 0.0f);
   EXPECT_NEAR(hd[static_cast<std::size_t>(5 * ny + 5)], 0.01, 1e-6);  // the knife, for a soft candidate
   EXPECT_EQ(hd[0], 0.0f);                                              // the glass is no threat to bread
-  EXPECT_EQ(avoidance_heightmap(model, state.placed(), footprints, properties::Properties{}), std::vector<float>(model.config().cells(), 0.0f));
+  EXPECT_EQ(avoidance_heightmap(model, state.placed(), footprints, 3), std::vector<float>(model.config().cells(), 0.0f));
 }
 
 }  // namespace

@@ -105,10 +105,8 @@ TEST_P(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {
   // So do the property maps the learned policy sees.
   const auto settled = packing::scene_footprints(model, physical.placed());
   const auto plan = packing::scene_footprints(model, planned.placed());
-  properties::Properties soft;
-  soft.soft = true;
-  EXPECT_EQ(packing::avoidance_heightmap(model, physical.placed(), settled, soft),
-            packing::avoidance_heightmap(model, planned.placed(), plan, soft));
+  EXPECT_EQ(packing::avoidance_heightmap(model, physical.placed(), settled, 0),
+            packing::avoidance_heightmap(model, planned.placed(), plan, 0));
   EXPECT_EQ(packing::fragility_heightmap(model, physical.placed(), settled), std::vector<float>(model.config().cells(), 0.0f));
 }
 

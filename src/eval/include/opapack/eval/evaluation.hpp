@@ -16,6 +16,8 @@
 
 #include "opapack/catalog/catalog.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/packing/rules.hpp"
+#include "opapack/packing/safety.hpp"
 
 namespace opapack::eval {
 
@@ -55,9 +57,20 @@ struct RunConfig {
   std::filesystem::path cache_dir;
   /// Where the learned methods' models are (learning::default_models_dir() by default).
   std::filesystem::path models_dir;
+  /// "none": each method alone; "hard": packing::HardSafetyPolicy around each method, with
+  /// `safety_options` (their close distance is the metric's).
+  std::string safety = "none";
+  packing::SafetyOptions safety_options;
+  /// The avoidance and load rules of the metrics, the property maps and hard safety.
+  packing::PackingRules rules = packing::default_rules();
+  std::string rules_file;  ///< where `rules` came from, for reports; empty for the defaults
   /// @throws Error(kUsage) naming the field and value when out of range.
   void validate() const;
 };
+
+/// A fresh policy for `method` in a run: make_policy, wrapped for hard safety when
+/// `run.safety` is "hard". @throws as make_policy.
+std::unique_ptr<packing::Policy> make_run_policy(const std::string& method, const RunConfig& run);
 
 struct EvalConfig {
   RunConfig run;
@@ -90,6 +103,7 @@ struct MethodSummary {
   double unsafe_avoidable = std::numeric_limits<double>::quiet_NaN();
   double unsafe_forced = std::numeric_limits<double>::quiet_NaN();
   double failed_forced_only = std::numeric_limits<double>::quiet_NaN();
+  double set_aside = 0;  ///< mean objects per sequence put aside by hard safety
   std::vector<packing::SequenceMetrics> per_sequence;
   std::vector<nlohmann::json> settled_poses;  ///< per sequence, in physics mode: every object's final pose
 };

@@ -30,7 +30,7 @@ class ConvexShape {
 };
 
 /// Separation between two convex solids at the given poses (shape frame -> world), metres;
-/// 0 when they touch or overlap.
+/// 0 when they touch or overlap. Symmetric: the smaller of FCL's GJK in both orders.
 double convex_distance(const ConvexShape& a, const Eigen::Isometry3d& pose_a, const ConvexShape& b,
                        const Eigen::Isometry3d& pose_b);
 

@@ -10,7 +10,8 @@
 ///  - maps [kMaps, nx, ny]: H_C, H_G (highest packed fragile object), then one map per partner
 ///    class (kPartnerFlags: highest packed object with that flag). The avoidance map of buffered
 ///    object b is H_D^b = max over the classes b must avoid (its `partners` row) of those maps;
-///    this equals the definition because must_avoid() is an OR over rules.
+///    this equals the definition because avoidance is an OR over rules. Partners come from the
+///    model's rules that pair two of these flags; category and id rules have no map.
 ///  - per buffer slot (rows beyond the buffered objects are zero): the catalog object, whether
 ///    any placement fits, and a fit summary [kSummary]: fits, lowest placement height / H,
 ///    smallest heightmap increase / object volume / 4, share of orientations that fit,

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "opapack/packing/runner.hpp"
@@ -57,7 +58,7 @@ std::vector<int> load_receivers(const SupportGraph& graph, int b);
 struct ClosePair {
   int a = 0, b = 0;            ///< indices into the placed objects
   double distance_m = 0;
-  unsigned avoidance_mask = 0; ///< bit r set when avoidance rule r relates them
+  std::uint32_t avoidance_mask = 0;  ///< bit r set when rule r of the model's rules().avoid relates them
 };
 
 /// Distance between two placed objects' convex parts, metres (0 when they touch or overlap), or
@@ -124,6 +125,9 @@ struct SequenceMetrics {
   /// avoidance pair although a safe one existed, and those that had no safe option.
   int unsafe_avoidable = -1;
   int unsafe_forced = -1;
+  /// Hard safety: objects left in the buffer at the end that had a valid placement but no safe
+  /// one (unsafe_only_slots), by catalog id; always empty without hard safety.
+  std::vector<std::string> set_aside_ids;
 };
 
 /// Grid footprints of the placed objects where they are: each object's settled maps when a

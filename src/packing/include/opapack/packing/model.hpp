@@ -4,6 +4,7 @@
 /// orientations with heightmaps at the container's cell size and its convex part shapes.
 /// Built once, then shared read-only by every episode and thread.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "opapack/catalog/catalog.hpp"
 #include "opapack/geometry/distance.hpp"
 #include "opapack/packing/container.hpp"
+#include "opapack/packing/rules.hpp"
 
 namespace opapack::packing {
 
@@ -44,12 +46,13 @@ class PackingModel {
  public:
   /// Builds the model for the objects at `catalog_indices` (all objects when empty), using
   /// `workers` threads (0: one per core). With a `cache_dir`, orientation maps are read from and
-  /// written to the cache there (see catalog/orientation_cache.hpp). Keeps a reference to
+  /// written to the cache there (see catalog/orientation_cache.hpp). `rules` decide which
+  /// objects must be kept apart and which carry no or a limited load. Keeps a reference to
   /// `catalog`, which must outlive it.
   /// @throws Error(kUsage) for an invalid container.
   PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
                const std::vector<std::size_t>& catalog_indices = {}, std::size_t workers = 0,
-               const std::filesystem::path& cache_dir = {});
+               const std::filesystem::path& cache_dir = {}, PackingRules rules = default_rules());
 
   const ContainerConfig& config() const { return config_; }
   const catalog::Catalog& catalog() const { return *catalog_; }
@@ -59,12 +62,27 @@ class PackingModel {
   /// Catalog indices the model holds, in increasing order.
   const std::vector<std::size_t>& indices() const { return indices_; }
 
+  const PackingRules& rules() const { return rules_; }
+  /// Bit r set when rule r of rules().avoid relates catalog objects a and b; symmetric. Two
+  /// placements of one catalog object relate when the object matches both sides of a rule.
+  std::uint32_t avoidance_mask(std::size_t a, std::size_t b) const {
+    return avoid_[static_cast<std::size_t>(slot_[a]) * indices_.size() + static_cast<std::size_t>(slot_[b])];
+  }
+  bool must_avoid(std::size_t a, std::size_t b) const { return avoidance_mask(a, b) != 0; }
+  /// Whether catalog object a must be kept apart from some object of the model.
+  bool has_partners(std::size_t a) const { return has_partners_[static_cast<std::size_t>(slot_[a])] != 0; }
+  /// Whether nothing may rest on catalog object a (rules().nothing_on_top_of).
+  bool carries_nothing(std::size_t a) const { return carries_nothing_[static_cast<std::size_t>(slot_[a])] != 0; }
+
  private:
   ContainerConfig config_;
   const catalog::Catalog* catalog_;
   std::vector<std::size_t> indices_;
   std::vector<int> slot_;  ///< catalog index -> position in objects_, or -1
   std::vector<ObjectModel> objects_;
+  PackingRules rules_;
+  std::vector<std::uint32_t> avoid_;  ///< [slot a * objects + slot b]
+  std::vector<char> has_partners_, carries_nothing_;  ///< per slot
 };
 
 }  // namespace opapack::packing

@@ -20,9 +20,9 @@ void raise_to_top(const GridFootprint& footprint, int nx, int ny, float scale, f
 std::vector<float> fragility_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
                                        const std::vector<GridFootprint>& footprints);
 
-/// H_D^b: per cell, the highest top of a packed object in an avoidance relation with an object
-/// whose properties are `candidate`.
+/// H_D^b: per cell, the highest top of a packed object that catalog object `candidate` must
+/// avoid by the model's rules.
 std::vector<float> avoidance_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed,
-                                       const std::vector<GridFootprint>& footprints, const properties::Properties& candidate);
+                                       const std::vector<GridFootprint>& footprints, std::size_t candidate);
 
 }  // namespace opapack::packing

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Hard avoidance for any method: a policy that takes its method's best choice among those that
-/// keep every avoidance pair apart (the first brick of `--safety hard`; issue 16).
+/// Hard safety for any method (`--safety hard`): a policy that only makes placements that keep
+/// every avoidance pair apart, looks a few placements ahead over the visible buffer so that the
+/// buffer keeps safe places, and leaves an object with no safe place in the buffer (put aside).
 
 #include <memory>
 #include <string>
@@ -11,27 +12,65 @@
 
 namespace opapack::packing {
 
-/// Wraps a policy so that it never makes a placement that brings an object within
-/// `close_distance_m` (metres) of a packed object it must avoid, by the exact convex-part
-/// distance of the avoidance metric (breaks_avoidance). It decides by the wrapped policy's own
-/// ranking (Policy::rank) with that test as the filter: when the wrapped policy's choice is
-/// safe it is the choice; otherwise the best safe one; kNoPlacement when no buffered object has
-/// a safe valid placement. Named "<method>+hard" in reports.
+struct SafetyOptions {
+  double close_distance_m = 0.01;  ///< d_close, metres: no avoided pair may come this close
+  /// Placements the search looks at per branch, the choice included: 1 is the one-step mask
+  /// (the method's best safe choice); d > 1 rates each of the method's best `width` safe
+  /// choices by how many buffered objects keep a safe place over the d - 1 placements after it.
+  int lookahead_depth = 2;
+  int lookahead_width = 3;  ///< safe choices tried per search node, best first by the method
+  /// @throws Error(kUsage) naming the field and value when out of range (depth 1..4, width
+  /// 1..16, close distance positive and finite).
+  void validate() const;
+};
+
+/// Whether `placement`, made in `state`, is safe: it brings its object within d_close (plus
+/// 10 um, against rounding) of no packed object it must avoid (breaks_avoidance, by the exact
+/// convex-part distance of the metric), and it puts no weight on an object the model's rules protect from loads
+/// (PackingModel::rules(): "nothing on top of", and the fragile load limit counting the load
+/// it passes down through the objects it rests on).
+bool is_safe_placement(const PackingModel& model, const PackingState& state, const Placement& placement,
+                       double close_distance_m);
+
+/// Buffered objects (buffer slots) that have a valid candidate placement (generate_candidates)
+/// but no safe one: at the end of a hard-mode episode, the objects put aside for safety rather
+/// than for want of room.
+std::vector<std::size_t> unsafe_only_slots(const PackingModel& model, const PackingState& state, double close_distance_m);
+
+/// Wraps a policy so that it never makes an unsafe placement (is_safe_placement). It decides by
+/// the wrapped policy's own ranking (Policy::rank) with safety as the filter. At depth 1 the
+/// choice is the wrapped policy's best safe choice. Deeper, each of its best `width` safe
+/// choices is tried on a copy of the state, followed by the best `width` safe choices after it
+/// (depth - 1 placements in all), and rated by the number of buffered objects with a safe
+/// candidate placement after each placement of the path, summed along the best path; the
+/// highest rating wins, ties going to the wrapped policy's order. The search plans over the
+/// visible buffer only: it assumes nothing about objects not yet seen (no refill on the path).
+/// kNoPlacement when no buffered object has a safe placement: the objects left in the buffer
+/// are put aside. Its name is the wrapped policy's; reports record the safety mode.
 class HardSafetyPolicy final : public Policy {
  public:
-  /// @throws Error(kUsage) when `inner` is null or close_distance_m is not positive and finite.
-  HardSafetyPolicy(std::unique_ptr<Policy> inner, double close_distance_m);
+  /// @throws Error(kUsage) when `inner` is null or the options are out of range.
+  HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOptions& options);
   std::string name() const override;
   void reset(const PackingModel& model, const PackingState& state) override;
   Decision decide(const PackingModel& model, const PackingState& state) override;
-  /// The wrapped policy's ranking among the safe choices that `admissible` also accepts.
+  /// The wrapped policy's ranking among the safe choices that `admissible` also accepts (no
+  /// lookahead: a ranking is one step).
   void rank(const PackingModel& model, const PackingState& state, std::size_t count, const ChoiceFilter& admissible,
             std::vector<ScoredChoice>& out) override;
 
  private:
+  /// Rating of `state`, reached by a placement at search level `level` - 1, with `plies`
+  /// placements left to look at (the one that reached it included), as described above.
+  int rate(const PackingModel& model, const PackingState& state, int plies, std::size_t level);
+  int objects_with_safe_place(const PackingModel& model, const PackingState& state);
+  /// The search's state at `level`, set to a copy of `from`.
+  PackingState& scratch_state(std::size_t level, const PackingState& from);
   std::unique_ptr<Policy> inner_;
-  double close_distance_m_;
-  std::vector<ScoredChoice> ranked_;
+  SafetyOptions options_;
+  std::vector<std::vector<ScoredChoice>> ranked_;  ///< per search level, reused
+  std::vector<PackingState> states_;               ///< per search level, reused
+  std::vector<Placement> candidates_;
 };
 
 }  // namespace opapack::packing

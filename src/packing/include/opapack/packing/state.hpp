@@ -83,6 +83,9 @@ class PackingState {
   void set_heightmap(std::vector<float> hc);
   /// Removes buffer entry `slot` (placed) and appends the next object of the sequence.
   void consume(std::size_t slot);
+  /// Removes buffer entry `slot` without taking the next object of the sequence in: a search
+  /// that plans over the visible buffer only.
+  void remove_from_buffer(std::size_t slot);
 
  private:
   void refill();
