@@ -20,6 +20,7 @@
 #include "opapack/learning/policy.hpp"
 #include "opapack/packing/candidates.hpp"
 #include "opapack/packing/policy.hpp"
+#include "opapack/packing/safety.hpp"
 
 namespace opapack::learning {
 namespace {
@@ -88,6 +89,62 @@ void BM_OpaDecisionCold(benchmark::State& state) { opa_decision(state, true); }
 void BM_OpaDecisionWarm(benchmark::State& state) { opa_decision(state, false); }
 BENCHMARK(BM_OpaDecisionCold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpaDecisionWarm)->Unit(benchmark::kMillisecond);
+
+// Forwards to a policy and counts its rankings: the search's work per decision.
+class CountingPolicy final : public packing::Policy {
+ public:
+  explicit CountingPolicy(std::unique_ptr<packing::Policy> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  void reset(const packing::PackingModel& m, const packing::PackingState& s) override { inner_->reset(m, s); }
+  packing::Decision decide(const packing::PackingModel& m, const packing::PackingState& s) override { return inner_->decide(m, s); }
+  void rank(const packing::PackingModel& m, const packing::PackingState& s, std::size_t count, const packing::ChoiceFilter& f,
+            std::vector<packing::ScoredChoice>& out) override {
+    ++ranks;
+    inner_->rank(m, s, count, f, out);
+  }
+  long ranks = 0;
+
+ private:
+  std::unique_ptr<packing::Policy> inner_;
+};
+
+// One --safety hard decision of the shipped opa (a freshly initialised one when models/ has
+// none) per lookahead depth (the argument; width 3), on a box after 15 hm placements (about half
+// of what fits) with a buffer of 10: the search ranks and tries choices on copies of the state, and counts the
+// buffered objects that keep a safe place. Target (issue 16): at most 20 ms at the default
+// depth on one core.
+void BM_HardSafetyDecision(benchmark::State& state) {
+  set_compute_threads(1);
+  torch::manual_seed(bench::kSeed);
+  const auto& model = builtin_model();
+  const packing::PackingState filled = partly_filled(15, bench::kSeed);
+  const auto shipped = model_path(default_models_dir(), "opa");
+  const auto model_file = std::filesystem::exists(shipped)
+                              ? shipped
+                              : std::filesystem::temp_directory_path() / ("opapack_bench_hard_" + std::to_string(getpid()) + ".pt");
+  if (model_file != shipped) {
+    OpaNet net(NetConfig{}, model.config().nx(), model.config().ny());
+    save_model(net, {{"method", "opa"}}, model_file);
+  }
+  packing::SafetyOptions options;
+  options.lookahead_depth = static_cast<int>(state.range(0));
+  auto counting = std::make_unique<CountingPolicy>(load_policy(model_file, "opa"));
+  const CountingPolicy* counter = counting.get();
+  packing::HardSafetyPolicy policy(std::move(counting), options);
+  if (model_file != shipped) std::filesystem::remove(model_file);
+  policy.reset(model, filled);
+  packing::Decision decision;
+  for (auto _ : state) {
+    decision = policy.decide(model, filled);
+    benchmark::DoNotOptimize(decision);
+  }
+  state.counters["placed"] = static_cast<double>(filled.placed().size());
+  state.counters["buffered"] = static_cast<double>(filled.buffer().size());
+  state.counters["ranks"] = static_cast<double>(counter->ranks) / static_cast<double>(state.iterations() + 1);
+  state.SetLabel(std::string(model_file == shipped ? "shipped opa" : "untrained opa") + ", depth " +
+                 std::to_string(options.lookahead_depth) + ", width 3, 1 thread");
+}
+BENCHMARK(BM_HardSafetyDecision)->DenseRange(1, 3)->Unit(benchmark::kMillisecond);
 
 // The network alone at the issue's worst case: 10 objects and 500 candidates.
 void BM_OpaForward500(benchmark::State& state) {

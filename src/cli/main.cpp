@@ -79,6 +79,10 @@ void add_safety_options(CLI::App& app, eval::RunConfig& run) {
       ->capture_default_str();
   app.add_option("--lookahead-width", run.safety_options.lookahead_width, "Hard safety: safe choices tried per search node, 1..16")
       ->capture_default_str();
+  app.add_option("--safety-margin-cm", run.safety_options.margin_m,
+                 "Hard safety: distance kept beyond d_close when planning, in cm (settling closes planned gaps)")
+      ->transform(centimetres_to_metres, "", "")
+      ->default_str("0");
   app.add_option("--rules", run.rules_file, "Rules file (JSON, docs/cli.md): avoidance pairs and load limits, added to or replacing the defaults");
 }
 

@@ -179,7 +179,7 @@ void record_set_aside(const catalog::Catalog& catalog, const packing::PackingMod
                       const packing::EpisodeResult& episode, packing::SequenceMetrics& metrics) {
   if (run.safety != "hard") return;
   const auto& state = episode.final_state;
-  for (const std::size_t slot : packing::unsafe_only_slots(model, state, run.metrics.close_distance_m)) {
+  for (const std::size_t slot : packing::unsafe_only_slots(model, state, run.metrics.close_distance_m + run.safety_options.margin_m)) {
     metrics.set_aside_ids.push_back(catalog.objects()[state.buffer()[slot].object].id);
   }
 }
@@ -208,6 +208,7 @@ json run_config_json(const RunConfig& c) {
           {"safety", c.safety},
           {"lookahead_depth", c.safety_options.lookahead_depth},
           {"lookahead_width", c.safety_options.lookahead_width},
+          {"safety_margin_m", c.safety_options.margin_m},
           {"rules", packing::rules_json(c.rules)},
           {"rules_file", c.rules_file},
           {"close_distance_m", c.metrics.close_distance_m},

@@ -78,7 +78,8 @@ json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
   if (c.run.safety != "none") {
     out["safety"] = {{"mode", c.run.safety},
                      {"lookahead_depth", c.run.safety_options.lookahead_depth},
-                     {"lookahead_width", c.run.safety_options.lookahead_width}};
+                     {"lookahead_width", c.run.safety_options.lookahead_width},
+                     {"margin_m", c.run.safety_options.margin_m}};
   }
   if (!c.run.rules_file.empty()) out["rules"] = packing::rules_json(c.run.rules);
   return out;

@@ -80,6 +80,9 @@ void SafetyOptions::validate() const {
   if (!std::isfinite(close_distance_m) || close_distance_m <= 0) {
     throw_usage("hard safety: close distance " + std::to_string(close_distance_m) + " m must be positive");
   }
+  if (!(margin_m >= 0 && margin_m <= 0.1)) {
+    throw_usage("hard safety: margin " + std::to_string(margin_m) + " m must be in 0..0.1 m");
+  }
   if (lookahead_depth < 1 || lookahead_depth > 4) {
     throw_usage("lookahead depth " + std::to_string(lookahead_depth) + " must be in 1..4");
   }
@@ -119,25 +122,43 @@ HardSafetyPolicy::HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOp
 
 std::string HardSafetyPolicy::name() const { return inner_->name(); }
 
-void HardSafetyPolicy::reset(const PackingModel& model, const PackingState& state) { inner_->reset(model, state); }
+void HardSafetyPolicy::reset(const PackingModel& model, const PackingState& state) {
+  inner_->reset(model, state);
+  witnesses_.clear();
+}
 
 void HardSafetyPolicy::rank(const PackingModel& model, const PackingState& state, std::size_t count, const ChoiceFilter& admissible,
                             std::vector<ScoredChoice>& out) {
   inner_->rank(model, state, count,
                [&](std::size_t slot, const Placement& placement) {
-                 return admissible(slot, placement) && is_safe_placement(model, state, placement, options_.close_distance_m);
+                 return admissible(slot, placement) && is_safe_placement(model, state, placement, options_.planning_distance_m());
                },
                out);
 }
 
 int HardSafetyPolicy::objects_with_safe_place(const PackingModel& model, const PackingState& state) {
+  const double distance = options_.planning_distance_m();
   int count = 0;
   for (const auto& entry : state.buffer()) {
+    // The safe place found last time for this object, in any state of the search, if it is
+    // still valid and safe here: most placements leave most objects' safe places alone, and
+    // this skips the candidate search for them.
+    auto witness = std::find_if(witnesses_.begin(), witnesses_.end(), [&](const auto& w) { return w.first == entry.serial; });
+    if (witness != witnesses_.end() && state.is_valid(model, witness->second) &&
+        is_safe_placement(model, state, witness->second, distance)) {
+      ++count;
+      continue;
+    }
     generate_candidates(model, state, entry.object, candidates_);
-    count += std::any_of(candidates_.begin(), candidates_.end(),
-                         [&](const Placement& p) { return is_safe_placement(model, state, p, options_.close_distance_m); })
-                 ? 1
-                 : 0;
+    const auto safe = std::find_if(candidates_.begin(), candidates_.end(),
+                                   [&](const Placement& p) { return is_safe_placement(model, state, p, distance); });
+    if (safe == candidates_.end()) continue;
+    ++count;
+    if (witness != witnesses_.end()) {
+      witness->second = *safe;
+    } else {
+      witnesses_.emplace_back(entry.serial, *safe);
+    }
   }
   return count;
 }
@@ -173,6 +194,9 @@ PackingState& HardSafetyPolicy::scratch_state(std::size_t level, const PackingSt
 
 Decision HardSafetyPolicy::decide(const PackingModel& model, const PackingState& state) {
   const std::size_t width = options_.lookahead_depth == 1 ? 1 : static_cast<std::size_t>(options_.lookahead_width);
+  std::erase_if(witnesses_, [&](const auto& w) {
+    return std::none_of(state.buffer().begin(), state.buffer().end(), [&](const BufferEntry& e) { return e.serial == w.first; });
+  });
   auto& root = ranked_[0];
   rank(model, state, width, admit_all(), root);
   Decision decision;

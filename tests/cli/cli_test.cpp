@@ -214,6 +214,42 @@ TEST_F(Cli, BadInputFilesExitThreeAndNameTheProblem) {
   expect_one_line_error(run("catalog list --catalog '" + (home / "bad.json").string() + "'"), 3, "bad.json: field 'objects' is not a list");
 }
 
+// Hard safety with the user's rules: the report records the mode, the rules and every
+// sequence's set-aside objects; no sequence has a close avoidance pair, the new pair included.
+// A broken rules file exits 3 naming the file, the field and the value, and writes nothing.
+TEST_F(Cli, HardSafetyWithRulesAndBadRulesFiles) {
+  test::write_file(home / "rules.json", R"({"format": "opapack-rules", "version": 1, "replace_defaults": false,
+      "avoid": [{"a": {"property": "soft"}, "b": {"property": "household_chemical"}}]})");
+  const auto report_path = (home / "r.json").string();
+  const auto r = run("eval --subset daily_necessities --methods minz --sequences 3 --sequence-length 40 --seed 5 --safety hard --rules '" +
+                     (home / "rules.json").string() + "' --out '" + report_path + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("set aside"), std::string::npos) << r.out;
+  const json report = json::parse(test::read_file(report_path));
+  EXPECT_EQ(report["config"]["safety"], "hard");
+  EXPECT_EQ(report["config"]["rules"]["avoid"].size(), 5u);
+  const json& minz = report["methods"]["minz"];
+  EXPECT_EQ(minz["avoidance_accuracy"], 1.0);
+  EXPECT_TRUE(minz["set_aside"].is_number());
+  for (const auto& row : minz["sequences"]) {
+    EXPECT_EQ(row["set_aside"], row["set_aside_ids"].size());
+    EXPECT_LE(row["objects_packed"].get<int>() + row["set_aside"].get<int>(), 40);
+  }
+  const auto bad = [&](const std::string& name, const std::string& text) {
+    test::write_file(home / name, text);
+    return run("eval --methods minz --sequences 1 --rules '" + (home / name).string() + "' --out '" + (home / "never.json").string() + "'");
+  };
+  const std::string head = R"({"format": "opapack-rules", "version": 1, )";
+  expect_one_line_error(bad("p.json", head + R"("avoid": [{"a": {"property": "squishy"}, "b": {"property": "edible"}}]})"), 3,
+                        "p.json: field 'avoid[0].a.property': unknown property 'squishy'");
+  expect_one_line_error(bad("m.json", head + R"("avoid": [{"a": {"property": "soft"}}]})"), 3, "m.json: field 'avoid[0]': a pair is");
+  expect_one_line_error(bad("n.json", head + R"("max_fragile_load_kg": -2.5})"), 3,
+                        "n.json: field 'max_fragile_load_kg' must be a number >= 0 (kg), not -2.5");
+  EXPECT_FALSE(std::filesystem::exists(home / "never.json"));
+  expect_one_line_error(run("eval --methods minz --sequences 1 --safety soft"), 2, "unknown safety mode 'soft' (known: none, hard)");
+  expect_one_line_error(run("eval --methods minz --sequences 1 --safety hard --lookahead-depth 9"), 2, "lookahead depth 9 must be in 1..4");
+}
+
 TEST_F(Cli, ImportedCatalogIsUsableAndNotOverwrittenWithoutForce) {
   geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "m" / "box.obj");
   test::write_file(home / "p.csv", std::string(kHeader) + "tea,box of tea,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");

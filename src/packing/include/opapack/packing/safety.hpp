@@ -4,6 +4,7 @@
 /// every avoidance pair apart, looks a few placements ahead over the visible buffer so that the
 /// buffer keeps safe places, and leaves an object with no safe place in the buffer (put aside).
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,8 +20,13 @@ struct SafetyOptions {
   /// choices by how many buffered objects keep a safe place over the d - 1 placements after it.
   int lookahead_depth = 2;
   int lookahead_width = 3;  ///< safe choices tried per search node, best first by the method
+  /// Kept beyond d_close when planning, metres: in physics, objects settle after they are
+  /// placed, and a planned gap just over d_close closes.
+  double margin_m = 0.0;
+  /// The distance hard safety plans with: d_close plus the margin.
+  double planning_distance_m() const { return close_distance_m + margin_m; }
   /// @throws Error(kUsage) naming the field and value when out of range (depth 1..4, width
-  /// 1..16, close distance positive and finite).
+  /// 1..16, close distance positive and finite, margin 0..0.1 m).
   void validate() const;
 };
 
@@ -71,6 +77,9 @@ class HardSafetyPolicy final : public Policy {
   std::vector<std::vector<ScoredChoice>> ranked_;  ///< per search level, reused
   std::vector<PackingState> states_;               ///< per search level, reused
   std::vector<Placement> candidates_;
+  /// Per buffered object (serial), a safe placement it had in some state of the search,
+  /// checked again before it counts (objects_with_safe_place).
+  std::vector<std::pair<std::uint64_t, Placement>> witnesses_;
 };
 
 }  // namespace opapack::packing
