@@ -83,6 +83,38 @@ void add_safety_options(CLI::App& app, eval::RunConfig& run) {
                  "Hard safety: distance kept beyond d_close when planning, in cm (settling closes planned gaps)")
       ->transform(centimetres_to_metres, "", "")
       ->default_str("0");
+  app.add_option_function<std::string>(
+         "--boxes",
+         [&run](const std::string& value) {
+           if (value == "auto") {
+             run.boxes_auto = true;
+             return;
+           }
+           std::size_t used = 0;
+           long long n = 0;
+           try {
+             n = std::stoll(value, &used);
+           } catch (const std::exception&) {
+             used = 0;
+           }
+           if (used == 0 || used != value.size() || n < 1) throw CLI::ValidationError("--boxes: '" + value + "' is not a count >= 1 or auto");
+           run.max_boxes = static_cast<std::size_t>(n);
+         },
+         "Boxes per sequence: N (at most N, a new one when nothing has a place in the open ones) or auto (as many as needed)")
+      ->default_str("1");
+  app.add_option_function<std::string>(
+         "--box-assignment",
+         [&run](const std::string& value) {
+           if (value == "first") {
+             run.box_assignment = packing::BoxAssignment::kFirstBox;
+           } else if (value == "hungarian") {
+             run.box_assignment = packing::BoxAssignment::kHungarian;
+           } else {
+             throw CLI::ValidationError("--box-assignment: unknown '" + value + "' (known: first, hungarian)");
+           }
+         },
+         "With several boxes: first (the first open box with a place) or hungarian (objects to boxes by the methods' scores)")
+      ->default_str("first");
   app.add_option("--rules", run.rules_file, "Rules file (JSON, docs/cli.md): avoidance pairs and load limits, added to or replacing the defaults");
 }
 
@@ -456,6 +488,10 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
     std::printf("physics %s: %d fell out, %d moved more than 2 cm, contact pressure on fragile %s kg\n", run.physics.c_str(),
                 m.fallen, m.moved,
                 std::isnan(m.pressure_fragile_contact_kg) ? "n/a" : format_number(m.pressure_fragile_contact_kg, 2).c_str());
+  }
+  if (run.several_boxes()) {
+    std::printf("%d boxes used, compactness of the closed boxes %s\n", m.boxes_used,
+                std::isnan(m.compactness_closed) ? "n/a (one box)" : format_number(m.compactness_closed, 3).c_str());
   }
   if (run.safety == "hard") {
     std::string ids;

@@ -75,6 +75,7 @@ std::unique_ptr<packing::Policy> make_run_policy(const std::string& method, cons
 
 void RunConfig::validate() const {
   container.validate();
+  if (max_boxes == 0 || max_boxes > 1000) throw_usage("boxes " + std::to_string(max_boxes) + " must be in 1..1000, or auto");
   if (safety != "none" && safety != "hard") throw_usage("unknown safety mode '" + safety + "' (known: none, hard)");
   if (safety == "hard") {
     packing::SafetyOptions options = safety_options;
@@ -123,8 +124,9 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.name = name;
   double pressure = 0, contact = 0, decision_total = 0, settle_total = 0;
   long decisions = 0, settles = 0;
-  double audited = 0, avoidable = 0, forced = 0, forced_only = 0;
-  std::size_t ok = 0;
+  double audited = 0, avoidable = 0, forced = 0, forced_only = 0, closed_total = 0;
+  std::size_t ok = 0, closed_count = 0;
+  s.boxes_used = 0;
   for (const auto& m : rows) {
     s.compactness += m.compactness;
     s.objects_packed += m.objects_packed;
@@ -138,6 +140,11 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
     s.fallen += m.fallen;
     s.moved += m.moved;
     s.set_aside += static_cast<double>(m.set_aside_ids.size());
+    s.boxes_used += m.boxes_used;
+    if (!std::isnan(m.compactness_closed)) {
+      closed_total += m.compactness_closed;
+      ++closed_count;
+    }
     if (m.unsafe_avoidable >= 0) {
       audited += 1;
       avoidable += m.unsafe_avoidable;
@@ -150,6 +157,11 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
     settles += m.settles;
   }
   const auto n = static_cast<double>(std::max<std::size_t>(rows.size(), 1));
+  for (const auto& m : rows) {
+    if (s.avoidance_by_rule.size() < m.close_pairs_by_rule.size()) s.avoidance_by_rule.resize(m.close_pairs_by_rule.size(), 0.0);
+    for (std::size_t r = 0; r < m.close_pairs_by_rule.size(); ++r) s.avoidance_by_rule[r] += m.close_pairs_by_rule[r] == 0 ? 1.0 : 0.0;
+  }
+  for (auto& share : s.avoidance_by_rule) share /= n;
   s.compactness /= n;
   s.objects_packed /= n;
   s.close_avoidance_pairs /= n;
@@ -159,6 +171,8 @@ MethodSummary summarise_method(const std::string& name, std::vector<packing::Seq
   s.fallen /= n;
   s.moved /= n;
   s.set_aside /= n;
+  s.boxes_used = rows.empty() ? 1.0 : s.boxes_used / n;
+  if (closed_count > 0) s.compactness_closed = closed_total / static_cast<double>(closed_count);
   s.decision_ms = decisions > 0 ? decision_total / static_cast<double>(decisions) : 0.0;
   s.settle_ms = settles > 0 ? settle_total / static_cast<double>(settles) : 0.0;
   if (audited > 0) {
@@ -175,13 +189,43 @@ namespace {
 json nan_to_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
 
 // In hard safety, the objects the episode ended with in the buffer for want of a safe place.
+// With several boxes, an object is set aside when it had an unsafe placement in some box; every
+// box's state shows the same final buffer.
 void record_set_aside(const catalog::Catalog& catalog, const packing::PackingModel& model, const RunConfig& run,
-                      const packing::EpisodeResult& episode, packing::SequenceMetrics& metrics) {
-  if (run.safety != "hard") return;
-  const auto& state = episode.final_state;
-  for (const std::size_t slot : packing::unsafe_only_slots(model, state, run.metrics.close_distance_m + run.safety_options.margin_m)) {
-    metrics.set_aside_ids.push_back(catalog.objects()[state.buffer()[slot].object].id);
+                      const std::vector<packing::EpisodeResult>& boxes, packing::SequenceMetrics& metrics) {
+  if (run.safety != "hard" || boxes.empty()) return;
+  std::vector<char> aside(boxes.front().final_state.buffer().size(), 0);
+  for (const auto& box : boxes) {
+    for (const std::size_t slot : packing::unsafe_only_slots(model, box.final_state, run.metrics.close_distance_m + run.safety_options.margin_m)) {
+      aside[slot] = 1;
+    }
   }
+  for (std::size_t slot = 0; slot < aside.size(); ++slot) {
+    if (aside[slot]) metrics.set_aside_ids.push_back(catalog.objects()[boxes.front().final_state.buffer()[slot].object].id);
+  }
+}
+
+// Packs one sequence with one method, in one box or several; returns the boxes' results.
+std::vector<packing::EpisodeResult> pack_sequence(const packing::PackingModel& model, const std::vector<std::size_t>& sequence,
+                                                  const std::string& method, const RunConfig& run, packing::Policy& policy,
+                                                  packing::Simulator& simulator, const packing::DecisionInspector& inspect,
+                                                  packing::SequenceMetrics& metrics) {
+  if (!run.several_boxes()) {
+    std::vector<packing::EpisodeResult> one;
+    one.push_back(packing::run_episode(model, sequence, policy, simulator, run.episode, inspect));
+    metrics = packing::compute_metrics(model, one.front(), run.metrics);
+    return one;
+  }
+  packing::BoxesConfig boxes;
+  boxes.buffer_size = run.episode.buffer_size;
+  boxes.max_boxes = run.max_boxes;
+  boxes.open_when_needed = run.boxes_auto;
+  boxes.assignment = run.box_assignment;
+  auto result = packing::run_boxes(
+      model, sequence, [&] { return make_run_policy(method, run); },
+      [&] { return make_simulator(run.physics, run.physics_parameters); }, boxes);
+  metrics = packing::compute_box_metrics(model, result, run.metrics);
+  return std::move(result.boxes);
 }
 
 // Final poses of every placed object, for replay.
@@ -211,6 +255,8 @@ json run_config_json(const RunConfig& c) {
           {"safety_margin_m", c.safety_options.margin_m},
           {"rules", packing::rules_json(c.rules)},
           {"rules_file", c.rules_file},
+          {"boxes", c.boxes_auto ? json("auto") : json(c.max_boxes)},
+          {"box_assignment", c.box_assignment == packing::BoxAssignment::kFirstBox ? "first" : "hungarian"},
           {"close_distance_m", c.metrics.close_distance_m},
           {"contact_tolerance_m", c.metrics.contact_tolerance_m},
           {"container", {{"width_m", c.container.width_m}, {"length_m", c.container.length_m},
@@ -230,6 +276,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
   if (config.sequences == 0) throw_usage("number of sequences must be at least 1");
+  if (config.audit_avoidance && config.run.several_boxes()) throw_usage("--audit-avoidance audits one box: leave out --boxes");
   for (const auto& m : config.methods) make_run_policy(m, config.run);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
   const auto model = std::make_shared<packing::PackingModel>(
@@ -270,14 +317,21 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
       if (config.audit_avoidance) {
         inspect = [&](const packing::PackingState& state, const packing::Decision& d) { audit.record(*model, state, d); };
       }
-      const auto episode = packing::run_episode(*model, *sequence, *policies[w][m], *simulators[w], config.run.episode, inspect);
-      rows[m][i] = packing::compute_metrics(*model, episode, config.run.metrics);
-      record_set_aside(catalog, *model, config.run, episode, rows[m][i]);
+      const auto boxes = pack_sequence(*model, *sequence, config.methods[m], config.run, *policies[w][m], *simulators[w], inspect, rows[m][i]);
+      record_set_aside(catalog, *model, config.run, boxes, rows[m][i]);
       if (config.audit_avoidance) {
         rows[m][i].unsafe_avoidable = audit.avoidable();
         rows[m][i].unsafe_forced = audit.forced();
       }
-      if (physics) poses[m][i] = poses_json(catalog, episode.final_state);
+      if (physics) {
+        poses[m][i] = json::array();
+        for (std::size_t b = 0; b < boxes.size(); ++b) {
+          for (auto pose : poses_json(catalog, boxes[b].final_state)) {
+            if (boxes.size() > 1) pose["box"] = b;
+            poses[m][i].push_back(std::move(pose));
+          }
+        }
+      }
       if (hooks.finished) {
         std::lock_guard lock(finished_mutex);
         hooks.finished(m, i, rows[m][i]);
@@ -300,6 +354,7 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"sequence_length", m.sequence_length},
           {"close_pairs", m.close_pairs},
           {"close_avoidance_pairs", m.close_avoidance_pairs},
+          {"close_pairs_by_rule", m.close_pairs_by_rule},
           {"avoidance_ok", m.avoidance_ok},
           {"fragile_packed", m.fragile_packed},
           {"pressure_fragile_kg", nan_to_null(m.pressure_fragile_kg)},
@@ -312,7 +367,20 @@ json metrics_json(const packing::SequenceMetrics& m) {
           {"fallen", m.fallen},
           {"moved", m.moved},
           {"set_aside", m.set_aside_ids.size()},
-          {"set_aside_ids", m.set_aside_ids}};
+          {"set_aside_ids", m.set_aside_ids},
+          {"boxes_used", m.boxes_used}};
+  if (!m.boxes.empty()) {
+    j["compactness_closed"] = nan_to_null(m.compactness_closed);
+    json boxes = json::array();
+    for (const auto& b : m.boxes) {
+      boxes.push_back({{"compactness", b.compactness},
+                       {"objects_packed", b.objects_packed},
+                       {"close_avoidance_pairs", b.close_avoidance_pairs},
+                       {"avoidance_ok", b.avoidance_ok},
+                       {"pressure_fragile_kg", nan_to_null(b.pressure_fragile_kg)}});
+    }
+    j["boxes"] = boxes;
+  }
   if (m.unsafe_avoidable >= 0) {
     j["unsafe_avoidable"] = m.unsafe_avoidable;
     j["unsafe_forced"] = m.unsafe_forced;
@@ -349,6 +417,31 @@ packing::SequenceMetrics metrics_from_json(const json& j, const std::string& sou
   }
   m.fallen = count("fallen");
   m.moved = count("moved");
+  if (j.contains("close_pairs_by_rule")) {  // rows written before the rules have none
+    const auto& counts = j["close_pairs_by_rule"];
+    if (!counts.is_array() || std::any_of(counts.begin(), counts.end(), [](const json& v) { return !v.is_number_integer(); })) {
+      throw_input(source, "field 'metrics.close_pairs_by_rule' is not an array of counts: " + counts.dump());
+    }
+    m.close_pairs_by_rule = counts.get<std::vector<int>>();
+  }
+  if (j.contains("boxes_used")) m.boxes_used = count("boxes_used");
+  if (j.contains("compactness_closed")) m.compactness_closed = number("compactness_closed");
+  if (j.contains("boxes")) {
+    const auto& boxes = j["boxes"];
+    if (!boxes.is_array()) throw_input(source, "field 'metrics.boxes' is not an array: " + boxes.dump());
+    for (const auto& b : boxes) {
+      const auto box_number = [&](const char* key) {
+        const auto& v = json_member(b, key, source, "metrics.boxes[]");
+        if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+        if (!v.is_number()) throw_input(source, std::string("field 'metrics.boxes[].") + key + "' is not a number: " + v.dump());
+        return v.get<double>();
+      };
+      const auto& ok_box = json_member(b, "avoidance_ok", source, "metrics.boxes[]");
+      if (!ok_box.is_boolean()) throw_input(source, "field 'metrics.boxes[].avoidance_ok' is not true or false: " + ok_box.dump());
+      m.boxes.push_back({box_number("compactness"), static_cast<int>(box_number("objects_packed")),
+                         static_cast<int>(box_number("close_avoidance_pairs")), ok_box.get<bool>(), box_number("pressure_fragile_kg")});
+    }
+  }
   if (j.contains("set_aside_ids")) {  // rows written before hard safety have none
     const auto& ids = j["set_aside_ids"];
     if (!ids.is_array() || std::any_of(ids.begin(), ids.end(), [](const json& v) { return !v.is_string(); })) {
@@ -384,7 +477,13 @@ json report_json(const EvalReport& report) {
                        {"moved", s.moved},
                        {"pressure_fragile_contact_kg", s.pressure_fragile_contact_kg},
                        {"set_aside", s.set_aside},
+                       {"boxes_used", s.boxes_used},
+                       {"compactness_closed", nan_to_null(s.compactness_closed)},
                        {"sequences", rows}};
+    json by_rule = json::object();
+    const auto& rules = report.config.run.rules.avoid;
+    for (std::size_t r = 0; r < std::min(rules.size(), s.avoidance_by_rule.size()); ++r) by_rule[rules[r].name] = s.avoidance_by_rule[r];
+    methods[s.name]["avoidance_by_rule"] = by_rule;
     if (report.config.run.physics != "none") methods[s.name]["settle_ms"] = s.settle_ms;
     if (!std::isnan(s.unsafe_avoidable)) {
       methods[s.name]["unsafe_avoidable"] = s.unsafe_avoidable;
@@ -424,7 +523,9 @@ std::string format_table(const EvalReport& report) {
     out += line;
   }
   const bool hard = report.config.run.safety == "hard";
+  const bool boxes = report.config.run.several_boxes();
   if (hard) out += "  set aside";
+  if (boxes) out += "  boxes  compact. closed";
   out += "\n";
   for (const auto& s : report.methods) {
     std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f", s.name.c_str(), s.compactness,
@@ -442,6 +543,10 @@ std::string format_table(const EvalReport& report) {
       std::snprintf(line, sizeof line, " %10.2f", s.set_aside);
       out += line;
     }
+    if (boxes) {
+      std::snprintf(line, sizeof line, " %6.2f %16.3f", s.boxes_used, s.compactness_closed);
+      out += line;
+    }
     out += "\n";
   }
   return out;
@@ -455,10 +560,11 @@ PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, co
                                                        config.cache_dir, config.rules);
   check_objects_fit(*model, config.subset);
   auto sequence = make_run_sequence(catalog, config, 0);
-  auto episode = packing::run_episode(*model, sequence, *policy, *simulator, config.episode);
-  auto metrics = packing::compute_metrics(*model, episode, config.metrics);
-  record_set_aside(catalog, *model, config, episode, metrics);
-  return PackResult{config, method, std::move(model), std::move(sequence), std::move(episode), metrics};
+  packing::SequenceMetrics metrics;
+  auto boxes = pack_sequence(*model, sequence, method, config, *policy, *simulator, {}, metrics);
+  record_set_aside(catalog, *model, config, boxes, metrics);
+  auto first = boxes.front();
+  return PackResult{config, method, std::move(model), std::move(sequence), std::move(first), std::move(boxes), metrics};
 }
 
 json pack_json(const catalog::Catalog& catalog, const PackResult& result) {

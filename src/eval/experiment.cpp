@@ -82,6 +82,10 @@ json identity(const ExperimentConfig& c, const ExperimentSpec& spec) {
                      {"margin_m", c.run.safety_options.margin_m}};
   }
   if (!c.run.rules_file.empty()) out["rules"] = packing::rules_json(c.run.rules);
+  if (c.run.several_boxes()) {
+    out["boxes"] = {{"max", c.run.boxes_auto ? json("auto") : json(c.run.max_boxes)},
+                    {"assignment", c.run.box_assignment == packing::BoxAssignment::kFirstBox ? "first" : "hungarian"}};
+  }
   return out;
 }
 

@@ -206,9 +206,11 @@ SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& 
     ++m.objects_packed;
   }
   m.compactness = volume / model.config().volume_m3();
+  m.close_pairs_by_rule.assign(model.rules().avoid.size(), 0);
   for (const auto& pair : close_pairs(model, placed, config.close_distance_m)) {
     ++m.close_pairs;
     if (pair.avoidance_mask != 0) ++m.close_avoidance_pairs;
+    for (std::size_t r = 0; r < m.close_pairs_by_rule.size(); ++r) m.close_pairs_by_rule[r] += static_cast<int>((pair.avoidance_mask >> r) & 1u);
   }
   m.avoidance_ok = m.close_avoidance_pairs == 0;
   const SupportGraph graph = scene_support_graph(model, placed, config.contact_tolerance_m);

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <set>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/geometry/sampling.hpp"
+#include "opapack/packing/boxes.hpp"
 #include "opapack/packing/candidates.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/offsets.hpp"
@@ -706,6 +710,99 @@ TEST(Rules, BadFilesNameTheFieldAndValue) {
   }
   EXPECT_EQ(back.max_fragile_load_kg, rules.max_fragile_load_kg);
   EXPECT_EQ(back.nothing_on_top_of, rules.nothing_on_top_of);
+}
+
+// Several boxes never lose or duplicate an object: every object of the sequence is packed in
+// exactly one box, left in the buffer or not reached; a new box opens only when no open box
+// had a place; with hard safety every box keeps every pair apart; `auto` packs everything.
+TEST(Boxes, EveryObjectInExactlyOneBoxAndAutoPacksAll) {
+  const PackingModel& model = builtin_model();
+  for (const auto assignment : {BoxAssignment::kFirstBox, BoxAssignment::kHungarian}) {
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      Rng rng(Rng::derive_seed(1717, seed));
+      const auto sequence = make_sequence(model.indices(), 80, rng);
+      for (const std::size_t max_boxes : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
+        BoxesConfig config;
+        config.max_boxes = max_boxes;
+        config.open_when_needed = max_boxes == 0;
+        config.assignment = assignment;
+        const auto result = run_boxes(
+            model, sequence, [] { return std::make_unique<HardSafetyPolicy>(make_heuristic("minz"), SafetyOptions{}); },
+            [] { return std::make_unique<NoPhysics>(); }, config);
+        const std::string where = "seed " + std::to_string(seed) + " boxes " + std::to_string(max_boxes);
+        std::multiset<std::size_t> seen(result.left_in_buffer.begin(), result.left_in_buffer.end());
+        for (const auto& box : result.boxes) {
+          for (const auto& p : box.final_state.placed()) seen.insert(p.placement.object);
+          for (const auto& pair : close_pairs(model, box.final_state.placed(), 0.01)) EXPECT_EQ(pair.avoidance_mask, 0u) << where;
+          EXPECT_FALSE(box.final_state.placed().empty()) << where;  // no box opens to stay empty
+        }
+        for (std::size_t k = sequence.size() - result.not_reached; k < sequence.size(); ++k) seen.insert(sequence[k]);
+        EXPECT_EQ(seen, std::multiset<std::size_t>(sequence.begin(), sequence.end())) << where;
+        if (max_boxes > 0) {
+          EXPECT_LE(result.boxes.size(), max_boxes) << where;
+        }
+        if (max_boxes == 0) {
+          EXPECT_TRUE(result.left_in_buffer.empty()) << where;
+          EXPECT_EQ(result.not_reached, 0u) << where;
+          EXPECT_GT(result.boxes.size(), 1u) << where;
+        }
+        const auto m = compute_box_metrics(model, result);
+        EXPECT_EQ(m.boxes_used, static_cast<int>(result.boxes.size()));
+        EXPECT_EQ(m.boxes.size(), result.boxes.size());
+        EXPECT_TRUE(m.avoidance_ok) << where;
+        EXPECT_EQ(std::isnan(m.compactness_closed), result.boxes.size() < 2) << where;
+      }
+    }
+  }
+  // One box through run_boxes packs what run_episode packs.
+  Rng rng(5);
+  const auto sequence = make_sequence(model.indices(), 60, rng);
+  auto policy = make_heuristic("hm");
+  NoPhysics physics;
+  const auto single = run_episode(model, sequence, *policy, physics);
+  const auto boxed = run_boxes(model, sequence, [] { return make_heuristic("hm"); }, [] { return std::make_unique<NoPhysics>(); }, {});
+  ASSERT_EQ(boxed.boxes.size(), 1u);
+  EXPECT_EQ(boxed.boxes[0].placements, single.placements);
+}
+
+// The Hungarian assignment against brute force over every one-to-one assignment, on random
+// score matrices with forbidden (-infinity) entries, both wider and taller than square.
+TEST(Boxes, HungarianAssignmentMatchesBruteForce) {
+  Rng rng(99);
+  const double forbidden = -std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t rows = 1 + rng.uniform_index(5), cols = 1 + rng.uniform_index(4);
+    std::vector<double> scores(rows * cols);
+    for (auto& s : scores) s = rng.uniform_index(5) == 0 ? forbidden : rng.uniform(-3.0, 3.0);
+    // Brute force: each row takes a distinct column or none, never a -infinity pair; the most
+    // pairs first, then the highest sum.
+    std::pair<int, double> best{0, 0.0};
+    const std::function<void(std::size_t, int, double, unsigned)> search = [&](std::size_t row, int pairs, double total, unsigned used) {
+      if (row == rows) {
+        if (pairs > best.first || (pairs == best.first && total > best.second)) best = {pairs, total};
+        return;
+      }
+      search(row + 1, pairs, total, used);
+      for (std::size_t c = 0; c < cols; ++c) {
+        if ((used >> c) & 1u || !std::isfinite(scores[row * cols + c])) continue;
+        search(row + 1, pairs + 1, total + scores[row * cols + c], used | (1u << c));
+      }
+    };
+    search(0, 0, 0.0, 0u);
+    const auto got = max_score_assignment(scores, rows, cols);
+    double total = 0;
+    int pairs = 0;
+    std::set<int> columns;
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (got[r] < 0) continue;
+      EXPECT_TRUE(columns.insert(got[r]).second) << "trial " << trial;
+      EXPECT_TRUE(std::isfinite(scores[r * cols + static_cast<std::size_t>(got[r])])) << "trial " << trial;
+      total += scores[r * cols + static_cast<std::size_t>(got[r])];
+      ++pairs;
+    }
+    EXPECT_EQ(pairs, best.first) << "trial " << trial;
+    EXPECT_NEAR(total, best.second, 1e-9) << "trial " << trial;
+  }
 }
 
 // On real packings, the close-pair test agrees with brute force over dense surface samples

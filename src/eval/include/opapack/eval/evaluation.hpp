@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "opapack/catalog/catalog.hpp"
+#include "opapack/packing/boxes.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/rules.hpp"
 #include "opapack/packing/safety.hpp"
@@ -64,6 +65,12 @@ struct RunConfig {
   /// The avoidance and load rules of the metrics, the property maps and hard safety.
   packing::PackingRules rules = packing::default_rules();
   std::string rules_file;  ///< where `rules` came from, for reports; empty for the defaults
+  /// Boxes per sequence (packing::run_boxes): at most `max_boxes`, or as many as needed with
+  /// `boxes_auto`; 1 and false pack one box with packing::run_episode, as before boxes existed.
+  std::size_t max_boxes = 1;
+  bool boxes_auto = false;
+  packing::BoxAssignment box_assignment = packing::BoxAssignment::kFirstBox;
+  bool several_boxes() const { return boxes_auto || max_boxes > 1; }
   /// @throws Error(kUsage) naming the field and value when out of range.
   void validate() const;
 };
@@ -104,6 +111,12 @@ struct MethodSummary {
   double unsafe_forced = std::numeric_limits<double>::quiet_NaN();
   double failed_forced_only = std::numeric_limits<double>::quiet_NaN();
   double set_aside = 0;  ///< mean objects per sequence put aside by hard safety
+  double boxes_used = 1;  ///< mean boxes per sequence
+  /// Mean over the sequences that used two boxes or more of their compactness_closed; NaN when none did.
+  double compactness_closed = std::numeric_limits<double>::quiet_NaN();
+  /// Per rule of the run's rules (RunConfig::rules.avoid, in order): the share of sequences
+  /// with no close pair of that rule.
+  std::vector<double> avoidance_by_rule;
   std::vector<packing::SequenceMetrics> per_sequence;
   std::vector<nlohmann::json> settled_poses;  ///< per sequence, in physics mode: every object's final pose
 };
@@ -144,7 +157,8 @@ struct PackResult {
   std::string method;
   std::shared_ptr<const packing::PackingModel> model;
   std::vector<std::size_t> sequence;
-  packing::EpisodeResult episode;
+  packing::EpisodeResult episode;  ///< the first box with several boxes
+  std::vector<packing::EpisodeResult> boxes;  ///< every box, in opening order (one without several boxes)
   packing::SequenceMetrics metrics;
 };
 /// Packs sequence 0 of `config` with one method.

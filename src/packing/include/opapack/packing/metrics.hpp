@@ -102,12 +102,24 @@ class AvoidanceAudit {
   std::vector<Placement> scratch_;
 };
 
+/// One box's figures in a packing into several boxes.
+struct BoxMetrics {
+  double compactness = 0;
+  int objects_packed = 0;
+  int close_avoidance_pairs = 0;
+  bool avoidance_ok = true;
+  double pressure_fragile_kg = std::numeric_limits<double>::quiet_NaN();  ///< NaN without fragile objects
+};
+
 struct SequenceMetrics {
+  /// With several boxes: the mean over the boxes used (compute_box_metrics).
   double compactness = 0;
   int objects_packed = 0;
   int sequence_length = 0;
   int close_pairs = 0;
   int close_avoidance_pairs = 0;
+  /// Per rule of the model's rules().avoid, in order: close pairs it relates.
+  std::vector<int> close_pairs_by_rule;
   bool avoidance_ok = true;
   int fragile_packed = 0;
   /// Mean load on fragile objects, kg; NaN when none was packed (left out of averages).
@@ -128,6 +140,12 @@ struct SequenceMetrics {
   /// Hard safety: objects left in the buffer at the end that had a valid placement but no safe
   /// one (unsafe_only_slots), by catalog id; always empty without hard safety.
   std::vector<std::string> set_aside_ids;
+  /// Several boxes (`--boxes`; else 1, NaN and empty): the boxes used, the mean compactness of
+  /// every box but the last, and each box's figures. Counts above sum over the boxes, and
+  /// avoidance_ok holds when it holds in every box.
+  int boxes_used = 1;
+  double compactness_closed = std::numeric_limits<double>::quiet_NaN();
+  std::vector<BoxMetrics> boxes;
 };
 
 /// Grid footprints of the placed objects where they are: each object's settled maps when a

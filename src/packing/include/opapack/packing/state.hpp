@@ -86,6 +86,9 @@ class PackingState {
   /// Removes buffer entry `slot` without taking the next object of the sequence in: a search
   /// that plans over the visible buffer only.
   void remove_from_buffer(std::size_t slot);
+  /// Replaces the buffer: a runner that shares one buffer between several containers keeps
+  /// each container's state showing it (the state's own sequence is then not used).
+  void set_buffer(const std::vector<BufferEntry>& entries) { buffer_ = entries; }
 
  private:
   void refill();
