@@ -470,7 +470,7 @@ int cmd_pack(const CommonOptions& common, eval::RunConfig run, const std::string
   const auto result = eval::run_pack(cat, run, method);
   const std::string& out = outputs.json;
   if (!out.empty()) write_json_file(out, eval::pack_json(cat, result));
-  const auto scene = viz::packed_scene(*result.model, result.episode, run.metrics);
+  const auto scene = viz::packed_scene(*result.model, result.boxes, run.metrics);  // boxes side by side
   if (!outputs.html.empty()) {
     const std::string title = method + " on " + run.subset + ", seed " + std::to_string(run.seed) + " (" +
                               (run.physics == "none" ? std::string("no physics") : run.physics) + ")";

@@ -570,20 +570,23 @@ PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, co
 json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
   json placements = json::array();
   const double cell = result.config.container.cell_m;
-  for (const auto& placed : result.episode.final_state.placed()) {
-    const auto& p = placed.placement;
-    const auto& object = catalog.objects()[p.object];
-    const auto& orientation = result.model->object(p.object).orientations[static_cast<std::size_t>(p.orientation)];
-    placements.push_back({{"object", object.id},
-                          {"name", object.name},
-                          {"orientation", p.orientation},
-                          {"stable_pose", orientation.pose},
-                          {"yaw_deg", orientation.yaw * 45},
-                          {"cell", {p.x, p.y}},
-                          {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
-                          {"z_m", static_cast<double>(p.z_m)},
-                          {"pose", viz::pose_json(placed.pose)},
-                          {"inside", placed.inside}});
+  for (std::size_t box = 0; box < result.boxes.size(); ++box) {
+    for (const auto& placed : result.boxes[box].final_state.placed()) {
+      const auto& p = placed.placement;
+      const auto& object = catalog.objects()[p.object];
+      const auto& orientation = result.model->object(p.object).orientations[static_cast<std::size_t>(p.orientation)];
+      placements.push_back({{"object", object.id},
+                            {"name", object.name},
+                            {"orientation", p.orientation},
+                            {"stable_pose", orientation.pose},
+                            {"yaw_deg", orientation.yaw * 45},
+                            {"cell", {p.x, p.y}},
+                            {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
+                            {"z_m", static_cast<double>(p.z_m)},
+                            {"pose", viz::pose_json(placed.pose)},
+                            {"inside", placed.inside}});
+      if (result.config.several_boxes()) placements.back()["box"] = box;
+    }
   }
   json sequence = json::array();
   for (std::size_t index : result.sequence) sequence.push_back(catalog.objects()[index].id);

@@ -119,14 +119,17 @@ void write_glb(const PackedScene& scene, const std::string& method, const nlohma
 
   const auto [W, L, H] = scene.container_m;
   std::vector<float> corners;
-  for (int i = 0; i < 8; ++i) {
-    corners.insert(corners.end(), {static_cast<float>((i & 1) ? W : 0.0), static_cast<float>((i & 2) ? L : 0.0),
-                                   static_cast<float>((i & 4) ? H : 0.0)});
-  }
   std::vector<std::uint32_t> edges;
-  for (std::uint32_t i = 0; i < 8; ++i) {
-    for (std::uint32_t bit : {1u, 2u, 4u}) {
-      if ((i & bit) == 0) edges.insert(edges.end(), {i, i | bit});
+  for (const double x0 : scene.box_offsets_x_m) {  // one box, or several side by side
+    const auto base = static_cast<std::uint32_t>(corners.size() / 3);
+    for (int i = 0; i < 8; ++i) {
+      corners.insert(corners.end(), {static_cast<float>(x0 + ((i & 1) ? W : 0.0)), static_cast<float>((i & 2) ? L : 0.0),
+                                     static_cast<float>((i & 4) ? H : 0.0)});
+    }
+    for (std::uint32_t i = 0; i < 8; ++i) {
+      for (std::uint32_t bit : {1u, 2u, 4u}) {
+        if ((i & bit) == 0) edges.insert(edges.end(), {base + i, base + (i | bit)});
+      }
     }
   }
   tinygltf::Node edge_node;
@@ -174,7 +177,7 @@ void write_glb(const PackedScene& scene, const std::string& method, const nlohma
   tinygltf::Scene s;
   s.name = "packing";
   s.nodes.push_back(static_cast<int>(gltf.nodes.size() - 1));
-  s.extras = to_value({{"format", "opapack-scene"}, {"method", method}, {"container_m", scene.container_m}, {"metrics", metrics}});
+  s.extras = to_value({{"format", "opapack-scene"}, {"method", method}, {"container_m", scene.container_m}, {"box_offsets_x_m", scene.box_offsets_x_m}, {"metrics", metrics}});
   gltf.scenes.push_back(s);
   gltf.defaultScene = 0;
 

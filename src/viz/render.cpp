@@ -68,17 +68,21 @@ std::vector<std::uint8_t> render_rgb(const PackedScene& scene, const RenderOptio
   const double top = near_m * std::tan(kFovYDeg * M_PI / 360.0), right = top * w / h;
   glFrustum(-right, right, -top, top, near_m, far_m);
   glMatrixMode(GL_MODELVIEW);
-  const Eigen::Matrix4d view =
-      look_at({W * 1.9, -L * 1.3, H * 2.6}, {W / 2, L / 2, H / 3}, Eigen::Vector3d::UnitZ());
+  // Several boxes stand side by side along x: the camera frames them all, as it frames one.
+  const double span = scene.width_m(), centre_x = span / 2, extra = std::max(0.0, span - W);
+  const Eigen::Matrix4d view = look_at({centre_x + W * 1.4, -L * 1.3 - extra * 0.85, H * 2.6 + extra * 0.45},
+                                       {centre_x, L / 2, H / 3}, Eigen::Vector3d::UnitZ());
   glLoadMatrixd(view.data());  // Eigen is column-major, as GL expects
 
   // Floor, then the objects lit by a headlight and a light from above.
   glColor3ub(232, 232, 232);
   glBegin(GL_QUADS);
-  glVertex3d(0, 0, -1e-4);
-  glVertex3d(W, 0, -1e-4);
-  glVertex3d(W, L, -1e-4);
-  glVertex3d(0, L, -1e-4);
+  for (const double x0 : scene.box_offsets_x_m) {
+    glVertex3d(x0, 0, -1e-4);
+    glVertex3d(x0 + W, 0, -1e-4);
+    glVertex3d(x0 + W, L, -1e-4);
+    glVertex3d(x0, L, -1e-4);
+  }
   glEnd();
 
   glEnable(GL_LIGHTING);
@@ -121,12 +125,14 @@ std::vector<std::uint8_t> render_rgb(const PackedScene& scene, const RenderOptio
   colour(0x333333);
   glLineWidth(1.5f);
   glBegin(GL_LINES);
-  for (int i = 0; i < 8; ++i) {
-    for (int bit : {1, 2, 4}) {
-      if ((i & bit) != 0) continue;
-      const int j = i | bit;
-      glVertex3d((i & 1) ? W : 0.0, (i & 2) ? L : 0.0, (i & 4) ? H : 0.0);
-      glVertex3d((j & 1) ? W : 0.0, (j & 2) ? L : 0.0, (j & 4) ? H : 0.0);
+  for (const double x0 : scene.box_offsets_x_m) {
+    for (int i = 0; i < 8; ++i) {
+      for (int bit : {1, 2, 4}) {
+        if ((i & bit) != 0) continue;
+        const int j = i | bit;
+        glVertex3d(x0 + ((i & 1) ? W : 0.0), (i & 2) ? L : 0.0, (i & 4) ? H : 0.0);
+        glVertex3d(x0 + ((j & 1) ? W : 0.0), (j & 2) ? L : 0.0, (j & 4) ? H : 0.0);
+      }
     }
   }
   glEnd();

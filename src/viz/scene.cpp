@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "opapack/core/error.hpp"
+
 namespace opapack::viz {
 
 PackedScene packed_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
@@ -36,6 +38,33 @@ PackedScene packed_scene(const packing::PackingModel& model, const packing::Epis
     if (pair.avoidance_mask != 0) {
       scene.close_avoidance_pairs.push_back({static_cast<std::size_t>(pair.a), static_cast<std::size_t>(pair.b), pair.distance_m});
     }
+  }
+  return scene;
+}
+
+PackedScene packed_scene(const packing::PackingModel& model, const std::vector<packing::EpisodeResult>& boxes,
+                         const packing::MetricsConfig& config) {
+  if (boxes.empty()) throw_internal("packed_scene: no boxes");
+  PackedScene scene = packed_scene(model, boxes.front(), config);
+  const double pitch = scene.container_m[0] * 1.2;
+  std::map<const geometry::TriangleMesh*, std::size_t> mesh_of;
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) mesh_of[scene.meshes[m]] = m;
+  for (std::size_t b = 1; b < boxes.size(); ++b) {
+    const PackedScene box = packed_scene(model, boxes[b], config);
+    const double offset = pitch * static_cast<double>(b);
+    scene.box_offsets_x_m.push_back(offset);
+    const Eigen::Isometry3d shift(Eigen::Translation3d(offset, 0, 0));
+    const std::size_t first = scene.objects.size();
+    for (SceneObject object : box.objects) {
+      const auto* mesh = box.meshes[object.mesh];
+      const auto [slot, added] = mesh_of.try_emplace(mesh, scene.meshes.size());
+      if (added) scene.meshes.push_back(mesh);
+      object.mesh = slot->second;
+      object.planned_pose = shift * object.planned_pose;
+      if (object.settled_pose) object.settled_pose = shift * *object.settled_pose;
+      scene.objects.push_back(std::move(object));
+    }
+    for (const auto& pair : box.close_avoidance_pairs) scene.close_avoidance_pairs.push_back({first + pair.a, first + pair.b, pair.distance_m});
   }
   return scene;
 }

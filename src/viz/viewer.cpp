@@ -79,7 +79,7 @@ nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metr
           {"version", 1},
           {"title", title},
           {"method", method},
-          {"container", {{"size_m", scene.container_m}}},
+          {"container", {{"size_m", scene.container_m}, {"box_offsets_x_m", scene.box_offsets_x_m}}},
           {"meshes", meshes},
           {"objects", objects},
           {"close_pairs", pairs},

@@ -70,6 +70,37 @@ TEST(Gltf, GlbHoldsOneNodePerObjectWithItsPoseAndProperties) {
   EXPECT_EQ(knife.extras.Get("close_to").Get(0).Get<int>(), 1);
 }
 
+// Several boxes stand side by side: each box's objects shifted by its offset along x, its
+// pairs renumbered, its container edges in the glTF and its objects in the rendering.
+TEST(Scene, SeveralBoxesStandSideBySide) {
+  KnifeAndTowel s;
+  const PackedScene one = packed_scene(*s.model, s.episode(), {});
+  const PackedScene two = packed_scene(*s.model, std::vector<packing::EpisodeResult>{s.episode(), s.episode()}, {});
+  ASSERT_EQ(two.box_offsets_x_m.size(), 2u);
+  EXPECT_DOUBLE_EQ(two.box_offsets_x_m[1], 0.12);  // a fifth of the 10 cm width apart
+  EXPECT_DOUBLE_EQ(two.width_m(), 0.22);
+  ASSERT_EQ(two.objects.size(), 2 * one.objects.size());
+  EXPECT_EQ(two.meshes.size(), one.meshes.size());  // shared between the boxes
+  for (std::size_t i = 0; i < one.objects.size(); ++i) {
+    const auto& shifted = two.objects[one.objects.size() + i];
+    EXPECT_NEAR(shifted.final_pose().translation().x(), one.objects[i].final_pose().translation().x() + 0.12, 1e-12);
+    EXPECT_EQ(shifted.mesh, one.objects[i].mesh);
+  }
+  ASSERT_EQ(two.close_avoidance_pairs.size(), 2 * one.close_avoidance_pairs.size());
+  EXPECT_EQ(two.close_avoidance_pairs.back().a, one.objects.size() + one.close_avoidance_pairs.back().a);
+  test::TempDir dir;
+  write_glb(two, "hm", {}, dir / "two.glb");
+  tinygltf::TinyGLTF reader;
+  tinygltf::Model gltf;
+  std::string error, warning;
+  ASSERT_TRUE(reader.LoadBinaryFromFile(&gltf, &error, &warning, (dir / "two.glb").string())) << error;
+  const auto& edges = gltf.meshes[0].primitives[0];
+  EXPECT_EQ(gltf.accessors[static_cast<std::size_t>(edges.indices)].count, 2u * 24u);  // 12 edges per box
+  write_png(two, dir / "two.png");
+  const cv::Mat image = cv::imread((dir / "two.png").string());
+  ASSERT_FALSE(image.empty());
+}
+
 TEST(Gltf, UnwritablePathIsAnOutputErrorNamingIt) {
   KnifeAndTowel s;
   try {

@@ -116,14 +116,18 @@ function main() {
   sun.position.set(W * 2, -L * 1.5, H * 4);
   world.add(sun);
 
-  // The container: its edges and a translucent floor.
-  const box = new THREE.BoxGeometry(W, L, H);
-  box.translate(W / 2, L / 2, H / 2);
-  world.add(new THREE.LineSegments(new THREE.EdgesGeometry(box), new THREE.LineBasicMaterial({ color: 0x333333 })));
-  const floor = new THREE.Mesh(new THREE.PlaneGeometry(W, L),
-                               new THREE.MeshBasicMaterial({ color: 0xdddddd, transparent: true, opacity: 0.5 }));
-  floor.position.set(W / 2, L / 2, 0);
-  world.add(floor);
+  // Each container (several stand side by side along x): its edges and a translucent floor.
+  const offsets = scene.container.box_offsets_x_m || [0];
+  for (const x0 of offsets) {
+    const box = new THREE.BoxGeometry(W, L, H);
+    box.translate(x0 + W / 2, L / 2, H / 2);
+    world.add(new THREE.LineSegments(new THREE.EdgesGeometry(box), new THREE.LineBasicMaterial({ color: 0x333333 })));
+    const floor = new THREE.Mesh(new THREE.PlaneGeometry(W, L),
+                                 new THREE.MeshBasicMaterial({ color: 0xdddddd, transparent: true, opacity: 0.5 }));
+    floor.position.set(x0 + W / 2, L / 2, 0);
+    world.add(floor);
+  }
+  const span = offsets[offsets.length - 1] + W, extra = Math.max(0, span - W);
 
   const geometries = scene.meshes.map((m) => {
     const g = new THREE.BufferGeometry();
@@ -154,9 +158,9 @@ function main() {
 
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 20);
   camera.up.set(0, 0, 1);
-  camera.position.set(W * 1.9, -L * 1.3, H * 2.6);
+  camera.position.set(span / 2 + W * 1.4, -L * 1.3 - extra * 0.85, H * 2.6 + extra * 0.45);
   const controls = new OrbitControls(camera, renderer.domElement);
-  controls.target.set(W / 2, L / 2, H / 3);
+  controls.target.set(span / 2, L / 2, H / 3);
   controls.update();
 
   const slider = document.getElementById('step');

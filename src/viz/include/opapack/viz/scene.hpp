@@ -39,10 +39,19 @@ struct PackedScene {
   std::vector<const geometry::TriangleMesh*> meshes;  ///< one per distinct catalog object, object frame; owned by the catalog
   std::vector<SceneObject> objects;                 ///< in placement order
   std::vector<ScenePair> close_avoidance_pairs;     ///< avoidance pairs within d_close at the end
+  /// x of each box's container frame in the scene, metres: boxes stand side by side along x, a
+  /// fifth of the width apart, and each object's poses are its box's shifted by its offset.
+  std::vector<double> box_offsets_x_m{0.0};
+  /// The scene's extent along x: from 0 to the far wall of the last box.
+  double width_m() const { return box_offsets_x_m.back() + container_m[0]; }
 };
 
 /// The scene of `episode`. Keeps pointers to the catalog's meshes: the catalog must outlive it.
 PackedScene packed_scene(const packing::PackingModel& model, const packing::EpisodeResult& episode,
+                         const packing::MetricsConfig& config);
+
+/// The boxes of a packing into several boxes side by side (box_offsets_x_m), in opening order.
+PackedScene packed_scene(const packing::PackingModel& model, const std::vector<packing::EpisodeResult>& boxes,
                          const packing::MetricsConfig& config);
 
 /// A pose as JSON, the form the pack result and the viewer scene use:
