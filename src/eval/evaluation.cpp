@@ -70,7 +70,9 @@ std::unique_ptr<packing::Policy> make_run_policy(const std::string& method, cons
   if (run.safety == "none") return policy;
   packing::SafetyOptions options = run.safety_options;
   options.close_distance_m = run.metrics.close_distance_m;
-  return std::make_unique<packing::HardSafetyPolicy>(std::move(policy), options);
+  // In physics, each choice's settling is predicted in a world of its own before it is made.
+  auto predictor = run.physics == "none" ? nullptr : make_simulator(run.physics, run.physics_parameters);
+  return std::make_unique<packing::HardSafetyPolicy>(std::move(policy), options, std::move(predictor));
 }
 
 void RunConfig::validate() const {

@@ -110,8 +110,8 @@ std::vector<std::size_t> unsafe_only_slots(const PackingModel& model, const Pack
   return out;
 }
 
-HardSafetyPolicy::HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOptions& options)
-    : inner_(std::move(inner)), options_(options) {
+HardSafetyPolicy::HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOptions& options, std::unique_ptr<Simulator> predictor)
+    : inner_(std::move(inner)), options_(options), predictor_(std::move(predictor)) {
   if (!inner_) throw_usage("hard safety: no policy to wrap");
   options_.validate();
   ranked_.resize(static_cast<std::size_t>(options_.lookahead_depth));
@@ -124,7 +124,22 @@ std::string HardSafetyPolicy::name() const { return inner_->name(); }
 
 void HardSafetyPolicy::reset(const PackingModel& model, const PackingState& state) {
   inner_->reset(model, state);
+  if (predictor_) predictor_->reset(model, state);
   witnesses_.clear();
+}
+
+namespace {
+int close_avoidance_pairs(const PackingModel& model, const PackingState& state, double distance_m) {
+  int pairs = 0;
+  for (const auto& pair : close_pairs(model, state.placed(), distance_m)) pairs += pair.avoidance_mask != 0 ? 1 : 0;
+  return pairs;
+}
+}  // namespace
+
+bool HardSafetyPolicy::settles_safely(const PackingModel& model, const PackingState& state, const ScoredChoice& choice, int pairs_now) {
+  if (predicted_.empty()) predicted_.push_back(state);
+  predictor_->predict(model, state, choice.placement, predicted_.front());
+  return close_avoidance_pairs(model, predicted_.front(), options_.planning_distance_m() + kSafetyMarginM) <= pairs_now;
 }
 
 void HardSafetyPolicy::rank(const PackingModel& model, const PackingState& state, std::size_t count, const ChoiceFilter& admissible,
@@ -193,29 +208,58 @@ PackingState& HardSafetyPolicy::scratch_state(std::size_t level, const PackingSt
 }
 
 Decision HardSafetyPolicy::decide(const PackingModel& model, const PackingState& state) {
-  const std::size_t width = options_.lookahead_depth == 1 ? 1 : static_cast<std::size_t>(options_.lookahead_width);
   std::erase_if(witnesses_, [&](const auto& w) {
     return std::none_of(state.buffer().begin(), state.buffer().end(), [&](const BufferEntry& e) { return e.serial == w.first; });
   });
+  const std::size_t width = options_.lookahead_depth == 1 ? 1 : static_cast<std::size_t>(options_.lookahead_width);
   auto& root = ranked_[0];
-  rank(model, state, width, admit_all(), root);
+  rank(model, state, predictor_ ? std::max(width, kPredictedChoices) : width, admit_all(), root);
   Decision decision;
   if (root.empty()) return decision;
-  std::size_t best = 0;
-  int best_rating = -1;
-  for (std::size_t i = 0; root.size() > 1 && i < root.size(); ++i) {
-    PackingState& next = scratch_state(0, state);
-    next.apply(model, root[i].placement);
-    next.remove_from_buffer(root[i].buffer_slot);
-    const int rating = rate(model, next, options_.lookahead_depth - 1, 1);
-    if (rating > best_rating) {  // ties keep the method's order
-      best_rating = rating;
-      best = i;
+  // The searched choices by rating, ties in the method's order; then, for the predictor, the
+  // method's further safe choices in its order.
+  std::vector<std::pair<int, std::size_t>> order;
+  const std::size_t searched = std::min(width, root.size());
+  for (std::size_t i = 0; i < searched; ++i) {
+    int rating = 0;
+    if (searched > 1) {
+      PackingState& next = scratch_state(0, state);
+      next.apply(model, root[i].placement);
+      next.remove_from_buffer(root[i].buffer_slot);
+      rating = rate(model, next, options_.lookahead_depth - 1, 1);
     }
+    order.emplace_back(-rating, i);
+  }
+  std::stable_sort(order.begin(), order.end());
+  for (std::size_t i = searched; i < root.size(); ++i) order.emplace_back(0, i);
+  std::size_t chosen = root.size();
+  if (!predictor_) {
+    chosen = order.front().second;
+  } else {
+    const int pairs_now = close_avoidance_pairs(model, state, options_.planning_distance_m() + kSafetyMarginM);
+    for (const auto& [rating, i] : order) {
+      if (settles_safely(model, state, root[i], pairs_now)) {
+        chosen = i;
+        break;
+      }
+    }
+    if (chosen == root.size()) {
+      // The method's best choices may all be one object's: try each buffered object's own best.
+      for (std::size_t slot = 0; slot < state.buffer().size() && chosen == root.size(); ++slot) {
+        rank(model, state, 2, [slot](std::size_t s, const Placement&) { return s == slot; }, own_);
+        for (const auto& choice : own_) {
+          if (std::find(root.begin(), root.end(), choice) != root.end() || !settles_safely(model, state, choice, pairs_now)) continue;
+          root.push_back(choice);
+          chosen = root.size() - 1;
+          break;
+        }
+      }
+    }
+    if (chosen == root.size()) return decision;  // nothing settles safely: the buffer is put aside
   }
   decision.status = DecisionStatus::kPlace;
-  decision.buffer_slot = root[best].buffer_slot;
-  decision.placement = root[best].placement;
+  decision.buffer_slot = root[chosen].buffer_slot;
+  decision.placement = root[chosen].placement;
   return decision;
 }
 

@@ -141,26 +141,26 @@ BulletConfig randomized(const BulletConfig& base, const PhysicsRandomization& ra
   return c;
 }
 
-struct BulletSimulator::World {
-  struct Body {
-    std::vector<std::unique_ptr<btConvexHullShape>> parts;
-    std::unique_ptr<btCompoundShape> compound;
-    std::unique_ptr<btDefaultMotionState> motion;
-    std::unique_ptr<btRigidBody> body;
-    Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();  ///< object frame -> body frame
-    Eigen::Vector3d planned_origin = Eigen::Vector3d::Zero();    ///< body origin (centre of mass) as planned
-    std::size_t object = 0;
-    btScalar mass = 0;
-    btVector3 inertia{0, 0, 0};
-    bool fallen = false;
-    bool moved = false;
-    bool frozen = false;  ///< static until a moving object touches it (BulletConfig::freeze_at_rest)
-    int calm_steps = 0;   ///< consecutive steps at rest while dynamic
-    /// The settled parts on the container grid; null while the planned maps describe it.
-    std::shared_ptr<const geometry::GridMaps> maps;
-    btTransform mapped_at;    ///< the pose `maps` were made at
-  };
+struct BulletSimulator::Body {
+  std::vector<std::unique_ptr<btConvexHullShape>> parts;
+  std::unique_ptr<btCompoundShape> compound;
+  std::unique_ptr<btDefaultMotionState> motion;
+  std::unique_ptr<btRigidBody> body;
+  Eigen::Isometry3d principal = Eigen::Isometry3d::Identity();  ///< object frame -> body frame
+  Eigen::Vector3d planned_origin = Eigen::Vector3d::Zero();    ///< body origin (centre of mass) as planned
+  std::size_t object = 0;
+  btScalar mass = 0;
+  btVector3 inertia{0, 0, 0};
+  bool fallen = false;
+  bool moved = false;
+  bool frozen = false;  ///< static until a moving object touches it (BulletConfig::freeze_at_rest)
+  int calm_steps = 0;   ///< consecutive steps at rest while dynamic
+  /// The settled parts on the container grid; null while the planned maps describe it.
+  std::shared_ptr<const geometry::GridMaps> maps;
+  btTransform mapped_at;    ///< the pose `maps` were made at
+};
 
+struct BulletSimulator::World {
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
@@ -304,11 +304,10 @@ void BulletSimulator::reset(const packing::PackingModel& model, const packing::P
   world_->add_static_box({c.width_m / 2, t, c.height_m / 2}, {c.width_m / 2, c.length_m + t, c.height_m / 2}, config_);
 }
 
-packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, packing::PackingState& state,
-                                            const packing::Placement& placement) {
-  if (!world_) throw_internal("BulletSimulator::place before reset");
+BulletSimulator::Body& BulletSimulator::add_body(const packing::PackingModel& model, const packing::Placement& placement,
+                                                 const Eigen::Isometry3d& object_pose) {
   const auto& object = *model.object(placement.object).object;
-  auto body = std::make_unique<World::Body>();
+  auto body = std::make_unique<Body>();
   body->object = placement.object;
   auto cached = parts_.find(placement.object);
   if (cached == parts_.end()) cached = parts_.emplace(placement.object, simulation_parts(object.convex_parts, config_.max_parts)).first;
@@ -350,11 +349,8 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   compound->setMargin(config_.margin_m);
   body->principal = from_bt(principal);
 
-  const Eigen::Isometry3d planned = packing::placement_pose(model, placement) * body->principal;
-  body->planned_origin = planned.translation();
-  Eigen::Isometry3d release = planned;
-  release.translation().z() += config_.release_height_m;
-  body->motion = std::make_unique<btDefaultMotionState>(to_bt(release));
+  body->planned_origin = (packing::placement_pose(model, placement) * body->principal).translation();
+  body->motion = std::make_unique<btDefaultMotionState>(to_bt(object_pose * body->principal));
   btRigidBody::btRigidBodyConstructionInfo info(mass, body->motion.get(), compound.get(), inertia);
   info.m_friction = config_.friction;
   info.m_restitution = config_.restitution;
@@ -370,11 +366,43 @@ packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, 
   body->compound = std::move(compound);
   world_->dynamics.addRigidBody(body->body.get());
   world_->bodies.push_back(std::move(body));
+  return *world_->bodies.back();
+}
 
+packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, packing::PackingState& state,
+                                            const packing::Placement& placement) {
+  if (!world_) throw_internal("BulletSimulator::place before reset");
+  Eigen::Isometry3d release = packing::placement_pose(model, placement);
+  release.translation().z() += config_.release_height_m;
+  add_body(model, placement, release);
   world_->last_steps = settle();
   state.apply(model, placement);
   return read_back(model, state);
 }
+
+bool BulletSimulator::predict(const packing::PackingModel& model, const packing::PackingState& state,
+                              const packing::Placement& placement, packing::PackingState& predicted) {
+  // A world of its own, put back whatever happens, so the episode's world never sees it.
+  struct Restore {
+    std::unique_ptr<World>& slot;
+    std::unique_ptr<World> saved;
+    ~Restore() { slot = std::move(saved); }
+  } restore{world_, std::move(world_)};
+  reset(model, state);
+  for (const auto& p : state.placed()) {
+    Body& b = add_body(model, p.placement, p.pose);
+    b.fallen = !p.inside;
+    b.moved = true;  // counted in the episode already
+    b.maps = p.settled_maps;
+    b.mapped_at = b.body->getWorldTransform();
+    if (config_.freeze_at_rest) world_->freeze(b);  // at rest, as the episode's world left it
+  }
+  predicted = state;
+  place(model, predicted, placement);
+  return true;
+}
+
+
 
 int BulletSimulator::settle() {
   // Step until every dynamic object is at rest for rest_steps consecutive steps, or the limit.

@@ -675,6 +675,50 @@ TEST(Rules, DriveTheMetricAndHardSafety) {
   EXPECT_GE(episode.final_state.placed().size(), 2u);
 }
 
+// With a predictor, hard safety makes no choice whose predicted settled scene brings an avoided
+// pair close, however safe its plan: here every new object is predicted to slide onto the
+// first object packed, so the towel is never put by the knife, the brick goes instead, and the
+// towel is set aside.
+TEST(HardSafety, ChoicesThatSettleIntoAnAvoidedObjectAreNotMade) {
+  struct SlidesOntoTheFirst final : Simulator {
+    std::string name() const override { return "slides"; }
+    void reset(const PackingModel&, const PackingState&) override {}
+    StepOutcome place(const PackingModel& model, PackingState& state, const Placement& p) override {
+      state.apply(model, p);
+      return {};
+    }
+    std::optional<std::vector<double>> contact_loads(const PackingModel&, const PackingState&) override { return std::nullopt; }
+    bool predict(const PackingModel& model, const PackingState& state, const Placement& p, PackingState& predicted) override {
+      predicted = state;
+      predicted.apply(model, p);
+      if (predicted.placed().size() > 1) predicted.placed_mutable().back().pose = predicted.placed().front().pose;
+      return true;
+    }
+  };
+  properties::Properties knife, towel;
+  knife.sharp = true;
+  towel.soft = true;
+  catalog::Catalog c;
+  c.add(test::box_object("knife", {0.03, 0.03, 0.01}, knife));
+  c.add(test::box_object("towel", {0.03, 0.03, 0.02}, towel));
+  c.add(test::box_object("brick", {0.03, 0.03, 0.03}, {}));
+  const PackingModel model(c, ContainerConfig{0.1, 0.1, 0.1, 0.01});
+  for (const bool predicting : {false, true}) {
+    PackingState state(model, {1, 2}, 2);
+    state.apply(model, {0, 0, 0, 0, 0.0f});
+    HardSafetyPolicy safe(make_heuristic("minz"), SafetyOptions{}, predicting ? std::make_unique<SlidesOntoTheFirst>() : nullptr);
+    safe.reset(model, state);
+    const Decision d = safe.decide(model, state);
+    ASSERT_EQ(d.status, DecisionStatus::kPlace) << (predicting ? "with" : "without") << " a predictor";
+    EXPECT_EQ(d.placement.object, predicting ? 2u : 1u);  // without a predictor the towel goes, far from the knife
+    if (!predicting) continue;
+    state.apply(model, d.placement);
+    state.consume(d.buffer_slot);
+    EXPECT_EQ(safe.decide(model, state).status, DecisionStatus::kNoPlacement);
+    EXPECT_EQ(unsafe_only_slots(model, state, 0.01).size(), 0u);  // its plan had safe places: the prediction set it aside
+  }
+}
+
 // A rules file with a mistake is a one-line error naming the file, the field and the value.
 TEST(Rules, BadFilesNameTheFieldAndValue) {
   const auto error_of = [](const std::string& text) {

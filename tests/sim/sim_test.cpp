@@ -137,6 +137,48 @@ TEST_P(Physics, ABallAtTheEdgeOfATowerRollsOffAndTheStateShowsWhereItLies) {
   EXPECT_GT((centre.head<2>() - Eigen::Vector2d(0.145, 0.145)).norm(), 0.035);  // clear of the tower
 }
 
+// A prediction shows where a placement would come to rest (the ball rolls off the tower in the
+// prediction as it does for real), changes neither the state nor the simulator's own world (the
+// real placements after it settle to the byte as without it), and without physics the plan is
+// the prediction.
+TEST_P(Physics, PredictionShowsTheSettleAndLeavesTheWorldAlone) {
+  const PackingModel model(catalog, ContainerConfig{0.3, 0.3, 0.2, 0.01});
+  const int cube = axis_aligned(model, 1, 3, 3);
+  std::vector<Eigen::Isometry3d> final_poses[2];
+  for (const bool predicting : {false, true}) {
+    PackingState state(model, {});
+    BulletSimulator sim(config());
+    sim.reset(model, state);
+    for (int k = 0; k < 3; ++k) sim.place(model, state, at(model, state, 1, cube, 13, 13));
+    const Placement over = at(model, state, 2, 0, 15, 15);
+    if (predicting) {
+      const auto before = state.placed().size();
+      const auto heights = state.heightmap();
+      PackingState predicted(model, {});
+      EXPECT_TRUE(sim.predict(model, state, over, predicted));
+      EXPECT_EQ(state.placed().size(), before);
+      EXPECT_EQ(state.heightmap(), heights);
+      ASSERT_EQ(predicted.placed().size(), before + 1);
+      EXPECT_NEAR(lowest_point(catalog.objects()[2], predicted.placed().back().pose), 0.0, 1e-3);  // rolled off, as for real
+      for (std::size_t i = 0; i < before; ++i) {
+        EXPECT_LT((predicted.placed()[i].pose.translation() - state.placed()[i].pose.translation()).norm(), 2e-3) << i;
+      }
+    }
+    sim.place(model, state, over);
+    sim.place(model, state, at(model, state, 0, axis_aligned(model, 0, 4, 4), 2, 2));
+    for (const auto& p : state.placed()) final_poses[predicting ? 1 : 0].push_back(p.pose);
+  }
+  ASSERT_EQ(final_poses[0].size(), final_poses[1].size());
+  for (std::size_t i = 0; i < final_poses[0].size(); ++i) EXPECT_EQ(final_poses[0][i].matrix(), final_poses[1][i].matrix()) << i;
+  packing::NoPhysics none;
+  PackingState state(model, {}), predicted(model, {});
+  const Placement first = at(model, state, 1, cube, 0, 0);
+  EXPECT_FALSE(none.predict(model, state, first, predicted));
+  ASSERT_EQ(predicted.placed().size(), 1u);
+  EXPECT_EQ(predicted.placed()[0].placement, first);
+  EXPECT_TRUE(state.placed().empty());
+}
+
 TEST_P(Physics, AnObjectReleasedOverTheWallFallsOut) {
   const PackingModel model(catalog, ContainerConfig{0.1, 0.1, 0.1, 0.01});
   PackingState state(model, {});

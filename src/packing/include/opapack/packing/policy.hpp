@@ -29,6 +29,7 @@ struct ScoredChoice {
   /// placement, or for a heuristic (which orders lexicographically, with no scalar score) minus
   /// the choice's position in its order (0, -1, -2, ...).
   double score = 0;
+  bool operator==(const ScoredChoice&) const = default;
 };
 
 /// Whether a ranking may return a choice (for example: it keeps every avoidance pair apart).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "opapack/packing/policy.hpp"
+#include "opapack/packing/simulator.hpp"
 
 namespace opapack::packing {
 
@@ -52,11 +53,17 @@ std::vector<std::size_t> unsafe_only_slots(const PackingModel& model, const Pack
 /// highest rating wins, ties going to the wrapped policy's order. The search plans over the
 /// visible buffer only: it assumes nothing about objects not yet seen (no refill on the path).
 /// kNoPlacement when no buffered object has a safe placement: the objects left in the buffer
-/// are put aside. Its name is the wrapped policy's; reports record the safety mode.
+/// are put aside. With a `predictor` (a physics simulator: Simulator::predict), the choices are
+/// tried in the order of their rating, then the method's next best safe choices up to
+/// kPredictedChoices, then each buffered object's own two best, and the first whose predicted
+/// settled scene adds no close avoidance pair is made; kNoPlacement when none passes. Its name is the wrapped policy's; reports record
+/// the safety mode.
 class HardSafetyPolicy final : public Policy {
  public:
+  /// Choices whose settling hard safety predicts, at most, per decision.
+  static constexpr std::size_t kPredictedChoices = 8;
   /// @throws Error(kUsage) when `inner` is null or the options are out of range.
-  HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOptions& options);
+  HardSafetyPolicy(std::unique_ptr<Policy> inner, const SafetyOptions& options, std::unique_ptr<Simulator> predictor = nullptr);
   std::string name() const override;
   void reset(const PackingModel& model, const PackingState& state) override;
   Decision decide(const PackingModel& model, const PackingState& state) override;
@@ -72,8 +79,13 @@ class HardSafetyPolicy final : public Policy {
   int objects_with_safe_place(const PackingModel& model, const PackingState& state);
   /// The search's state at `level`, set to a copy of `from`.
   PackingState& scratch_state(std::size_t level, const PackingState& from);
+  /// Whether the predicted scene after `choice` has no more close avoidance pairs than now.
+  bool settles_safely(const PackingModel& model, const PackingState& state, const ScoredChoice& choice, int pairs_now);
   std::unique_ptr<Policy> inner_;
   SafetyOptions options_;
+  std::unique_ptr<Simulator> predictor_;
+  std::vector<PackingState> predicted_;  ///< one, reused
+  std::vector<ScoredChoice> own_;        ///< one object's best choices, when the predictor rejected the others
   std::vector<std::vector<ScoredChoice>> ranked_;  ///< per search level, reused
   std::vector<PackingState> states_;               ///< per search level, reused
   std::vector<Placement> candidates_;

@@ -29,6 +29,14 @@ class Simulator {
   /// it, divided by g (kg), measured on the scene at rest; nullopt when poses are the planned
   /// ones. May step the simulation to measure, without moving what `state` records.
   virtual std::optional<std::vector<double>> contact_loads(const PackingModel& model, const PackingState& state) = 0;
+  /// What executing `placement` in `state` would give, without executing it: `predicted` is set
+  /// to `state` with the placement made (and, in physics, every object where it would come to
+  /// rest). Returns whether it simulated; without physics the plan is the prediction (false).
+  virtual bool predict(const PackingModel& model, const PackingState& state, const Placement& placement, PackingState& predicted) {
+    predicted = state;
+    predicted.apply(model, placement);
+    return false;
+  }
 };
 
 /// No physics: the planned pose is the final pose and the heightmap follows the object maps.

@@ -94,6 +94,13 @@ class BulletSimulator final : public packing::Simulator {
   /// Wakes every object and steps rest_steps more steps to measure the contact impulses: call it
   /// after the last placement. @throws Error(kInternal) when `state` is not this scene's.
   std::optional<std::vector<double>> contact_loads(const packing::PackingModel& model, const packing::PackingState& state) override;
+  /// Simulates `placement` in a world of its own rebuilt from `state`: every packed object at
+  /// its pose in `state`, static until a moving object touches it (with BulletConfig::
+  /// freeze_at_rest), the new object released and settled as place() does. This simulator's
+  /// episode world is untouched. A prediction: the episode's world also carries its contact
+  /// history, so the real settle can differ slightly.
+  bool predict(const packing::PackingModel& model, const packing::PackingState& state, const packing::Placement& placement,
+               packing::PackingState& predicted) override;
 
   /// Steps taken by the last placement's settle (for benchmarks and tests).
   int last_settle_steps() const;
@@ -105,9 +112,13 @@ class BulletSimulator final : public packing::Simulator {
   void wake_all();
 
  private:
+  struct World;
+  struct Body;
+  /// Adds the body of `placement`'s object with its object frame at `object_pose` (container
+  /// frame); the plan it is measured against for `moved` is the placement's pose.
+  Body& add_body(const packing::PackingModel& model, const packing::Placement& placement, const Eigen::Isometry3d& object_pose);
   int settle();  ///< steps until at rest; returns the steps taken
   packing::StepOutcome read_back(const packing::PackingModel& model, packing::PackingState& state);
-  struct World;
   BulletConfig config_;
   std::unique_ptr<World> world_;
   /// simulation_parts per catalog index, computed once per simulator.
