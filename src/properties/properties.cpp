@@ -1,5 +1,8 @@
 #include "opapack/properties/properties.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "opapack/core/error.hpp"
 #include "opapack/core/units.hpp"
 
@@ -73,6 +76,57 @@ const Material* find_material(std::string_view name) {
   return nullptr;
 }
 
+const std::vector<std::pair<std::string_view, std::string_view>>& material_synonyms() {
+  // Each word goes to the table entry with its density level and fragility (docs/properties.md).
+  static const std::vector<std::pair<std::string_view, std::string_view>> table = {
+      {"metal", "steel"},       {"iron", "steel"},         {"aluminium", "steel"},   {"aluminum", "steel"},
+      {"tin", "steel"},         {"copper", "steel"},       {"brass", "steel"},       {"bronze", "steel"},
+      {"chrome", "steel"},      {"zinc", "steel"},         {"nickel", "steel"},      {"lead", "steel"},
+      {"porcelain", "ceramic"}, {"stoneware", "ceramic"},  {"earthenware", "ceramic"}, {"china", "ceramic"},
+      {"terracotta", "clay"},   {"pottery", "clay"},       {"crystal", "glass"},     {"pyrex", "glass"},
+      {"rubber", "synthetic"},  {"silicone", "synthetic"}, {"latex", "synthetic"},   {"foam", "synthetic"},
+      {"polyester", "synthetic"}, {"fabric", "synthetic"}, {"cloth", "synthetic"},   {"textile", "synthetic"},
+      {"cotton", "synthetic"},  {"wool", "synthetic"},     {"leather", "synthetic"}, {"felt", "synthetic"},
+      {"sponge", "synthetic"},  {"polystyrene", "plastic"}, {"polyethylene", "plastic"}, {"polypropylene", "plastic"},
+      {"pvc", "plastic"},       {"acrylic", "plastic"},    {"melamine", "plastic"},  {"vinyl", "plastic"},
+      {"nylon", "synthetic"},   {"liquid", "water"},       {"juice", "water"},       {"milk", "water"},
+      {"soap", "water"},        {"gel", "water"},          {"cream", "water"},       {"oil", "water"},
+      {"syrup", "water"},       {"food", "fruits"},        {"fruit", "fruits"},      {"vegetable", "fruits"},
+      {"meat", "fruits"},       {"cheese", "fruits"},      {"paraffin", "wax"},      {"carton", "cardboard"},
+      {"paperboard", "cardboard"}, {"bamboo", "wood"},     {"cork", "wood"},         {"timber", "wood"},
+      {"plywood", "wood"},      {"cake", "bread"},         {"pastry", "bread"},      {"cracker", "biscuit"},
+      {"cookie", "biscuit"},    {"tissue", "paper"},       {"ceramics", "ceramic"},
+  };
+  return table;
+}
+
+MaterialMatch resolve_material(std::string_view name) {
+  std::string key;
+  for (const char c : name) key += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  while (!key.empty() && key.front() == ' ') key.erase(key.begin());
+  if (key.empty()) return {};
+  if (const Material* m = find_material(key)) return {m, "table"};
+  const auto synonym = [](const std::string& word) -> MaterialMatch {
+    for (const std::string& form : {word, word.size() > 1 && word.back() == 's' ? word.substr(0, word.size() - 1) : word}) {
+      if (const Material* m = find_material(form)) return {m, "table"};
+      for (const auto& [synonym_word, material] : material_synonyms()) {
+        if (synonym_word == form) return {find_material(material), "synonym " + form};
+      }
+    }
+    return {};
+  };
+  if (auto match = synonym(key); match.material != nullptr) return match;
+  // A multi-word name: its last word is the material ("stainless steel", "silicone rubber"),
+  // else its first ("glass bottle"-style names written into a material column).
+  const auto space = key.rfind(' ');
+  if (space == std::string::npos) return {};
+  if (auto match = synonym(key.substr(space + 1)); match.material != nullptr) return {match.material, "word " + key.substr(space + 1)};
+  const std::string first = key.substr(0, key.find(' '));
+  if (auto match = synonym(first); match.material != nullptr) return {match.material, "word " + first};
+  return {};
+}
+
 double mean_density_kg_m3(int level) {
   static constexpr double kMeans[] = {0.0, 0.425, 1.1, 2.8, 4.2, 7.8};  // g/cm^3, the guide's figures
   if (level < 0 || level > kMaxDensityLevel) {
@@ -88,8 +142,11 @@ void validate(const Properties& p, const std::string& source) {
     throw_input(source, "density_level " + std::to_string(p.density_level) + " is outside 0..5");
   }
   for (const std::string* material : {&p.outer_material, &p.inner_material}) {
-    if (!material->empty() && find_material(*material) == nullptr) {
-      throw_input(source, "unknown material '" + *material + "' (see the material table)");
+    const bool control = std::any_of(material->begin(), material->end(), [](char c) { return std::iscntrl(static_cast<unsigned char>(c)) != 0; });
+    if (material->size() > 64 || control) {
+      std::string shown = material->substr(0, 64);
+      for (char& c : shown) c = std::iscntrl(static_cast<unsigned char>(c)) != 0 ? '?' : c;  // keep the error one line
+      throw_input(source, "material name '" + shown + (material->size() > 64 ? "...'" : "'") + " must be at most 64 printable characters");
     }
   }
 }

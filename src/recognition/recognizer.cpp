@@ -268,8 +268,8 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   why += "outer " + outer + " (" + outer_why + "), inner " + inner;
 
   // 2. Fragility and density from the materials.
-  const auto* om = properties::find_material(outer);
-  const auto* im = properties::find_material(inner);
+  const auto* om = properties::resolve_material(outer).material;
+  const auto* im = properties::resolve_material(inner).material;
   if (options_.materials_first && om != nullptr && im != nullptr) {
     const bool soft_wrapper = om->density_level <= 2 && !om->fragile && outer != "steel";
     p.fragile = om->fragile || (im->fragile && soft_wrapper);

@@ -273,11 +273,29 @@ TEST(CatalogFiles, BadRowsGetErrorsNamingLineFieldAndValue) {
             std::string::npos);
   test::write_file(dir / "mesh.csv", std::string(kHeader) + "b,box,box,kitchen,nothere.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
   EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "mesh.csv"); }).find("nothere.obj: mesh file does not exist"), std::string::npos);
-  test::write_file(dir / "material.csv", std::string(kHeader) + "b,box,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,kryptonite,paper\n");
-  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "material.csv"); }).find("material.csv:2: unknown material 'kryptonite'"),
+  test::write_file(dir / "material.csv", std::string(kHeader) + "b,box,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,\"tab\there\",paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "material.csv"); }).find("material.csv:2: material name 'tab?here' must be at most 64"),
             std::string::npos);
   test::write_file(dir / "twice.csv", std::string(kHeader) + good + good);
   EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "twice.csv"); }).find("object id 'box' appears twice"), std::string::npos);
+}
+
+// Material names outside the table (open vocabulary) are imported as given and survive a
+// round trip through the catalog's JSON file.
+TEST(CatalogFiles, UnknownMaterialsRoundTrip) {
+  test::TempDir dir;
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), dir / "box.obj");
+  test::write_file(dir / "open.csv", std::string(kHeader) + "can,soda can,can,kitchen,box.obj,0,0,0,2,0,1,0,0,0,aluminium,liquid\n" +
+                                         "duck,rubber duck,toy,daily_necessities,box.obj,1,0,0,1,0,0,0,0,0,rubber,kryptonite\n");
+  const Catalog imported = import_folder(dir.path(), dir / "open.csv");
+  ASSERT_EQ(imported.size(), 2u);
+  EXPECT_EQ(imported.objects()[0].properties.outer_material, "aluminium");
+  EXPECT_EQ(imported.objects()[0].properties.inner_material, "liquid");
+  EXPECT_EQ(imported.objects()[1].properties.inner_material, "kryptonite");
+  save_catalog_json(imported, dir / "open.json");
+  const Catalog back = load_catalog_json(dir / "open.json");
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(back.objects()[i].properties, imported.objects()[i].properties) << i;
 }
 
 TEST(CatalogFiles, JsonErrorsNameThePath) {

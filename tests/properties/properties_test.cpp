@@ -67,8 +67,45 @@ TEST(Properties, ValidationNamesTheValue) {
     EXPECT_STREQ(e.what(), "labels.csv:4: density_level 9 is outside 0..5");
   }
   p.density_level = 2;
-  p.outer_material = "adamantium";
+  p.outer_material = "adamantium";  // material names are open
+  EXPECT_NO_THROW(validate(p, "x"));
+  p.outer_material = "line\nbreak";
+  try {
+    validate(p, "labels.csv:5");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "labels.csv:5: material name 'line?break' must be at most 64 printable characters");
+  }
+  p.outer_material = std::string(65, 'x');
   EXPECT_THROW(validate(p, "x"), Error);
+}
+
+// A material outside the table takes a table entry's level and fragility: the table itself,
+// the synonym table in either number and any case, or a word of a longer name; unknown stays
+// unresolved.
+TEST(Properties, OpenMaterialNamesResolveToTheTable) {
+  const auto level = [](std::string_view name) {
+    const auto m = resolve_material(name);
+    return m.material == nullptr ? -1 : m.material->density_level;
+  };
+  EXPECT_EQ(resolve_material("glass").via, "table");
+  EXPECT_EQ(level("Aluminium"), 5);
+  EXPECT_EQ(resolve_material("aluminium").via, "synonym aluminium");
+  EXPECT_EQ(level("cast iron"), 5);
+  EXPECT_EQ(resolve_material("cast iron").via, "word iron");
+  EXPECT_EQ(level("stainless steel"), 5);
+  EXPECT_EQ(level("rubber"), 2);
+  EXPECT_FALSE(resolve_material("rubber").material->fragile);
+  EXPECT_EQ(level("liquid"), 2);
+  EXPECT_EQ(level("soap"), 2);
+  EXPECT_EQ(level("porcelain"), 4);
+  EXPECT_TRUE(resolve_material("porcelain").material->fragile);
+  EXPECT_EQ(level("  Crystal "), 3);
+  EXPECT_EQ(level("metals"), 5);
+  EXPECT_EQ(level("food"), 2);
+  EXPECT_EQ(level("kryptonite"), -1);
+  EXPECT_EQ(level(""), -1);
+  for (const auto& [word, material] : material_synonyms()) EXPECT_NE(find_material(material), nullptr) << word;
 }
 
 TEST(Properties, FlagNamesRoundTrip) {

@@ -54,13 +54,30 @@ const std::vector<Material>& material_table();
 /// Looks a material up by name ("synthetic (nylon)" also answers to "synthetic" and "nylon").
 const Material* find_material(std::string_view name);
 
+/// A material name outside the table resolved to the table entry that gives it a density level
+/// and fragility.
+struct MaterialMatch {
+  const Material* material = nullptr;  ///< null when nothing resolves the name
+  std::string via;                     ///< how: "table", "synonym <word>", "word <word>"
+};
+/// Any material name: a table entry as find_material does; else, case and spaces aside, a word
+/// of the documented synonym table (docs/properties.md: aluminium -> steel, rubber -> synthetic,
+/// liquid -> water, porcelain -> ceramic, ...), singular or plural; else the last word of a
+/// multi-word name that resolves ("stainless steel" -> steel, "silicone rubber" -> synthetic).
+MaterialMatch resolve_material(std::string_view name);
+/// The synonym table: (word, table material), in the documented order.
+const std::vector<std::pair<std::string_view, std::string_view>>& material_synonyms();
+
 /// Mean density of a level's materials in kg/m^3: 0, 425, 1100, 2800, 4200, 7800.
 /// @throws Error(kInput) when level is outside 0..5.
 double mean_density_kg_m3(int level);
 /// Weight used by rewards and metrics: volume x mean density of the level, kg.
 double weight_kg(double volume_m3, int density_level);
 
-/// @throws Error(kInput) "<source>: density_level <v> is outside 0..5" or an unknown material name.
+/// Material names are open: any name is kept as given. Those outside the table and its synonyms
+/// carry no density or fragility of their own (the object's density_level and flags decide).
+/// @throws Error(kInput) "<source>: density_level <v> is outside 0..5", or a material name longer
+/// than 64 characters or holding a control character.
 void validate(const Properties& p, const std::string& source);
 
 /// One avoidance relation: objects a and b must not be close when a has `first` and b has
