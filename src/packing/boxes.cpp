@@ -186,17 +186,7 @@ BoxesResult run_boxes(const PackingModel& model, const std::vector<std::size_t>&
       break;
     }
     Box& box = boxes[chosen_box];
-    PackingState& state = box.result.final_state;
-    if (decision.buffer_slot >= buffer.size() || buffer[decision.buffer_slot].object != decision.placement.object ||
-        !state.is_valid(model, decision.placement)) {
-      throw_internal("policy '" + box.policy->name() + "' returned an invalid placement in box " + std::to_string(chosen_box));
-    }
-    const auto placed_at = Clock::now();
-    const StepOutcome outcome = box.simulator->place(model, state, decision.placement);
-    box.result.settle_ms.push_back(ms_since(placed_at));
-    box.result.fallen += outcome.fallen;
-    box.result.moved += outcome.moved;
-    box.result.placements.push_back(decision.placement);
+    execute_placement(model, decision, *box.policy, *box.simulator, box.result);  // its state shows the shared buffer
     buffer.erase(buffer.begin() + static_cast<std::ptrdiff_t>(decision.buffer_slot));
     refill();
   }

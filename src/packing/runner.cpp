@@ -6,6 +6,21 @@
 
 namespace opapack::packing {
 
+void execute_placement(const PackingModel& model, const Decision& decision, const Policy& policy, Simulator& simulator,
+                       EpisodeResult& episode) {
+  PackingState& state = episode.final_state;
+  if (decision.buffer_slot >= state.buffer().size() || state.buffer()[decision.buffer_slot].object != decision.placement.object ||
+      !state.is_valid(model, decision.placement)) {
+    throw_internal("policy '" + policy.name() + "' returned an invalid placement");
+  }
+  const auto placed_at = std::chrono::steady_clock::now();
+  const StepOutcome outcome = simulator.place(model, state, decision.placement);
+  episode.settle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - placed_at).count());
+  episode.fallen += outcome.fallen;
+  episode.moved += outcome.moved;
+  episode.placements.push_back(decision.placement);
+}
+
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
                           Simulator& simulator, const EpisodeConfig& config, const DecisionInspector& inspect) {
   EpisodeResult result{PackingState(model, sequence, config.buffer_size), {}, {}, {}, 0, 0, std::nullopt, false};
@@ -24,17 +39,7 @@ EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size
       result.ended_by_no_fit = true;
       break;
     }
-    if (decision.buffer_slot >= state.buffer().size() ||
-        state.buffer()[decision.buffer_slot].object != decision.placement.object ||
-        !state.is_valid(model, decision.placement)) {
-      throw_internal("policy '" + policy.name() + "' returned an invalid placement");
-    }
-    const auto placed_at = std::chrono::steady_clock::now();
-    const StepOutcome outcome = simulator.place(model, state, decision.placement);
-    result.settle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - placed_at).count());
-    result.fallen += outcome.fallen;
-    result.moved += outcome.moved;
-    result.placements.push_back(decision.placement);
+    execute_placement(model, decision, policy, simulator, result);
     state.consume(decision.buffer_slot);
   }
   result.contact_load_kg = simulator.contact_loads(model, state);

@@ -32,6 +32,13 @@ struct EpisodeResult {
 /// and outside the timed decide() call (an AvoidanceAudit, for instance).
 using DecisionInspector = std::function<void(const PackingState&, const Decision&)>;
 
+/// Executes `decision` (a placement) in `episode.final_state` with `simulator`, and records its
+/// settle time, falls, moves and placement in `episode`. The caller takes the object out of its
+/// buffer. `policy` names the policy in errors.
+/// @throws Error(kInternal) when the decision is not a valid placement of a buffered object.
+void execute_placement(const PackingModel& model, const Decision& decision, const Policy& policy, Simulator& simulator,
+                       EpisodeResult& episode);
+
 /// Runs one episode over `sequence`; `inspect`, when set, sees every decision.
 /// @throws Error(kInternal) when the policy returns an invalid placement.
 EpisodeResult run_episode(const PackingModel& model, const std::vector<std::size_t>& sequence, Policy& policy,
