@@ -4,6 +4,7 @@
 // subset), 3 bad input file or value, 4 an output could not be written or a remote service did
 // not answer.
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -37,6 +38,7 @@
 #include "opapack/viz/viewer.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
+#include "opapack/recognition/scoring.hpp"
 #include "opapack/recognition/vlm_backend.hpp"
 
 namespace fs = std::filesystem;
@@ -415,12 +417,38 @@ int cmd_catalog_export(const CommonOptions& common, const std::string& id, const
   return 0;
 }
 
+struct RecognizeScoring {
+  std::string split;       ///< only rows whose "split" column holds this; empty: every row
+  std::string score_json;  ///< where to write the score against the input's labels; empty: none
+};
+
+// Prints the score of a labelled run, one property per column as docs/recognition.md shows it.
+void print_recognition_score(const recognition::RecognitionScore& score) {
+  std::printf("%zu objects:", score.objects);
+  for (std::size_t f = 0; f < properties::kAllFlags.size(); ++f) {
+    std::printf(" %s %.1f%%", std::string(properties::flag_name(properties::kAllFlags[f])).c_str(), 100.0 * score.flags[f].accuracy());
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(score.objects, 1));
+  std::printf("; density exact %.1f%%, within one %.1f%%; all fields right %.1f%%\n", 100.0 * static_cast<double>(score.density_exact) / n,
+              100.0 * static_cast<double>(score.density_within_one) / n, 100.0 * static_cast<double>(score.all_correct) / n);
+}
+
 int cmd_recognize(const std::string& in, const std::string& out, const std::string& backend, bool explain,
-                  const recognition::OfflineOptions& options, recognition::VlmConfig vlm) {
+                  const recognition::OfflineOptions& options, recognition::VlmConfig vlm, const RecognizeScoring& scoring) {
+  const auto started = std::chrono::steady_clock::now();
   if (backend != "offline" && backend != "vlm") throw_usage("unknown recogniser backend '" + backend + "' (known: offline, vlm)");
   check_output(out, {in});
+  if (!scoring.score_json.empty()) check_output(scoring.score_json, {in, out});
   const CsvTable table = CsvTable::read_file(in);
   table.require_columns({"name", "length_cm", "width_cm", "height_cm"});
+  if (!scoring.split.empty()) table.require_columns({"split"});
+  std::vector<recognition::LabelledExample> truth;
+  std::vector<recognition::Recognition> answers;
+  if (!scoring.score_json.empty()) {
+    std::vector<std::string> labels = {"outer_material", "inner_material"};
+    for (const auto& c : properties::csv_columns()) labels.push_back(c);
+    table.require_columns(labels);
+  }
   auto examples = recognition::load_examples(recognition::default_examples());
   std::unique_ptr<recognition::Recognizer> recognizer;
   if (backend == "vlm") {
@@ -437,9 +465,12 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
   std::size_t done = 0;
   try {
     for (const auto& row : table.rows()) {
+      if (!scoring.split.empty() && row.required("split") != scoring.split) continue;
       recognition::ObjectDescription object{row.required("name"), row.number("length_cm"), row.number("width_cm"),
                                             row.number("height_cm")};
+      if (!scoring.score_json.empty()) truth.push_back({object.name, properties::from_csv_row(row, true)});
       const auto r = recognizer->recognize(object);
+      if (!scoring.score_json.empty()) answers.push_back(r);
       const auto& p = r.properties;
       csv += csv_escape(object.name);
       csv += "," + properties::to_csv_cells(p);
@@ -454,7 +485,23 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
     throw;
   }
   write_text_file_atomic(out, csv);
-  std::printf("labelled %zu objects into %s\n", done, out.c_str());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("labelled %zu objects into %s in %.2f s (%.1f ms per object, start-up included)\n", done, out.c_str(), seconds,
+              1000.0 * seconds / static_cast<double>(std::max<std::size_t>(done, 1)));
+  if (!scoring.score_json.empty()) {
+    const auto score = recognition::score_recognitions(truth, answers);
+    print_recognition_score(score);
+    nlohmann::json report = recognition::to_json(score);
+    report["input"] = in;
+    report["split"] = scoring.split.empty() ? "all" : scoring.split;
+    report["backend"] = backend;
+    report["retrieval"] = options.retrieval;
+    report["materials_first"] = options.materials_first;
+    report["commit"] = git_commit();
+    report["seconds"] = seconds;
+    write_text_file_atomic(scoring.score_json, report.dump(2) + "\n");
+    std::printf("wrote %s\n", scoring.score_json.c_str());
+  }
   return 0;
 }
 
@@ -752,11 +799,16 @@ int main(int argc, char** argv) {
   recognize->add_flag("--explain", recognize_explain, "Add each answer's rationale");
   recognize->add_flag("--no-retrieval", no_retrieval, "Ablation: ignore the labelled examples");
   recognize->add_flag("--no-materials-first", no_materials_first, "Ablation: no fragility and density from the materials");
+  RecognizeScoring recognize_scoring;
+  recognize->add_option("--split", recognize_scoring.split, "Only rows whose split column holds this value (dev, test, ...)");
+  recognize->add_option("--score", recognize_scoring.score_json,
+                        "Score the answers against the input's label columns and write the score as JSON");
 
   try {
     app.parse(argc, argv);
     if (*recognize) {
-      return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first}, vlm);
+      return cmd_recognize(recognize_in, recognize_out, recognize_backend, recognize_explain, {!no_retrieval, !no_materials_first}, vlm,
+                           recognize_scoring);
     }
     if (*pack) return cmd_pack(common, pack_run, pack_method, pack_outputs);
     if (*evaluate) return cmd_eval(common, eval_config, eval_methods, eval_out);

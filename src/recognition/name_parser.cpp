@@ -14,7 +14,27 @@ const std::set<std::string>& container_words() {
   static const std::set<std::string> words = {
       "bottle", "box", "pack", "packet", "jar", "can", "tin", "tube", "bag", "carton", "jug", "tub", "case", "roll",
       "bar", "block", "cup", "pot", "punnet", "set", "kit", "pair", "ream", "pad", "loaf", "bunch", "sachet", "spray",
-      "canister", "crate", "tray", "container", "vial", "pouch", "flask", "sack", "stick"};
+      "canister", "crate", "tray", "container", "vial", "pouch", "flask", "sack", "stick", "jerrycan", "sleeve", "basket",
+      "bucket", "bundle", "wedge", "slice", "head", "bulb", "piece", "ear", "multipack"};
+  return words;
+}
+
+// Words after which the name describes something else: "candle in a tin", "drops for cats".
+const std::set<std::string>& preposition_words() {
+  static const std::set<std::string> words = {"in", "with", "for", "on", "from", "inside"};
+  return words;
+}
+
+// Adjectives that name the container: "boxed cake" is a cake in a box.
+const std::map<std::string, std::string>& container_adjectives() {
+  static const std::map<std::string, std::string> words = {{"boxed", "box"},   {"canned", "can"},   {"tinned", "tin"},
+                                                           {"bottled", "bottle"}, {"jarred", "jar"}, {"bagged", "bag"}};
+  return words;
+}
+
+// Container words that may also close a name: "cherry tomatoes punnet".
+const std::set<std::string>& trailing_container_words() {
+  static const std::set<std::string> words = {"punnet", "crate", "sack", "multipack"};
   return words;
 }
 
@@ -74,9 +94,18 @@ std::optional<std::string> material_word(const std::string& word) {
       {"aluminium", "steel"}, {"aluminum", "steel"},  {"tin", "steel"},         {"stainless", "steel"}, {"plastic", "plastic"},
       {"melamine", "plastic"}, {"acrylic", "plastic"}, {"silicone", "synthetic"}, {"rubber", "synthetic"}, {"nylon", "synthetic"},
       {"fabric", "synthetic"}, {"cotton", "synthetic"}, {"foam", "synthetic"},  {"wooden", "wood"},     {"wood", "wood"},
-      {"bamboo", "wood"},     {"paper", "paper"},     {"cardboard", "cardboard"}, {"wax", "wax"},        {"marble", "clay"},
-      {"enamel", "steel"},    {"leather", "synthetic"}};
+      {"bamboo", "wood"},     {"paper", "paper"},     {"cardboard", "cardboard"}, {"wax", "wax"},        {"marble", "stone"},
+      {"enamel", "steel"},    {"leather", "synthetic"}, {"copper", "steel"},     {"brass", "steel"},     {"pewter", "steel"},
+      {"silver", "steel"},    {"bronze", "steel"},    {"chrome", "steel"},      {"crystal", "glass"},   {"china", "ceramic"},
+      {"wicker", "wood"},     {"rattan", "wood"},     {"cork", "wood"},         {"silk", "synthetic"},  {"wool", "synthetic"},
+      {"woollen", "synthetic"}, {"linen", "synthetic"}, {"denim", "synthetic"},  {"felt", "synthetic"},  {"fleece", "synthetic"},
+      {"microfibre", "synthetic"}, {"microfiber", "synthetic"}, {"polyester", "synthetic"}, {"latex", "synthetic"},
+      {"stone", "stone"},     {"granite", "stone"},   {"slate", "stone"}};
   if (const auto it = materials.find(word); it != materials.end()) return it->second;
+  // "cast-iron", "non-stick": the material is the last part of a hyphenated word.
+  if (const auto dash = word.rfind('-'); dash != std::string::npos && dash + 1 < word.size()) {
+    if (const auto it = materials.find(word.substr(dash + 1)); it != materials.end()) return it->second;
+  }
   return std::nullopt;
 }
 
@@ -127,9 +156,31 @@ ParsedName parse_name(const std::string& name) {
       }
     }
   }
+  // A preposition ends what the object is: "candle in a tin" is a candle whose container is a
+  // tin; "drops for cats" are drops.
+  std::size_t subject_end = out.tokens.size();
+  for (std::size_t i = 1; i < out.tokens.size(); ++i) {
+    if (!preposition_words().count(out.tokens[i]) || (i >= 1 && out.tokens[i - 1] == "of")) continue;
+    subject_end = i;
+    std::size_t k = i + 1;
+    // Articles and material words may stand before the container ("in a glass jar").
+    while (k < out.tokens.size() && (filler_words().count(out.tokens[k]) ||
+                                     (material_word(out.tokens[k]) && k + 1 < out.tokens.size() &&
+                                      container_words().count(singular(out.tokens[k + 1]))))) {
+      ++k;
+    }
+    if (out.tokens[i] == "in" && k < out.tokens.size() && container_words().count(singular(out.tokens[k]))) {
+      out.container = singular(out.tokens[k]);
+      for (std::size_t m = i + 1; m < k; ++m) {
+        if (const auto material = material_word(out.tokens[m])) out.materials.push_back(*material);
+      }
+      out.material_on_container = !out.materials.empty();
+    }
+    break;
+  }
   // Container: the first container word followed by "of".
   std::size_t subject_begin = 0;
-  for (std::size_t i = 0; i + 1 < out.tokens.size(); ++i) {
+  for (std::size_t i = 0; out.container.empty() && i + 1 < subject_end; ++i) {
     if (!used[i] && container_words().count(singular(out.tokens[i])) && out.tokens[i + 1] == "of") {
       out.container = singular(out.tokens[i]);
       subject_begin = i + 2;
@@ -137,20 +188,37 @@ ParsedName parse_name(const std::string& name) {
       for (std::size_t k = 0; k < i; ++k) {
         if (const auto m = material_word(out.tokens[k])) out.materials.push_back(*m);
       }
+      out.material_on_container = !out.materials.empty();
       break;
     }
   }
-  for (std::size_t i = subject_begin; i < out.tokens.size(); ++i) {
+  // The last word that says what the object is (quantities and fillers aside).
+  std::size_t last_word = subject_end;
+  for (std::size_t i = subject_begin; i < subject_end; ++i) {
+    if (!used[i] && !filler_words().count(out.tokens[i])) last_word = i;
+  }
+  for (std::size_t i = subject_begin; i < subject_end; ++i) {
     const std::string& t = out.tokens[i];
     if (used[i] || filler_words().count(t)) continue;
+    if (const auto it = container_adjectives().find(t); it != container_adjectives().end() && out.container.empty()) {
+      out.container = it->second;
+      continue;
+    }
     if (const auto m = material_word(t)) {
       out.materials.push_back(*m);
       // A material word that is also the last word is the thing itself ("a pane of glass").
-      if (i + 1 != out.tokens.size()) continue;
+      if (i != last_word) continue;
     }
     out.subject.push_back(t);
   }
-  if (!out.subject.empty()) out.head = singular(out.subject.back());
+  if (out.container.empty() && out.subject.size() >= 2 && trailing_container_words().count(singular(out.subject.back()))) {
+    out.container = singular(out.subject.back());
+    out.subject.pop_back();
+  }
+  if (!out.subject.empty()) {
+    out.head = singular(out.subject.back());
+    out.plural_head = out.head != out.subject.back();
+  }
   return out;
 }
 

@@ -1,6 +1,8 @@
 #include "opapack/recognition/recognizer.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -16,55 +18,134 @@ namespace {
 using properties::Flag;
 using Words = std::vector<std::string>;
 
-// Category cues: a word (a token of the name, or a WordNet hypernym of its head noun) that
-// implies a property. The lists follow docs/properties.md.
+// Category cues: a word or phrase (the head noun, the WordNet entry of the head concept, its
+// synonyms or one of its hypernyms) that implies a property. The lists follow docs/properties.md;
+// hypernyms such as "edge tool", "beverage" or "cleansing agent" carry them to names the lists
+// never saw.
 const std::map<Flag, std::set<std::string>>& cues() {
   static const std::map<Flag, std::set<std::string>> table = {
-      {Flag::kSharp, {"knife", "fork", "scissors", "shears", "razor", "blade", "saw", "hacksaw", "chisel", "awl", "screwdriver",
-                      "drill", "bit", "hammer", "mallet", "nail", "screw", "pin", "needle", "tack", "skewer", "grater", "peeler",
-                      "cutter", "compass", "pencil", "tweezers", "clipper", "clippers", "staple", "edge tool", "cutting implement"}},
-      {Flag::kSoft, {"fruit", "vegetable", "produce", "edible fruit", "bread", "baked goods", "bun", "cake", "croissant", "bagel",
-                     "muffin", "sponge", "towel", "cloth", "piece of cloth", "fabric", "textile", "glove", "plush", "teddy", "chip",
-                     "crisp", "candle", "tealight", "tissue", "cotton", "lettuce", "pea", "ball", "duck", "grape", "banana",
-                     "tomato", "orange", "avocado", "apple", "toilet paper", "toilet roll"}},
-      {Flag::kFragile, {"egg", "bulb", "lamp", "chip", "crisp", "cracker", "biscuit", "cake", "croissant", "candle",
+      {Flag::kSharp, {"knife", "fork", "scissors", "shears", "razor", "blade", "saw", "hacksaw", "chisel", "awl", "bradawl",
+                      "screwdriver", "drill", "bit", "hammer", "mallet", "nail", "screw", "pin", "needle", "tack", "skewer",
+                      "grater", "peeler", "cutter", "compass", "pencil", "tweezers", "clipper", "clippers", "staple", "edge tool",
+                      "cutting implement", "secateurs", "pruning shears", "corkscrew", "can opener", "syringe", "peg", "tent peg",
+                      "toothpick", "slicer", "mandoline", "multi-tool", "plane", "letter opener", "pitchfork", "garden fork",
+                      "spike", "knitting needle"}},
+      {Flag::kSoft, {"fruit", "vegetable", "produce", "edible fruit", "bread", "baked goods", "bun", "cake", "pastry",
+                     "croissant", "bagel", "muffin", "sponge", "towel", "cloth", "piece of cloth", "fabric", "textile",
+                     "glove", "plush", "teddy", "chip", "crisp", "candle", "tealight", "tissue", "cotton", "lettuce", "pea",
+                     "ball", "duck", "grape", "banana", "tomato", "orange", "avocado", "apple", "toilet paper", "toilet roll",
+                     "garment", "clothing", "hosiery", "headdress", "neckwear", "cushion", "pillow", "bedclothes", "balloon",
+                     "marshmallow", "diaper", "nappy", "sanitary napkin", "cotton wool", "sleeping bag", "hot-water bottle",
+                     "hot water bottle", "mat", "yoga mat", "wool", "yarn", "bandage", "soft toy", "stuffed toy", "scarf",
+                     "sock", "hat", "cap", "dough", "mushroom", "onion", "pretzel", "popcorn"}},
+      {Flag::kFragile, {"egg", "light bulb", "lamp", "chip", "crisp", "cracker", "biscuit", "cake", "croissant", "candle",
                         "tealight", "vial", "thermometer", "calculator", "charger", "electronics", "screen", "phone",
-                        "crockery"}},
-      {Flag::kMedicine, {"medicine", "drug", "pill", "tablet", "capsule", "vitamin", "ointment", "antiseptic", "drop", "bandage",
-                         "plaster", "first", "thermometer", "paracetamol", "ibuprofen", "aspirin", "sanitiser", "sanitizer",
-                         "lozenge", "antacid", "medicament", "medication", "cough syrup", "remedy", "antiseptic cream",
-                         "aid kit", "first aid"}},
+                        "crockery", "glassware", "electronic device", "electronic equipment", "computer", "camera",
+                        "timepiece", "clock", "watch", "smartwatch", "headphone", "earphone", "loudspeaker", "speaker",
+                        "controller", "remote control", "balloon", "pastry", "cookie", "macaroon", "macaron", "noodle",
+                        "pasta", "figurine", "mirror", "ampoule", "meter", "monitor", "reader", "power bank", "crayon",
+                        "chalk", "ornament", "bauble", "wafer", "meringue", "lantern"}},
+      {Flag::kMedicine, {"medicine", "drug", "pill", "tablet", "capsule", "caplet", "vitamin", "ointment", "antiseptic", "drop",
+                         "bandage", "plaster", "first", "thermometer", "paracetamol", "ibuprofen", "aspirin", "sanitiser",
+                         "sanitizer", "lozenge", "antacid", "medicament", "medication", "cough syrup", "remedy",
+                         "antiseptic cream", "aid kit", "first aid", "dietary supplement", "supplement", "antibiotic",
+                         "syringe", "inhaler", "gauze", "swab", "dressing", "medical instrument", "insulin", "test kit",
+                         "multivitamin", "antihistamine", "painkiller", "analgesic", "sachet", "suspension"}},
       {Flag::kEdible, {"food", "foodstuff", "nutriment", "beverage", "drink", "edible fruit", "vegetable", "produce", "bread",
                        "baked goods", "sweet", "candy", "chocolate", "gum", "cheese", "butter", "milk", "juice", "water", "wine",
                        "beer", "vodka", "whisky", "liquor", "coffee", "tea", "sauce", "jam", "honey", "cereal", "cracker",
                        "pasta", "spaghetti", "rice", "sugar", "salt", "spice", "soup", "bean", "tuna", "cola", "soda", "oil",
-                       "egg", "chip", "cookie", "biscuit", "pea", "lettuce", "grape", "croissant", "cake", "peanut"}},
+                       "egg", "chip", "cookie", "biscuit", "pea", "lettuce", "grape", "croissant", "cake", "peanut", "fruit",
+                       "dessert", "snack food", "meat", "seafood", "condiment", "dairy product", "alcohol", "lager",
+                       "cider", "smoothie", "lemonade", "squash", "crisp", "popcorn", "pretzel", "granola", "muesli", "noodle",
+                       "flour", "yeast", "extract", "lollipop", "toffee", "gummy", "marshmallow", "nougat", "macaron",
+                       "kombucha", "tofu", "hummus", "pesto", "couscous", "caper", "olive", "mushroom", "scone", "crumpet",
+                       "pie", "wrap", "tortilla", "doughnut", "cupcake", "ham", "sausage", "bacon", "chicken", "salmon",
+                       "margarine", "yogurt", "ice cream", "formula", "puree", "sweetcorn", "corn", "fig", "kiwi",
+                       "cherry", "berry", "raspberry", "apricot", "date", "nut", "seed", "bar", "cube", "stock"}},
       {Flag::kHouseholdChemical, {"bleach", "detergent", "cleaner", "disinfectant", "dish soap", "washing powder", "paint",
                                   "varnish", "primer", "glue", "adhesive", "epoxy", "sealant", "solvent", "thinner", "acetone",
-                                  "spirit", "lubricant", "insecticide", "insect spray", "pesticide", "drain cleaner", "softener",
-                                  "laundry", "remover", "fuel", "cleansing agent", "fluid", "spray paint", "pod"}},
-      {Flag::kIgnition, {"lighter", "match", "candle", "tealight", "cigarette", "firework", "blowtorch", "torch"}},
+                                  "spirit", "lubricant", "insecticide", "insect spray", "pesticide", "herbicide", "drain cleaner",
+                                  "softener", "laundry", "remover", "fuel", "cleansing agent", "lighter fluid", "brake fluid",
+                                  "hydraulic fluid", "cleaning fluid", "spray paint", "pod",
+                                  "turpentine", "petrol", "gasoline", "diesel", "kerosene", "paraffin", "antifreeze",
+                                  "ammonia", "weedkiller", "killer", "unblocker", "resin", "paste", "polish", "wax polish",
+                                  "butane", "lighter fluid", "lighter gas", "methylated spirit", "white spirit", "wipe",
+                                  "isopropyl alcohol", "rubbing alcohol", "pellet", "stain"}},
+      {Flag::kIgnition, {"lighter", "match", "candle", "tealight", "cigarette", "cigar", "firework", "blowtorch", "sparkler",
+                         "firelighter", "fire starter", "stove", "pyrotechnic"}},
       {Flag::kFlammable, {"alcohol", "wine", "beer", "vodka", "whisky", "liquor", "aerosol", "hairspray", "deodorant", "perfume",
-                          "aftershave", "acetone", "thinner", "fuel", "oil", "candle", "tealight", "match", "charcoal", "mouthwash",
-                          "sanitiser", "sanitizer", "spray paint", "insect spray", "solvent", "spirit", "remover", "fluid",
-                          "briquette"}},
+                          "aftershave", "acetone", "thinner", "fuel", "oil", "candle", "tealight", "match", "charcoal",
+                          "mouthwash", "sanitiser", "sanitizer", "spray paint", "insect spray", "solvent", "spirit", "remover",
+                          "lighter fluid", "briquette", "lager", "cider", "brandy", "gin", "rum", "tequila", "sake", "port",
+                          "champagne", "prosecco", "absinthe", "liqueur", "turpentine", "petrol", "gasoline", "diesel",
+                          "kerosene", "paraffin", "cigarette", "cigar", "tobacco", "incense", "firelighter", "sparkler",
+                          "varnish", "nail polish", "nail varnish", "lacquer", "eau de toilette", "toilet water", "cologne",
+                          "essential oil", "extract", "butane", "lighter gas", "diffuser", "isopropyl alcohol",
+                          "rubbing alcohol", "methylated spirit", "white spirit"}},
   };
   return table;
 }
 
-// Words that cancel a cue: pet food is not edible; shampoo and toothpaste are no household
-// chemicals; a bottle of drinking water is not flammable spirit.
+// Cue words with other meanings higher up WordNet's trees (glue is a "gum", a cracker a kind of
+// "bread", a lighter a "fuel"): they count only as the object's own name, never as a hypernym.
+const std::set<std::string>& name_only_cues() {
+  static const std::set<std::string> words = {"gum", "port", "date", "bar", "cube", "stock", "formula", "seed", "nut", "water",
+                                              "oil", "spirit", "extract", "wrap", "squash", "match", "chip", "bit", "pin", "plane",
+                                              "cap", "hat", "mat", "pod", "paste", "stain", "wipe", "pellet", "killer", "fuel",
+                                              "bread", "cake", "drop", "tablet", "sachet", "suspension", "cream", "fluid", "wool",
+                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn"};
+  return words;
+}
+
+// Words that cancel a cue wherever they appear in the name: pet food is not edible; shampoo and
+// toothpaste are no household chemicals; water is no flammable spirit.
 const std::map<Flag, std::set<std::string>>& vetoes() {
   static const std::map<Flag, std::set<std::string>> table = {
-      {Flag::kEdible, {"dog", "cat", "pet", "bird", "cleaner", "bleach", "detergent", "paint", "remover", "fluid", "sanitiser",
-                       "sanitizer", "mouthwash", "toothpaste", "penetrating", "lamp", "motor", "rubber", "toy", "squeaky", "plush"}},
+      {Flag::kEdible, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "cleaner", "bleach", "detergent", "paint",
+                       "remover", "fluid", "sanitiser", "sanitizer", "mouthwash", "toothpaste", "penetrating", "lamp", "motor",
+                       "engine", "rubber", "toy", "squeaky", "plush", "micellar", "essential", "tomato seed", "seeds",
+                       "lubricant", "massage", "baby oil", "candle", "polish", "wax", "soap", "shampoo", "wipes", "brake",
+                       "antifreeze", "compost", "pellets", "slug", "killer"}},
       {Flag::kHouseholdChemical, {"shampoo", "toothpaste", "conditioner", "lotion", "mouthwash", "hand", "body", "sanitiser",
-                                  "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe"}},
-      {Flag::kFlammable, {"water", "spray-free", "glass cleaner", "cleaner", "disinfectant", "olive-free"}},
-      {Flag::kSoft, {"can", "tin", "jar", "bottle", "cake mix", "dried"}},
-      {Flag::kSharp, {"case", "sharpener", "blunt"}},
+                                  "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe",
+                                  "nail polish", "nail varnish", "hair", "baby", "face", "lip", "micellar", "essential", "sesame", "vegetable", "fish",
+                                  "rabbit", "hydrocortisone", "antifungal", "gel"}},
+      {Flag::kFlammable, {"water", "spray-free", "glass cleaner", "cleaner", "disinfectant", "olive-free", "engine", "motor",
+                          "fish", "ammonia", "antifreeze", "washing-up", "ink", "baby", "massage"}},
+      {Flag::kSoft, {"can", "tin", "jar", "bottle", "cake mix", "dried", "boxed", "tube", "carton", "golf", "cricket", "bowling",
+                     "snooker", "billiard", "bouncy", "seed", "seeds", "candlestick", "snuffer", "holder", "baking",
+                     "ice", "dog", "cat"}},
+      {Flag::kSharp, {"case", "sharpener", "blunt", "holder"}},
+      {Flag::kMedicine, {"dishwasher", "computer", "stock", "seeds", "lip"}},
+      {Flag::kIgnition, {"holder", "snuffer", "candlestick"}},
   };
   return table;
+}
+
+// Modifiers that give an object's purpose whatever its head noun: "antifungal cream" is a
+// medicine, "oven cleaning paste" a household chemical, "wireless mouse" a small electronic.
+const std::set<std::string>& medical_modifiers() {
+  static const std::set<std::string> words = {"antifungal", "antihistamine", "antiseptic", "antibacterial", "antibiotic",
+                                              "hydrocortisone", "nasal", "eye", "throat", "cough", "medicated", "sterile",
+                                              "surgical", "rehydration", "insulin", "glucose", "blood", "pregnancy", "lateral",
+                                              "vapour", "vapor", "asthma", "paracetamol", "ibuprofen", "hay", "allergy",
+                                              "iron", "glucosamine", "multivitamin", "vitamin", "infant", "hypodermic", "first",
+                                              "medical", "cold", "flu", "pain", "fish", "zinc", "calcium"};
+  return words;
+}
+const std::set<std::string>& cleaning_modifiers() {
+  static const std::set<std::string> words = {"cleaning", "cleaner", "washing", "washing-up", "laundry", "dishwasher", "toilet",
+                                              "oven", "drain", "carpet", "car", "fabric", "furniture", "stain", "limescale",
+                                              "mould", "mold", "floor", "bathroom", "window", "weed", "slug", "wasp", "fly", "ant",
+                                              "insect", "engine", "motor", "brake", "wallpaper", "epoxy", "biological",
+                                              "disinfectant", "household", "pvc", "wood", "shoe", "metal", "silver"};
+  return words;
+}
+const std::set<std::string>& electronic_modifiers() {
+  static const std::set<std::string> words = {"electric", "electronic", "digital", "wireless", "bluetooth", "smart", "usb",
+                                              "battery", "led", "cordless", "portable", "tv", "games", "e-book"};
+  return words;
 }
 
 // What an object made of `head` is usually made of.
@@ -103,7 +184,10 @@ const std::map<std::string, std::string>& container_materials() {
       {"box", "cardboard"}, {"bag", "plastic"},    {"tube", "plastic"},   {"jug", "plastic"},  {"tub", "plastic"},
       {"pack", "plastic"}, {"packet", "plastic"},  {"cup", "plastic"},    {"pot", "plastic"},  {"punnet", "plastic"},
       {"roll", "paper"},  {"set", "plastic"},      {"kit", "plastic"},    {"case", "plastic"}, {"sachet", "plastic"},
-      {"bar", "paper"},   {"block", "paper"},      {"ream", "paper"},     {"pad", "paper"},    {"spray", "plastic"}};
+      {"bar", "paper"},   {"block", "paper"},      {"ream", "paper"},     {"pad", "paper"},    {"spray", "plastic"},
+      {"jerrycan", "plastic"}, {"sleeve", "plastic"}, {"basket", "wood"},  {"bucket", "plastic"}, {"sack", "synthetic"},
+      {"tray", "plastic"}, {"pouch", "plastic"},    {"canister", "steel"}, {"vial", "glass"},   {"crate", "plastic"},
+      {"multipack", "plastic"}};
   return table;
 }
 
@@ -114,11 +198,19 @@ std::string contents_material(const Words& words) {
                                                "cleaner", "disinfectant", "soap", "lotion", "cream", "remover", "thinner",
                                                "solvent", "spirit", "alcohol", "sanitiser", "vinegar", "ketchup", "mustard",
                                                "honey", "jam", "fluid", "tea", "mouthwash", "perfume", "spray", "polish",
-                                               "varnish", "butter", "yogurt", "bean", "tuna", "tomato", "fish", "food", "pea"};
+                                               "varnish", "butter", "yogurt", "bean", "tuna", "tomato", "fish", "food", "pea",
+                                               "petrol", "diesel", "fuel", "oil", "turpentine", "ammonia", "antifreeze",
+                                               "liquid", "shampoo", "conditioner", "gel", "wash", "extract", "puree", "cream",
+                                               "milk", "squash", "smoothie", "lemonade", "cider", "lager", "gin", "rum",
+                                               "brandy", "tequila", "sake", "port", "champagne", "prosecco", "absinthe",
+                                               "kombucha", "ale", "drink", "suspension", "gas", "foam", "paraffin", "ink",
+                                               "pesto", "mayonnaise", "olive", "caper", "herring", "hummus", "margarine",
+                                               "chickpea", "milk", "ham", "sausage", "bacon", "chicken", "salmon", "breast"};
   static const std::set<std::string> dry = {"cereal", "cracker", "chip", "coffee", "cookie", "biscuit", "crisp", "flake",
-                                            "muesli", "granola", "wafer"};
+                                            "muesli", "granola", "wafer", "pretzel", "popcorn", "oat", "noodle", "sheet", "food",
+                                            "shortbread", "macaron", "cake"};
   static const std::set<std::string> papery = {"rice", "pasta", "spaghetti", "penne", "sugar", "salt", "flour", "paper", "tissue",
-                                               "tea", "gum", "mint"};
+                                               "tea", "gum", "mint", "powder", "seed", "pellet", "granule", "yeast"};
   static const std::set<std::string> metal = {"screw", "nail", "bolt", "washer", "pin", "clip", "staple", "battery", "foil", "bit"};
   static const std::set<std::string> woody = {"match", "pencil", "skewer", "charcoal", "lighter"};
   for (auto it = words.rbegin(); it != words.rend(); ++it) {
@@ -136,23 +228,134 @@ std::string contents_material(const Words& words) {
   return "";
 }
 
-// Hypernyms of the physical senses of a noun (artifacts, food, substances, plant parts).
-Words physical_hypernyms(const std::string& noun) {
-  Words out;
-  if (noun.empty() || !WordNet::available()) return out;
-  static const std::set<std::string> physical = {"artifact", "food", "substance", "matter", "plant part", "natural object", "object"};
-  static const std::set<std::string> other = {"person", "abstraction", "organism", "event", "act", "psychological feature"};
-  int used = 0;
-  for (const auto& sense : WordNet::instance().senses(noun)) {
-    bool is_physical = false, is_other = false;
-    for (const auto& h : sense.hypernyms) {
-      is_physical = is_physical || physical.count(h) != 0;
-      is_other = is_other || other.count(h) != 0;
-    }
-    if (!is_physical || is_other) continue;
-    out.insert(out.end(), sense.hypernyms.begin(), sense.hypernyms.end());
-    if (++used == 1) break;
+// What a WordNet sense is about, from its hypernym chain. Objects that get packed are food,
+// drugs, artifacts and substances far more often than structures, plants or ideas.
+enum class Domain { kFood, kDrug, kArtifact, kSubstance, kPlantPart, kOther };
+
+Domain domain_of(const NounSense& sense) {
+  const auto has = [&sense](std::initializer_list<const char*> words) {
+    return std::any_of(sense.hypernyms.begin(), sense.hypernyms.end(), [&words](const std::string& h) {
+      return std::any_of(words.begin(), words.end(), [&h](const char* w) { return h == w; });
+    });
+  };
+  if (has({"person", "organism", "abstraction", "event", "act", "psychological feature", "group", "location", "structure"})) {
+    return Domain::kOther;
   }
+  if (has({"food", "nutriment", "foodstuff", "beverage", "edible fruit", "vegetable", "baked goods"})) return Domain::kFood;
+  if (has({"drug", "medicine", "dietary supplement"})) return Domain::kDrug;
+  if (has({"artifact"})) return Domain::kArtifact;
+  if (has({"substance", "matter", "material"})) return Domain::kSubstance;
+  if (has({"plant part", "natural object"})) return Domain::kPlantPart;
+  return Domain::kOther;
+}
+
+const char* domain_name(Domain d) {
+  switch (d) {
+    case Domain::kFood: return "food";
+    case Domain::kDrug: return "drug";
+    case Domain::kArtifact: return "artifact";
+    case Domain::kSubstance: return "substance";
+    case Domain::kPlantPart: return "plant part";
+    case Domain::kOther: break;
+  }
+  return "other";
+}
+
+// Lower-case words of a gloss, singular, for reading it against the name's modifiers.
+Words gloss_words(const std::string& gloss) {
+  Words out;
+  std::string word;
+  for (const char c : gloss + " ") {
+    if (std::isalpha(static_cast<unsigned char>(c))) {
+      word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!word.empty()) {
+      out.push_back(singular(word));
+      word.clear();
+    }
+  }
+  return out;
+}
+
+// The object's head concept: the longest phrase ending in the head noun that WordNet knows
+// ("alarm clock", "tea towel"), and its most plausible sense. Senses are ranked by their tag
+// counts and order, weighted by what a packed object usually is, by the name's context (the
+// contents of a container are usually substances or food; a material word points to an
+// artifact) and by modifiers that the sense's gloss or synonyms repeat ("metal hole punch" ->
+// the tool, not the drink).
+struct Concept {
+  std::string phrase;      ///< the WordNet entry read, or the head noun when WordNet lacks it
+  Words chain;             ///< the chosen sense's synonyms, then its hypernyms nearest first
+  std::string gloss;
+  Domain domain = Domain::kOther;
+  int sense = 0, senses = 0;  ///< the chosen sense (1-based) and how many the phrase has
+  std::size_t hypernym_count = 0;  ///< the last entries of `chain` that are hypernyms
+};
+
+Concept head_concept(const ParsedName& parsed) {
+  Concept c;
+  c.phrase = parsed.head;
+  if (parsed.head.empty() || !WordNet::available()) return c;
+  const WordNet& wordnet = WordNet::instance();
+  std::vector<NounSense> senses;
+  Words modifiers;
+  const std::size_t n = parsed.subject.size();
+  for (std::size_t len = std::min<std::size_t>(3, n); len >= 1 && senses.empty(); --len) {
+    std::string phrase;
+    for (std::size_t i = n - len; i < n; ++i) phrase += (phrase.empty() ? "" : " ") + (i + 1 == n ? parsed.head : parsed.subject[i]);
+    senses = wordnet.senses(phrase);
+    if (senses.empty() && len == 1 && parsed.plural_head) {
+      // Plural-only entries ("secateurs", "pliers").
+      phrase = parsed.subject.back();
+      senses = wordnet.senses(phrase);
+    }
+    if (senses.empty() && len == 1 && phrase.find('-') != std::string::npos) {
+      // "multi-tool", "e-reader": the part after the last dash.
+      phrase = phrase.substr(phrase.rfind('-') + 1);
+      senses = wordnet.senses(phrase);
+    }
+    if (!senses.empty()) {
+      c.phrase = phrase;
+      modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(n - len));
+    }
+  }
+  double best = -1;
+  for (std::size_t i = 0; i < senses.size(); ++i) {
+    const NounSense& sense = senses[i];
+    const Domain d = domain_of(sense);
+    double prior = d == Domain::kFood || d == Domain::kDrug ? 3.0 : d == Domain::kArtifact ? 2.0 : d == Domain::kSubstance ? 1.5
+                 : d == Domain::kPlantPart ? 0.5 : 0.05;
+    if (!parsed.container.empty()) prior *= d == Domain::kSubstance ? 2.0 : d == Domain::kArtifact ? 0.7 : 1.3;
+    if (!parsed.materials.empty()) prior *= d == Domain::kArtifact ? 2.0 : 0.5;
+    // "cherries" are fruit, not cherry wood: a plural counts things.
+    if (parsed.plural_head && d == Domain::kSubstance) prior *= 0.3;
+    // A head noun the lexicon knows as an object made of something ("lighter": plastic).
+    if (head_materials().count(parsed.head) && d == Domain::kArtifact) prior *= 2.5;
+    const Words gloss = gloss_words(sense.gloss);
+    for (const auto& m : modifiers) {
+      const std::string word = singular(m);
+      const bool in_gloss = std::find(gloss.begin(), gloss.end(), word) != gloss.end();
+      const bool in_chain = std::find(sense.hypernyms.begin(), sense.hypernyms.end(), word) != sense.hypernyms.end();
+      if (word.size() > 2 && (in_gloss || in_chain)) prior *= 3.0;
+    }
+    const double score = prior * (sense.tag_count + 1.0) * std::pow(0.75, static_cast<double>(i));
+    if (score > best) {
+      best = score;
+      c.sense = static_cast<int>(i) + 1;
+      c.domain = d;
+      c.gloss = sense.gloss;
+      c.chain = sense.synonyms;
+      c.chain.insert(c.chain.end(), sense.hypernyms.begin(), sense.hypernyms.end());
+      c.hypernym_count = sense.hypernyms.size();
+    }
+  }
+  c.senses = static_cast<int>(senses.size());
+  return c;
+}
+
+// Hypernyms of a noun's most plausible sense, for comparing with the labelled examples.
+Words concept_hypernyms(const ParsedName& parsed) {
+  Words out = head_concept(parsed).chain;
+  if (!out.empty()) out.erase(out.begin());
   return out;
 }
 
@@ -170,6 +373,47 @@ Words phrases(const ParsedName& parsed) {
   return out;
 }
 
+// Materials of a kind of thing, by the hypernyms of its concept (nearest first wins): tools and
+// cookware are steel, glassware glass, crockery ceramic, garments synthetic over air, ...
+const std::vector<std::tuple<std::string, std::string, std::string>>& concept_materials() {
+  static const std::vector<std::tuple<std::string, std::string, std::string>> table = {
+      {"edible fruit", "fruits", "fruits"}, {"vegetable", "fruits", "fruits"},   {"bread", "bread", "bread"},
+      {"cake", "bread", "bread"},           {"pastry", "bread", "bread"},        {"baked goods", "bread", "bread"},
+      {"cookie", "biscuit", "biscuit"},     {"cracker", "biscuit", "biscuit"},   {"snack food", "biscuit", "biscuit"},
+      {"cereal", "biscuit", "biscuit"},     {"pasta", "biscuit", "biscuit"},     {"beverage", "water", "water"},
+      {"sauce", "water", "water"},          {"condiment", "water", "water"},     {"dairy product", "water", "water"},
+      {"meat", "water", "water"},           {"seafood", "water", "water"},       {"candy", "plastic", "plastic"},
+      {"foodstuff", "water", "water"},      {"food", "water", "water"},          {"drug", "plastic", "plastic"},
+      {"glassware", "glass", "air"},        {"crockery", "ceramic", "air"},      {"cutlery", "steel", "steel"},
+      {"edge tool", "steel", "steel"},      {"hand tool", "steel", "steel"},     {"cooking utensil", "steel", "air"},
+      {"fastener", "steel", "steel"},       {"hardware", "steel", "steel"},      {"lock", "steel", "steel"},
+      {"weight", "steel", "steel"},         {"electronic device", "plastic", "plastic"},
+      {"electronic equipment", "plastic", "plastic"}, {"timepiece", "plastic", "plastic"},
+      {"hosiery", "synthetic", "air"},      {"headdress", "synthetic", "air"},   {"cushion", "synthetic", "air"},
+      {"bedclothes", "synthetic", "air"},   {"garment", "synthetic", "synthetic"}, {"clothing", "synthetic", "synthetic"},
+      {"fabric", "synthetic", "synthetic"}, {"piece of cloth", "synthetic", "synthetic"}, {"ball", "synthetic", "air"},
+      {"toy", "plastic", "plastic"},        {"plaything", "plastic", "plastic"}, {"book", "paper", "paper"},
+      {"publication", "paper", "paper"},    {"paper", "paper", "paper"},         {"candle", "wax", "wax"},
+      {"tobacco", "paper", "paper"},        {"brush", "plastic", "synthetic"},   {"tool", "steel", "steel"},
+      {"glass", "glass", "air"},            {"stove", "steel", "air"},           {"lantern", "plastic", "air"},
+      {"vessel", "plastic", "air"},         {"container", "plastic", "air"},     {"receptacle", "plastic", "air"},
+  };
+  return table;
+}
+
+// A material's density level and fragility: the table's, through resolve_material, or stone's
+// (level 3 like glass, but not fragile), which the table lacks.
+struct MaterialTraits {
+  bool known = false;
+  int level = 2;
+  bool fragile = false;
+};
+MaterialTraits traits_of(const std::string& material) {
+  if (material == "stone") return {true, 3, false};
+  if (const auto* m = resolve_material_by_meaning(material).material) return {true, m->density_level, m->fragile};
+  return {};
+}
+
 double similarity(const Words& a_words, const Words& a_hyp, const Words& b_words, const Words& b_hyp) {
   auto overlap = [](const Words& a, const Words& b) {
     if (a.empty() || b.empty()) return 0.0;
@@ -182,6 +426,21 @@ double similarity(const Words& a_words, const Words& a_hyp, const Words& b_words
 }
 
 }  // namespace
+
+properties::MaterialMatch resolve_material_by_meaning(const std::string& name) {
+  if (auto match = properties::resolve_material(name); match.material != nullptr) return match;
+  if (name.empty() || !WordNet::available()) return {};
+  // "titanium" -> metallic element > metal -> steel; "oak" -> wood; "linen" -> fabric -> synthetic.
+  std::string key;
+  for (const char c : name) key += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const auto& sense : WordNet::instance().senses(key)) {
+    for (const auto& h : sense.hypernyms) {
+      if (h == "entity" || h == "physical entity" || h == "matter" || h == "substance" || h == "material") break;
+      if (auto match = properties::resolve_material(h); match.material != nullptr) return {match.material, "hypernym " + h};
+    }
+  }
+  return {};
+}
 
 std::vector<LabelledExample> load_examples(const std::filesystem::path& csv) {
   const CsvTable table = CsvTable::read_file(csv.string());
@@ -203,111 +462,295 @@ std::filesystem::path default_examples() {
 OfflineRecognizer::OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options) : options_(options) {
   for (auto& e : examples) {
     const ParsedName parsed = parse_name(e.name);
-    Example ex{std::move(e), phrases(parsed), physical_hypernyms(parsed.head)};
+    Example ex{std::move(e), phrases(parsed), concept_hypernyms(parsed)};
     examples_.push_back(std::move(ex));
   }
 }
 
-Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const {
-  const ParsedName parsed = parse_name(object.name);
-  const Words words = phrases(parsed);
-  // Category cues come from what the object is (its head noun, the phrase ending in it, its
-  // WordNet hypernyms, and words on its container), not from modifiers: a bread knife is no bread.
+namespace {
+
+// What the name says, shared by the recogniser's stages.
+struct Reading {
+  ParsedName parsed;
+  Words words;        ///< every one- and two-word phrase of the name, for vetoes and retrieval
+  Concept concept_of;
+  Words hypernyms;    ///< of the head concept's chosen sense
+  /// The object's own names (head, the phrase ending in it, the WordNet entry and its synonyms)
+  /// first, then its kinds (hypernyms): the words category cues are matched on. Modifiers are
+  /// left out: a bread knife is no bread.
   Words concepts;
+  std::size_t own_names = 0;
+  Words modifiers;    ///< every word before the head noun, material words included
+  bool is_toy = false, is_food = false, is_beverage = false;
+  std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
+};
+
+Reading read_name(const std::string& name) {
+  Reading r;
+  r.parsed = parse_name(name);
+  const ParsedName& parsed = r.parsed;
+  r.words = phrases(parsed);
+  r.concept_of = head_concept(parsed);
   if (!parsed.head.empty()) {
-    concepts.push_back(parsed.head);
-    if (parsed.subject.size() >= 2) concepts.push_back(parsed.subject[parsed.subject.size() - 2] + " " + parsed.head);
+    r.concepts.push_back(parsed.head);
+    if (parsed.subject.size() >= 2) r.concepts.push_back(parsed.subject[parsed.subject.size() - 2] + " " + parsed.head);
+  }
+  if (r.concept_of.phrase != parsed.head) r.concepts.push_back(r.concept_of.phrase);
+  for (const auto& t : parsed.tokens) {
+    if (t == "aerosol") r.concepts.push_back(t);
+  }
+  // A toy of any kind is a toy: "soft toy rabbit" is no meat.
+  r.is_toy = any_in(parsed.tokens, {"toy", "plush", "stuffed", "cuddly", "teddy"});
+  if (r.is_toy) {
+    r.concepts.push_back("toy");
+    if (any_in(parsed.tokens, {"soft", "plush", "stuffed", "cuddly", "teddy"})) r.concepts.push_back("soft toy");
+    r.own_names = r.concepts.size();
+  } else {
+    r.concepts.insert(r.concepts.end(), r.concept_of.chain.begin(), r.concept_of.chain.end());
+    r.own_names = r.concepts.size() - std::min(r.concept_of.chain.size(), r.concept_of.hypernym_count);
+    r.hypernyms.assign(r.concept_of.chain.end() - static_cast<std::ptrdiff_t>(r.concept_of.hypernym_count), r.concept_of.chain.end());
   }
   for (const auto& t : parsed.tokens) {
-    if (t == "aerosol") concepts.push_back(t);
+    if (singular(t) == parsed.head) break;
+    r.modifiers.push_back(t);
   }
-  const Words hypernyms = physical_hypernyms(parsed.head);
-  concepts.insert(concepts.end(), hypernyms.begin(), hypernyms.end());
-  Recognition out;
-  std::string why;
+  for (const auto& word : r.concepts) {
+    for (const auto& [kind, outer_of, inner_of] : concept_materials()) {
+      if (word == kind) {
+        r.kind_outer = outer_of, r.kind_inner = inner_of, r.kind = kind;
+        break;
+      }
+    }
+    if (!r.kind.empty()) break;
+  }
+  r.is_food = r.concept_of.domain == Domain::kFood || any_in(r.concepts, {"food", "foodstuff", "beverage", "edible fruit", "vegetable"});
+  r.is_beverage = any_in(r.concepts, {"beverage", "sauce", "condiment", "soup"});
+  return r;
+}
 
-  // Nearest labelled example.
+std::string describe_concept(const Reading& r) {
+  if (r.concept_of.sense == 0) return "'" + r.parsed.head + "' unknown to WordNet";
+  std::string out = "'" + r.concept_of.phrase + "' sense " + std::to_string(r.concept_of.sense) + "/" +
+                    std::to_string(r.concept_of.senses) + " (" + domain_name(r.concept_of.domain);
+  for (std::size_t i = 0; i < std::min<std::size_t>(2, r.hypernyms.size()); ++i) out += (i == 0 ? ": " : " > ") + r.hypernyms[i];
+  return out + ")";
+}
+
+struct Materials {
+  std::string outer, inner, outer_why;
+  bool named_outside = false;  ///< a material word names the outside
+};
+
+// Step 1: the outer and inner materials.
+Materials choose_materials(const Reading& r, const LabelledExample* nearest, double similarity_to_nearest) {
+  const ParsedName& parsed = r.parsed;
+  static const std::set<std::string> glass_bottled = {"wine", "vodka", "whisky", "beer", "sauce", "syrup", "vinegar", "perfume",
+                                                      "gin", "rum", "liquor", "champagne", "prosecco", "sake", "port", "brandy",
+                                                      "tequila", "absinthe", "kombucha", "tonic", "aftershave", "toilette",
+                                                      "ink", "extract", "essential"};
+  Materials m;
+  m.named_outside = !parsed.materials.empty() && (parsed.container.empty() || parsed.material_on_container);
+  const auto usual = head_materials().find(parsed.head);
+  const bool head_known = usual != head_materials().end();
+  if (m.named_outside) {
+    m.outer = parsed.materials.front(), m.outer_why = "named";
+  } else if (parsed.container == "bottle" && (any_in(parsed.subject, glass_bottled) || any_in(r.hypernyms, {"liquor", "wine"}))) {
+    m.outer = "glass", m.outer_why = "bottles of " + parsed.head + " are glass";
+  } else if (!parsed.container.empty() && container_materials().count(parsed.container)) {
+    m.outer = container_materials().at(parsed.container), m.outer_why = "a " + parsed.container;
+  } else if (head_known) {
+    m.outer = usual->second.first, m.outer_why = "usual for a " + parsed.head;
+  } else if (!r.kind.empty()) {
+    m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
+  } else if (nearest != nullptr && similarity_to_nearest >= 0.2) {
+    m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'";
+  } else {
+    m.outer = "plastic", m.outer_why = "default";
+  }
+  if (!parsed.container.empty()) {
+    // The contents: a material word among them ("box of steel screws"), a drink, fresh produce,
+    // a known filling, the kind's usual material; else a liquid or paste, as most things sold in
+    // containers are.
+    static const std::set<std::string> fresh_containers = {"punnet", "basket", "bunch", "sack", "head", "bulb", "crate", "net"};
+    if (!parsed.materials.empty() && !parsed.material_on_container) m.inner = parsed.materials.back();
+    if (m.inner.empty() && r.is_beverage) m.inner = "water";
+    if (m.inner.empty() && fresh_containers.count(parsed.container) && r.kind_inner == "fruits") m.inner = "fruits";
+    if (m.inner.empty()) m.inner = contents_material(parsed.subject);
+    if (m.inner.empty() && !r.kind.empty()) m.inner = r.kind_inner == "air" ? r.kind_outer : r.kind_inner;
+    if (m.inner.empty()) m.inner = r.concept_of.domain == Domain::kArtifact ? m.outer : "water";
+  } else if (m.named_outside && !head_known && r.kind.empty()) {
+    m.inner = m.outer;
+  } else if (head_known) {
+    // A solid object made of the named material is that material through ("melamine plate").
+    m.inner = usual->second.second == usual->second.first ? m.outer : usual->second.second;
+  } else if (!r.kind.empty()) {
+    m.inner = r.kind_inner == r.kind_outer ? m.outer : r.kind_inner;
+  }
+  if (m.inner.empty()) {
+    m.inner = m.outer == "fruits" || m.outer == "bread" ? m.outer
+              : nearest != nullptr && similarity_to_nearest >= 0.3 ? nearest->properties.inner_material
+                                                                    : m.outer;
+  }
+  return m;
+}
+
+std::string yes(bool value) { return value ? "yes" : "no"; }
+
+}  // namespace
+
+Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const {
+  const Reading r = read_name(object.name);
+  const ParsedName& parsed = r.parsed;
+  const Words& concepts = r.concepts;
+  const Words& words = r.words;
+  Recognition out;
+  auto& p = out.properties;
+  // Why each property came out as it did, in properties::kAllFlags order.
+  std::map<Flag, std::string> because;
+
+  // Nearest labelled example, by words and shared hypernyms.
   const Example* nearest = nullptr;
   double best = 0;
   if (options_.retrieval) {
     for (const auto& e : examples_) {
-      const double s = similarity(words, hypernyms, e.words, e.hypernyms);
-      if (s > best) best = s, nearest = &e;
+      const double sim = similarity(words, r.hypernyms, e.words, e.hypernyms);
+      if (sim > best) best = sim, nearest = &e;
     }
   }
 
-  // 1. Materials.
-  auto& p = out.properties;
-  std::string outer, inner, outer_why;
-  if (!parsed.materials.empty()) {
-    outer = parsed.materials.front(), outer_why = "word";
-  } else if (parsed.container == "bottle" && any_in(parsed.subject, {"wine", "vodka", "whisky", "beer", "sauce", "syrup", "vinegar", "perfume", "gin", "rum", "liquor", "champagne"})) {
-    outer = "glass", outer_why = "bottles of " + parsed.head + " are glass";
-  } else if (!parsed.container.empty() && container_materials().count(parsed.container)) {
-    outer = container_materials().at(parsed.container), outer_why = "container " + parsed.container;
-  } else if (head_materials().count(parsed.head)) {
-    outer = head_materials().at(parsed.head).first, outer_why = "usual for " + parsed.head;
-  } else if (any_in(concepts, {"edible fruit", "vegetable", "produce", "fruit"})) {
-    outer = "fruits", outer_why = "produce";
-  } else if (nearest != nullptr && best >= 0.2) {
-    outer = nearest->labels.properties.outer_material, outer_why = "like '" + nearest->labels.name + "'";
-  } else {
-    outer = "plastic", outer_why = "default";
-  }
-  if (!parsed.container.empty()) {
-    inner = contents_material(parsed.subject);
-  } else if (head_materials().count(parsed.head)) {
-    const auto& usual = head_materials().at(parsed.head);
-    // A solid object made of the named material is that material through ("melamine plate").
-    inner = usual.second == usual.first ? outer : usual.second;
-  }
-  if (inner.empty()) inner = outer == "fruits" || outer == "bread" ? outer : (nearest != nullptr && best >= 0.3 ? nearest->labels.properties.inner_material : outer);
+  // 1. Materials: outer, then inner.
+  const Materials m = choose_materials(r, nearest != nullptr ? &nearest->labels : nullptr, best);
+  const std::string& outer = m.outer;
+  const std::string& inner = m.inner;
   p.outer_material = outer;
   p.inner_material = inner;
-  if (hypernyms.size() >= 2) why += "hypernym: " + hypernyms[0] + " > " + hypernyms[1] + "; ";
-  why += "outer " + outer + " (" + outer_why + "), inner " + inner;
 
-  // 2. Fragility and density from the materials.
-  const auto* om = properties::resolve_material(outer).material;
-  const auto* im = properties::resolve_material(inner).material;
-  if (options_.materials_first && om != nullptr && im != nullptr) {
-    const bool soft_wrapper = om->density_level <= 2 && !om->fragile && outer != "steel";
-    p.fragile = om->fragile || (im->fragile && soft_wrapper);
+  // 2. Fragility and density from the materials: the material that has the mass decides the
+  // level (the contents of a container; the shell of a hollow object, as the air weighs nothing).
+  const MaterialTraits om = traits_of(outer), im = traits_of(inner);
+  std::string density_why;
+  if (options_.materials_first && om.known && im.known) {
+    const bool soft_wrapper = om.level <= 2 && !om.fragile && outer != "steel";
+    p.fragile = om.fragile || (im.fragile && soft_wrapper);
+    if (p.fragile) because[Flag::kFragile] = om.fragile ? outer + " breaks" : inner + " in a soft " + outer + " wrapper";
     const bool contents_dominate = !parsed.container.empty() && inner != "air";
-    const int level = (contents_dominate ? im : om)->density_level;
-    p.density_level = inner == "air" ? std::min(level, 2) : level;
-    why += "; " + outer + (p.fragile ? " -> fragile" : "") + ", level " + std::to_string(p.density_level);
+    p.density_level = (contents_dominate ? im : om).level;
+    density_why = "mass in the " + (contents_dominate ? inner + " contents" : inner == "air" ? "hollow " + outer + " shell" : outer);
   } else {
     p.density_level = nearest != nullptr ? nearest->labels.properties.density_level : 2;
+    density_why = nearest != nullptr ? "like the example '" + nearest->labels.name + "'" : "default";
   }
 
-  // 3. The other properties from cues, nearest example as the fallback.
-  int cued = 0;
+  // 3. The other properties from category cues on what the object is.
+  std::set<Flag> vetoed;
+  // Tableware and ornaments break when they are glass or ceramic: a named sturdy material decides.
+  static const std::set<std::string> fragile_by_material = {"crockery", "glassware", "figurine", "mirror", "ornament", "bauble",
+                                                            "vial", "ampoule", "lamp"};
+  const bool sturdy_material = m.named_outside && !traits_of(parsed.materials.front()).fragile;
+  // Produce that a weight does not crush.
+  static const std::set<std::string> sturdy_produce = {"root vegetable", "squash", "cucumber", "onion", "garlic", "potato",
+                                                       "corn", "eggplant", "aubergine", "cabbage", "pumpkin", "turnip",
+                                                       "carrot", "sweet potato", "yam", "beet", "parsnip", "courgette", "zucchini"};
+  const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster"});
   for (auto flag : properties::kAllFlags) {
     const auto cue = cues().find(flag);
     const auto veto = vetoes().find(flag);
-    bool value = cue != cues().end() && any_in(concepts, cue->second);
-    if (value && veto != vetoes().end() && any_in(words, veto->second)) value = false;
-    if (flag == Flag::kFragile) value = value || p.fragile;
-    if (value) {
-      ++cued;
-      why += "; " + std::string(properties::flag_name(flag));
+    std::string matched;
+    bool own = false;
+    for (std::size_t i = 0; cue != cues().end() && i < concepts.size() && matched.empty(); ++i) {
+      const std::string one = singular(concepts[i]);
+      const std::string hit = cue->second.count(concepts[i]) ? concepts[i] : cue->second.count(one) ? one : "";
+      if (!hit.empty() && (i < r.own_names || !name_only_cues().count(hit))) matched = hit, own = i < r.own_names;
+    }
+    bool value = !matched.empty();
+    std::string why = value ? (own ? "named '" + matched + "'" : "a kind of '" + matched + "'") : "";
+    if (value && veto != vetoes().end()) {
+      for (const auto& w : words) {
+        if (veto->second.count(w) != 0) {
+          value = false, vetoed.insert(flag), why = "'" + matched + "' but '" + w + "'";
+          break;
+        }
+      }
+    }
+    if (flag == Flag::kFragile) {
+      if (value && sturdy_material && fragile_by_material.count(matched)) value = false, why = "a " + matched + " of " + outer;
+      if (value && !parsed.container.empty() && outer == "steel" && !om.fragile) value = false, why = "a steel " + parsed.container + " shields it";
+      if (!value && p.fragile) value = true, why = because[Flag::kFragile];
+      if (value && (!om.fragile || outer == "fruits") && (any_in(concepts, sturdy_produce) || pet)) {
+        value = false, vetoed.insert(flag), why = pet ? "pet food" : "sturdy produce";
+      }
+    }
+    // Crisp things crush but do not give under a hand, unless in a bag ("bag of crisps").
+    if (flag == Flag::kSoft && value && parsed.container != "bag" &&
+        any_in(concepts, {"cracker", "crisp", "biscuit", "cookie", "wafer", "pretzel", "shortbread", "chip"})) {
+      value = false, why = "crisp, not soft";
     }
     p.set(flag, value);
+    because[flag] = why;
   }
-  // Medicine is never food, even when sweet ("cough syrup").
-  if (p.medicine) p.edible = false;
-  // An air-filled soft object is light.
-  if (p.soft && inner == "air" && p.density_level > 1) p.density_level = 1;
-  if (cued == 0 && nearest != nullptr && best >= 0.5) {
-    // No cue at all but a close example: take its labels.
-    for (auto flag : properties::kAllFlags) {
-      if (nearest->labels.properties.get(flag) && !p.get(flag)) p.set(flag, true);
+
+  // 4. Purpose words decide the kind of product whatever the head noun names.
+  static const std::set<std::string> medical_forms = {"tablet", "pill", "capsule", "caplet", "cream", "gel", "spray", "drop",
+                                                      "rub", "kit", "test", "strip", "monitor", "meter", "tape", "swab", "sachet",
+                                                      "supplement", "gummy", "gummies", "syrup", "lozenge", "suspension", "solution",
+                                                      "ointment", "inhaler", "pen", "syringe", "bandage", "plaster", "dressing"};
+  static const std::set<std::string> chemical_forms = {"liquid", "spray", "powder", "tablet", "pod", "paste", "gel", "shampoo",
+                                                       "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
+                                                       "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish"};
+  static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
+                                                 "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
+  const auto first_modifier = [&r](const std::set<std::string>& set) {
+    for (const auto& w : r.modifiers) {
+      if (set.count(w) != 0) return w;
     }
-    why += "; like '" + nearest->labels.name + "'";
+    return std::string();
+  };
+  if (const auto w = first_modifier(medical_modifiers()); !w.empty() && medical_forms.count(parsed.head) && !p.medicine) {
+    p.medicine = true, because[Flag::kMedicine] = "a " + w + " " + parsed.head;
+  }
+  if (const auto w = first_modifier(cleaning_modifiers());
+      !w.empty() && chemical_forms.count(parsed.head) && first_modifier(cosmetic).empty() && !p.household_chemical) {
+    p.household_chemical = true, because[Flag::kHouseholdChemical] = "a " + w + " " + parsed.head;
+  }
+  const bool is_tool = any_in(concepts, {"tool", "power tool", "edge tool"});
+  if (const auto w = first_modifier(electronic_modifiers()); !w.empty() && !is_tool && !p.sharp && !p.fragile) {
+    p.fragile = true, because[Flag::kFragile] = "small electronics ('" + w + "')";
+  }
+  // An aerosol can: a can of something that is neither food nor paint is sprayed from a
+  // flammable propellant.
+  if (parsed.container == "can" && !r.is_food && !p.edible && !any_in(words, {"dog", "cat", "pet", "water"}) &&
+      (parsed.head != "paint" || any_in(parsed.subject, {"spray"})) && !p.flammable) {
+    p.flammable = true, because[Flag::kFlammable] = "an aerosol can";
+  }
+  // Medicine is never food, even when sweet ("cough syrup", "vitamin gummies"), nor a cleaning
+  // chemical ("nasal spray").
+  if (p.medicine && p.edible) p.edible = false, because[Flag::kEdible] = "medicine, not food";
+  if (p.medicine && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "medicine";
+  // What lights a fire is no cleaning chemical ("box of fire lighters").
+  if (p.ignition && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "it lights fires";
+  // Something soft that is mostly air is light: an inflated ball, a plush toy, a woollen hat.
+  if (p.soft && inner == "air" && p.density_level > 1) p.density_level = 1, density_why = "soft and mostly air";
+
+  // 5. No cue at all but a close example: its labels (never one a veto ruled out).
+  int cued = 0;
+  for (auto flag : properties::kAllFlags) cued += p.get(flag) ? 1 : 0;
+  if (cued == 0 && nearest != nullptr && best >= 0.5) {
+    for (auto flag : properties::kAllFlags) {
+      if (nearest->labels.properties.get(flag) && !vetoed.count(flag)) {
+        p.set(flag, true), because[flag] = "like the example '" + nearest->labels.name + "'";
+      }
+    }
+  }
+
+  // One clause per decision, naming its evidence.
+  std::string why = describe_concept(r) + "; outer " + outer + " (" + m.outer_why + "), inner " + inner + "; density " +
+                    std::to_string(p.density_level) + " (" + density_why + ")";
+  for (auto flag : properties::kAllFlags) {
+    why += "; " + std::string(properties::flag_name(flag)) + " " + yes(p.get(flag));
+    if (!because[flag].empty()) why += " (" + because[flag] + ")";
   }
   // Few cues, no WordNet sense and no close example: an answer, marked low-confidence (< 0.5).
-  out.confidence = std::min(1.0, 0.2 + 0.15 * cued + 0.4 * best + (hypernyms.empty() ? 0.0 : 0.15));
+  out.confidence = std::min(1.0, 0.2 + 0.15 * cued + 0.4 * best + (r.hypernyms.empty() ? 0.0 : 0.15));
   if (out.confidence < 0.5) why += "; low confidence: unknown words";
   out.rationale = why;
   return out;

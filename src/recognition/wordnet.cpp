@@ -72,8 +72,12 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
       result = findtheinfo_ds(key.data(), NOUN, HYPERPTR, ALLSENSES);
     }
   }
+  IndexPtr index = index_lookup(key.data(), NOUN);
+  int sense_number = 0;
   for (SynsetPtr sense = result; sense != nullptr; sense = sense->nextss) {
     NounSense s;
+    ++sense_number;
+    if (index != nullptr) s.tag_count = GetTagcnt(index, sense_number);
     for (int w = 0; w < sense->wcount; ++w) s.synonyms.push_back(to_words(sense->words[w]));
     if (sense->defn != nullptr) {
       s.gloss = sense->defn;
@@ -100,6 +104,7 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
     if (current != nullptr) free_synset(current);
     out.push_back(std::move(s));
   }
+  if (index != nullptr) free_index(index);
   if (result != nullptr) free_syns(result);
   return out;
 }

@@ -105,6 +105,35 @@ TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
   expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
 }
 
+TEST_F(Cli, RecognizeScoresOneSplitAgainstItsLabels) {
+  const std::string header =
+      "name,length_cm,width_cm,height_cm,outer_material,inner_material,soft,sharp,fragile,density_level,medicine,edible,"
+      "household_chemical,ignition,flammable,split\n";
+  // The knife is labelled right, the bleach wrongly as edible (the recogniser will disagree).
+  test::write_file(home / "set.csv", header + "chef's knife,32,5,2,steel,steel,0,1,0,5,0,0,0,0,0,test\n"
+                                                "bottle of bleach,10,7,25,plastic,water,0,0,0,2,0,1,1,0,0,test\n"
+                                                "ceramic mug,12,8,10,ceramic,air,0,0,1,4,0,0,0,0,0,dev\n");
+  const std::string score = (home / "score.json").string();
+  const auto r = run("recognize --in '" + (home / "set.csv").string() + "' --out '" + (home / "l.csv").string() +
+                     "' --split test --score '" + score + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 objects: soft 100.0% sharp 100.0%"), std::string::npos) << r.out;
+  const auto j = json::parse(test::read_file(score));
+  EXPECT_EQ(j.at("objects").get<int>(), 2);
+  EXPECT_EQ(j.at("split").get<std::string>(), "test");
+  EXPECT_DOUBLE_EQ(j.at("flags").at("edible").at("accuracy").get<double>(), 0.5);
+  EXPECT_EQ(j.at("flags").at("edible").at("fn").get<int>(), 1);
+  ASSERT_EQ(j.at("worst").size(), 1u);
+  EXPECT_EQ(j.at("worst")[0].at("name").get<std::string>(), "bottle of bleach");
+  EXPECT_EQ(test::read_file(home / "l.csv").find("ceramic mug"), std::string::npos);  // the dev row is left out
+  // A split needs a split column; a score needs the label columns.
+  test::write_file(home / "names.csv", "name,length_cm,width_cm,height_cm\nmug,12,8,10\n");
+  expect_one_line_error(run("recognize --in '" + (home / "names.csv").string() + "' --out x.csv --split test"), 3,
+                        "missing column(s) 'split'");
+  expect_one_line_error(run("recognize --in '" + (home / "names.csv").string() + "' --out x.csv --score s.json"), 3,
+                        "missing column(s) 'outer_material'");
+}
+
 // Small enough to checkpoint within seconds.
 const char* kTinyTraining =
     "train --method opa --subset kitchen --sequence-length 20 --envs 2 --batch 8 --warmup 16 --replay 200 --workers 1 "

@@ -1,16 +1,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
+#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
 
 #include "opapack/core/csv.hpp"
+#include "opapack/core/rng.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/recognizer.hpp"
+#include "opapack/recognition/scoring.hpp"
 #include "opapack/recognition/wordnet.hpp"
 
 namespace opapack::recognition {
@@ -178,8 +182,15 @@ TEST(OfflineRecognizer, SeparatesEveryAvoidanceClassAndExplains) {
   EXPECT_EQ(properties::avoidance_mask(labels("bottle of bleach"), labels("apple")) & 4u, 4u);
   EXPECT_EQ(properties::avoidance_mask(labels("box of matches"), labels("bottle of vodka")) & 8u, 8u);
   const Recognition knife = r.recognize({"steel carving knife", 30, 4, 2});
-  EXPECT_NE(knife.rationale.find("hypernym: edge tool > cutter"), std::string::npos) << knife.rationale;
-  EXPECT_NE(knife.rationale.find("outer steel"), std::string::npos);
+  EXPECT_NE(knife.rationale.find("(artifact: knife > edge tool)"), std::string::npos) << knife.rationale;
+  EXPECT_NE(knife.rationale.find("outer steel (named)"), std::string::npos) << knife.rationale;
+  EXPECT_NE(knife.rationale.find("sharp yes (named 'knife')"), std::string::npos) << knife.rationale;
+  // One clause per property, each yes or no.
+  for (auto flag : properties::kAllFlags) {
+    const std::string name(properties::flag_name(flag));
+    EXPECT_TRUE(knife.rationale.find("; " + name + " yes") != std::string::npos ||
+                knife.rationale.find("; " + name + " no") != std::string::npos) << name;
+  }
   EXPECT_EQ(knife.properties.density_level, 5);
   EXPECT_GE(knife.confidence, 0.5);
   // Same answer every time.
@@ -202,6 +213,235 @@ TEST(OfflineRecognizer, BuiltinCatalogAccuracy) {
   for (const auto& [flag, acc] : a.per_flag) std::printf("%-20s %.3f\n", flag.c_str(), acc);
   std::printf("density exact %.3f, within one %.3f (%d objects)\n", a.density_exact, a.density_within_one, a.objects);
   for (const auto& [flag, acc] : a.per_flag) EXPECT_GE(acc, 0.7) << flag;
+}
+
+}  // namespace
+}  // namespace opapack::recognition
+
+namespace opapack::recognition {
+namespace {
+
+TEST(NameParser, PrepositionsContainerAdjectivesAndHyphens) {
+  const ParsedName candle = parse_name("citronella candle in a tin");
+  EXPECT_EQ(candle.head, "candle");
+  EXPECT_EQ(candle.container, "tin");
+  const ParsedName jar = parse_name("candle in a glass jar");
+  EXPECT_EQ(jar.container, "jar");
+  EXPECT_EQ(jar.materials, std::vector<std::string>{"glass"});
+  EXPECT_TRUE(jar.material_on_container);
+  const ParsedName drops = parse_name("bottle of flea drops for cats");
+  EXPECT_EQ(drops.container, "bottle");
+  EXPECT_EQ(drops.head, "drop");
+  EXPECT_EQ(parse_name("boxed birthday cake").container, "box");
+  const ParsedName punnet = parse_name("cherry tomatoes punnet");
+  EXPECT_EQ(punnet.container, "punnet");
+  EXPECT_EQ(punnet.head, "tomato");
+  EXPECT_TRUE(punnet.plural_head);
+  EXPECT_EQ(parse_name("cast-iron skillet").materials, std::vector<std::string>{"steel"});
+  // Material words among the contents describe the contents, before the container the container.
+  EXPECT_FALSE(parse_name("box of steel screws").material_on_container);
+  EXPECT_TRUE(parse_name("glass bottle of olive oil").material_on_container);
+  // A trailing quantity does not hide that the last word is the thing itself.
+  EXPECT_EQ(parse_name("crystal wine glass 500 ml").head, "glass");
+}
+
+TEST(WordNet, SensesCarryTagCounts) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  // "lager": the wagon camp is the tagged sense, the beer is untagged.
+  const auto lager = WordNet::instance().senses("lager");
+  ASSERT_EQ(lager.size(), 2u);
+  EXPECT_GE(lager[0].tag_count, 1);
+  EXPECT_EQ(lager[1].tag_count, 0);
+  EXPECT_TRUE(has(lager[1].hypernyms, "beverage"));
+}
+
+class Recognise : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  }
+  properties::Properties labels(const std::string& name) const { return recognizer_.recognize({name, 10, 10, 10}).properties; }
+  std::string why(const std::string& name) const { return recognizer_.recognize({name, 10, 10, 10}).rationale; }
+  OfflineRecognizer recognizer_{load_examples(default_examples())};
+};
+
+// The sense that must win: context and modifiers outweigh raw frequency.
+TEST_F(Recognise, SenseChoiceFollowsContextAndGloss) {
+  // A can holds the beer, not the wagon camp that WordNet tags first.
+  const auto lager = labels("can of lager");
+  EXPECT_TRUE(lager.edible);
+  EXPECT_TRUE(lager.flammable);
+  EXPECT_NE(why("can of lager").find("'lager' sense 2/2 (food"), std::string::npos) << why("can of lager");
+  // "metal" points to an artifact, and the tool's gloss mentions holes: no drink.
+  const auto punch = labels("metal hole punch");
+  EXPECT_FALSE(punch.edible);
+  EXPECT_FALSE(punch.flammable);
+  EXPECT_EQ(punch.density_level, 5);
+  // The computer mouse, not the rodent; the vegetable, not the plant organ.
+  EXPECT_TRUE(labels("wireless mouse").fragile);
+  EXPECT_FALSE(labels("wireless mouse").soft);
+  const auto onion = labels("red onion");
+  EXPECT_TRUE(onion.edible);
+  EXPECT_TRUE(onion.soft);
+  EXPECT_FALSE(onion.fragile);
+  // A plural counts fruit, not cherry wood.
+  EXPECT_TRUE(labels("punnet of cherries").edible);
+}
+
+// Hypernyms carry the properties to names that no cue list holds.
+TEST_F(Recognise, HypernymsReachUnlistedNames) {
+  for (const char* spirit : {"bottle of slivovitz", "bottle of grappa", "bottle of mescal"}) {
+    const auto p = labels(spirit);
+    EXPECT_TRUE(p.edible) << spirit;
+    EXPECT_TRUE(p.flammable) << spirit;
+    EXPECT_EQ(p.outer_material, "glass") << spirit;
+  }
+  EXPECT_TRUE(labels("jar of chutney").edible);
+  const auto kumquats = labels("bag of kumquats");
+  EXPECT_TRUE(kumquats.edible);
+  EXPECT_TRUE(kumquats.soft);
+  EXPECT_TRUE(labels("pair of pruning shears").sharp);
+  EXPECT_TRUE(labels("pair of secateurs").sharp);  // a plural-only entry
+  EXPECT_TRUE(labels("tube of ointment").medicine);
+  EXPECT_EQ(labels("titanium spork").density_level, 5);  // a kind of cutlery: steel
+}
+
+// "X of Y" is read by Y, the contents.
+TEST_F(Recognise, ContentsDecideContainers) {
+  const auto turps = labels("bottle of turpentine");
+  EXPECT_TRUE(turps.household_chemical);
+  EXPECT_TRUE(turps.flammable);
+  EXPECT_FALSE(turps.edible);
+  EXPECT_TRUE(labels("box of drywall screws").sharp);
+  EXPECT_EQ(labels("box of drywall screws").density_level, 5);
+  EXPECT_TRUE(labels("jar of runny honey").edible);
+  EXPECT_FALSE(labels("bag of dry cat food").edible);
+  EXPECT_FALSE(labels("bag of dry cat food").fragile);
+  EXPECT_TRUE(labels("bottle of fabric conditioner").household_chemical);
+  EXPECT_FALSE(labels("bottle of baby shampoo").household_chemical);
+  // An aerosol can of a non-food burns; a can of food does not.
+  EXPECT_TRUE(labels("can of furniture polish").flammable);
+  EXPECT_FALSE(labels("can of chickpeas").flammable);
+  // Medicine is never food, however sweet.
+  const auto gummies = labels("jar of multivitamin gummies");
+  EXPECT_TRUE(gummies.medicine);
+  EXPECT_FALSE(gummies.edible);
+}
+
+// Materials first: the named material decides fragility, the material with the mass the level.
+TEST_F(Recognise, MaterialsDecideFragilityAndDensity) {
+  EXPECT_EQ(labels("ceramic serving bowl").density_level, 4);
+  EXPECT_TRUE(labels("ceramic serving bowl").fragile);
+  EXPECT_FALSE(labels("ceramic serving bowl").edible);  // a dish of crockery, not of food
+  const auto steel_bowl = labels("stainless steel mixing bowl");
+  EXPECT_EQ(steel_bowl.density_level, 5);
+  EXPECT_FALSE(steel_bowl.fragile);
+  EXPECT_FALSE(labels("plastic tumbler").fragile);
+  EXPECT_TRUE(labels("glass tumbler").fragile);
+  EXPECT_EQ(labels("glass tumbler").density_level, 3);
+  EXPECT_EQ(labels("cast-iron skillet").density_level, 5);
+  EXPECT_EQ(labels("can of coconut milk").density_level, 2);  // the contents have the mass
+  EXPECT_EQ(labels("inflated beach ball").density_level, 1);   // soft and mostly air
+  EXPECT_FALSE(labels("tin of shortbread").fragile);          // a steel tin shields it
+}
+
+TEST(MaterialsByMeaning, TableSynonymsThenWordNet) {
+  EXPECT_EQ(resolve_material_by_meaning("steel").via, "table");
+  EXPECT_EQ(resolve_material_by_meaning("aluminium").material->name, "steel");
+  EXPECT_EQ(resolve_material_by_meaning("").material, nullptr);
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const auto titanium = resolve_material_by_meaning("titanium");
+  ASSERT_NE(titanium.material, nullptr);
+  EXPECT_EQ(titanium.material->name, "steel");
+  EXPECT_EQ(titanium.via.rfind("hypernym ", 0), 0u) << titanium.via;
+  ASSERT_NE(resolve_material_by_meaning("oak").material, nullptr);
+  EXPECT_EQ(resolve_material_by_meaning("oak").material->name, "wood");
+  EXPECT_EQ(resolve_material_by_meaning("zzqxv").material, nullptr);
+}
+
+// Property test: the case of letters, fillers and a trailing quantity never change an answer.
+TEST_F(Recognise, CaseFillersAndQuantitiesDoNotMatter) {
+  const auto table = CsvTable::read_file(std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/eval_set.csv");
+  Rng rng(17);
+  for (const auto& row : table.rows()) {
+    const std::string name = row.required("name");
+    const auto want = labels(name);
+    std::string shouted = name;
+    for (char& c : shouted) {
+      if (rng.uniform(0.0, 1.0) < 0.5) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    }
+    const std::vector<std::string> variants = {shouted, "a large new " + name, "new large " + name, name + " 500 ml"};
+    for (const std::string& variant : variants) {
+      EXPECT_EQ(labels(variant), want) << "'" << variant << "' against '" << name << "'";
+    }
+  }
+}
+
+TEST(Scoring, CountsConfusionsAndRanksTheWorst) {
+  properties::Properties cup;
+  cup.fragile = true, cup.density_level = 4, cup.outer_material = "porcelain", cup.inner_material = "air";
+  properties::Properties knife;
+  knife.sharp = true, knife.density_level = 5, knife.outer_material = "steel", knife.inner_material = "steel";
+  const std::vector<LabelledExample> truth = {{"cup", cup}, {"knife", knife}};
+  Recognition cup_guess, knife_guess;
+  cup_guess.properties = cup;
+  cup_guess.properties.outer_material = "ceramic";  // the same table entry as porcelain
+  knife_guess.properties = knife;
+  knife_guess.properties.sharp = false, knife_guess.properties.soft = true, knife_guess.properties.density_level = 2;
+  const auto score = score_recognitions(truth, {cup_guess, knife_guess});
+  EXPECT_EQ(score.objects, 2u);
+  const auto& sharp = score.flags[1];  // kAllFlags order: soft, sharp, fragile, ...
+  EXPECT_EQ(sharp.false_negative, 1u);
+  EXPECT_EQ(sharp.true_negative, 1u);
+  EXPECT_DOUBLE_EQ(sharp.accuracy(), 0.5);
+  EXPECT_EQ(score.flags[0].false_positive, 1u);
+  EXPECT_EQ(score.flags[2].true_positive, 1u);
+  EXPECT_EQ(score.density[5][2], 1u);
+  EXPECT_EQ(score.density[4][4], 1u);
+  EXPECT_EQ(score.density_exact, 1u);
+  EXPECT_EQ(score.density_within_one, 1u);
+  EXPECT_EQ(score.outer_material_agree, 2u);
+  EXPECT_EQ(score.all_correct, 1u);
+  ASSERT_EQ(score.worst.size(), 1u);
+  EXPECT_EQ(score.worst[0].name, "knife");
+  EXPECT_DOUBLE_EQ(score.worst[0].wrong, 3.0);  // two booleans and a density off by three
+  EXPECT_EQ(score.worst[0].fields.size(), 3u);
+  const auto json = to_json(score);
+  EXPECT_DOUBLE_EQ(json["flags"]["sharp"]["accuracy"].get<double>(), 0.5);
+  EXPECT_EQ(json["density"]["confusion_rows_label_columns_predicted"][5][2].get<int>(), 1);
+  EXPECT_THROW(score_recognitions(truth, {cup_guess}), std::invalid_argument);
+}
+
+// The evaluation set: large, split, labelled in every column, disjoint from what the recogniser
+// keeps (examples) and from the built-in catalog's names.
+TEST(LabelledSets, EvaluationSetIsSplitAndHeldOut) {
+  const std::string dir = std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/";
+  const auto table = CsvTable::read_file(dir + "eval_set.csv");
+  table.require_columns({"group", "split"});
+  EXPECT_GE(table.rows().size(), 300u);
+  std::set<std::string> held_out;
+  const std::vector<std::string> kept = {"examples.csv", "dev_set.csv"};
+  for (const auto& file : kept) {
+    const auto kept_table = CsvTable::read_file(dir + file);
+    for (const auto& row : kept_table.rows()) held_out.insert(row.required("name"));
+  }
+  const catalog::Catalog builtin = catalog::builtin_catalog();
+  for (const auto& o : builtin.objects()) held_out.insert(o.name);
+  std::map<std::string, std::map<std::string, int>> positives;  // split -> property -> count
+  std::set<std::string> names;
+  for (const auto& row : table.rows()) {
+    const std::string name = row.required("name");
+    const std::string split = row.required("split");
+    EXPECT_TRUE(split == "dev" || split == "test") << row.where();
+    EXPECT_TRUE(names.insert(name).second) << row.where() << ": duplicate";
+    EXPECT_EQ(held_out.count(name), 0u) << row.where() << ": also an example, development or catalog name";
+    const auto p = properties::from_csv_row(row, true);
+    for (auto flag : properties::kAllFlags) positives[split][std::string(properties::flag_name(flag))] += p.get(flag) ? 1 : 0;
+  }
+  const std::vector<std::string> splits = {"dev", "test"};
+  for (const auto& split : splits) {
+    for (auto flag : properties::kAllFlags) EXPECT_GE(positives[split][std::string(properties::flag_name(flag))], 3) << split;
+  }
 }
 
 }  // namespace

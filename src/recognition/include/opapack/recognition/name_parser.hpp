@@ -24,7 +24,14 @@ struct ParsedName {
   /// whole name without quantities and material words ("screws", "mug").
   std::vector<std::string> subject;
   std::string head;                  ///< the subject's head noun, singular ("screw", "mug")
-  std::vector<std::string> materials;  ///< material words in the name, as material-table names
+  /// Material words in the name, as material-table names ("stone" for stone, granite, marble and
+  /// slate, which the table lacks).
+  std::vector<std::string> materials;
+  /// Whether the first material word describes the container ("glass bottle of oil", "candle in
+  /// a glass jar") rather than the contents ("box of steel screws").
+  bool material_on_container = false;
+  /// Whether the head noun was written in the plural ("cherries"): a count of things, not a mass.
+  bool plural_head = false;
   std::vector<Quantity> quantities;
 };
 

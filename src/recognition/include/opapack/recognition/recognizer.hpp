@@ -38,6 +38,12 @@ struct LabelledExample {
   properties::Properties properties;
 };
 
+/// Any material name resolved to a material-table entry: as properties::resolve_material does
+/// (the table, then the documented synonyms), else through the WordNet hypernyms of its senses,
+/// nearest first ("titanium" -> metal -> steel, "oak" -> wood, "linen" -> fabric -> synthetic).
+/// The match is null when neither knows the name. Never throws.
+properties::MaterialMatch resolve_material_by_meaning(const std::string& name);
+
 /// Reads labelled objects (data/recognition/examples.csv layout).
 /// @throws Error(kInput) naming the file, line, column and value of a bad row.
 std::vector<LabelledExample> load_examples(const std::filesystem::path& csv);

@@ -15,6 +15,9 @@ struct NounSense {
   /// "entity"), following the first hypernym (or instance hypernym) at each level; each entry is
   /// a synset's first word.
   std::vector<std::string> hypernyms;
+  /// How often the sense was tagged in WordNet's semantic concordance (cntlist): the evidence
+  /// for how common the sense is; 0 for untagged senses.
+  int tag_count = 0;
 };
 
 class WordNet {
