@@ -756,4 +756,16 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   return out;
 }
 
+std::string name_evidence(const std::string& name) {
+  const Reading r = read_name(name);
+  std::string out;
+  if (!r.parsed.container.empty()) {
+    out += "container " + r.parsed.container + "; contents";
+    for (const auto& w : r.parsed.subject) out += " " + w;
+    out += "; ";
+  }
+  if (!r.parsed.materials.empty()) out += "material word " + r.parsed.materials.front() + "; ";
+  return out + describe_concept(r);
+}
+
 }  // namespace opapack::recognition

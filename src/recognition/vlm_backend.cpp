@@ -30,11 +30,15 @@ std::uint64_t fnv1a(const std::string& text) {
 // The guide, condensed: what each property means, the material table, the reasoning order.
 const char* kInstructions =
     "You label objects for a packing robot. Reason in this order: first name the outer and inner material "
-    "(choose from: air, bread, biscuit, wood, cardboard, wax, water, fruits, synthetic, paper, plastic, glass, "
-    "clay, ceramic, steel), then read fragility and the density level from the material table "
+    "(preferably from: air, bread, biscuit, wood, cardboard, wax, water, fruits, synthetic, paper, plastic, glass, "
+    "clay, ceramic, steel; another material name is allowed, then judge it as its nearest table material), then "
+    "read fragility and the density level from the material table "
     "(air 0; bread, biscuit, wood, cardboard 1; wax, water, fruits, synthetic, paper, plastic 2; glass, clay 3; "
     "ceramic 4; steel 5; fragile: bread, biscuit, wax, fruits, glass, clay, ceramic; density level = the level of "
-    "the material that dominates the mass), then decide the rest. soft: deforms or bruises under a hand "
+    "the material that has the mass: the contents of a container, the shell of a hollow object, 1 for soft objects "
+    "that are mostly air), then decide the rest. A name 'X of Y' is Y in X: the contents decide edible, "
+    "flammable, chemical and medicine. The user message gives the parsed name and WordNet's reading of what the "
+    "object is, as evidence. soft: deforms or bruises under a hand "
     "(fruit, bread, sponges, textiles, inflated balls, candles). sharp: an edge or point that cuts or punctures, "
     "or a hard pointed or edged tool (knives, scissors, forks, screws, nails, screwdrivers, drills, saws, hammers, "
     "graters). fragile: breaks, cracks or spoils under weight. medicine: pharmaceutical or medical products. "
@@ -80,6 +84,7 @@ std::string VlmRecognizer::prompt(const ObjectDescription& object) const {
   std::ostringstream what;
   what << "Object: " << object.name;
   if (object.length_cm > 0) what << " (" << object.length_cm << " x " << object.width_cm << " x " << object.height_cm << " cm)";
+  what << "\nEvidence: " << name_evidence(object.name);
   messages.push_back({{"role", "user"}, {"content", what.str()}});
   return json({{"model", config_.model}, {"temperature", 0}, {"response_format", {{"type", "json_object"}}}, {"messages", messages}}).dump();
 }
@@ -90,6 +95,12 @@ Recognition parse_vlm_answer(const std::string& content, const std::string& name
   try {
     j = json::parse(content);
   } catch (const json::parse_error&) {
+    // A refusal written as prose ("I'm sorry, I can't ...") rather than the JSON asked for.
+    const std::string start = content.substr(0, 80);
+    if (start.find("sorry") != std::string::npos || start.find("can't") != std::string::npos ||
+        start.find("cannot") != std::string::npos) {
+      throw_input(source, "the model refused: " + start);
+    }
     throw_input(source, "not valid JSON");
   }
   if (!j.is_object()) throw_input(source, "not a JSON object");
@@ -156,8 +167,15 @@ Recognition VlmRecognizer::recognize(const ObjectDescription& object) const {
       throw_input("VLM answer for '" + object.name + "'", "response body is not JSON");
     }
     if (!reply.contains("choices") || !reply["choices"].is_array() || reply["choices"].empty() ||
-        !reply["choices"][0].contains("message") || !reply["choices"][0]["message"].contains("content") ||
-        !reply["choices"][0]["message"]["content"].is_string()) {
+        !reply["choices"][0].contains("message") || !reply["choices"][0]["message"].is_object()) {
+      throw_input("VLM answer for '" + object.name + "'", "no choices[0].message.content");
+    }
+    const json& message = reply["choices"][0]["message"];
+    // OpenAI-style refusals come as message.refusal, with no content to parse.
+    if (message.contains("refusal") && message["refusal"].is_string() && !message["refusal"].get<std::string>().empty()) {
+      throw_input("VLM answer for '" + object.name + "'", "the model refused: " + message["refusal"].get<std::string>());
+    }
+    if (!message.contains("content") || !message["content"].is_string()) {
       throw_input("VLM answer for '" + object.name + "'", "no choices[0].message.content");
     }
     const std::string content = reply["choices"][0]["message"]["content"].get<std::string>();

@@ -96,6 +96,8 @@ TEST(Vlm, AGoodAnswerIsValidatedAndCached) {
   EXPECT_NE(sent.dump().find("first name the outer and inner material"), std::string::npos);
   EXPECT_NE(sent.dump().find("steel knife"), std::string::npos);
   EXPECT_NE(sent.dump().find("ceramic mug (12 x 8 x 10 cm)"), std::string::npos);
+  // The offline chain's reading travels with the name as evidence.
+  EXPECT_NE(sent.dump().find("Evidence: material word ceramic"), std::string::npos) << sent.dump();
   // Asked again: served from the cache, no request.
   EXPECT_TRUE(vlm.recognize({"ceramic mug", 12, 8, 10}).properties.fragile);
   EXPECT_EQ(server.requests(), 1u);
@@ -121,6 +123,23 @@ TEST(Vlm, MalformedAndPartialAnswersGetClearErrors) {
             "VLM answer for 'mug': field 'sharp' value \"no\" is not true or false");
   ReplayServer no_choices({{200, "{\"id\": 1}"}});
   EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(no_choices), {}).recognize({"mug"}); }), "VLM answer for 'mug': no choices[0].message.content");
+}
+
+TEST(Vlm, RefusalsAreClearErrorsAndOpenMaterialsAreKept) {
+  // OpenAI-style: no content, a refusal field.
+  ReplayServer refusing(
+      {{200, nlohmann::json({{"choices", {{{"message", {{"role", "assistant"}, {"content", nullptr}, {"refusal", "I can't help with that."}}}}}}}).dump()}});
+  EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(refusing), {}).recognize({"mug"}); }),
+            "VLM answer for 'mug': the model refused: I can't help with that.");
+  // Prose instead of the JSON asked for.
+  ReplayServer apologising({{200, completion("I'm sorry, but I cannot label this object.")}});
+  EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(apologising), {}).recognize({"mug"}); }),
+            "VLM answer for 'mug': the model refused: I'm sorry, but I cannot label this object.");
+  // A material outside the table is accepted and kept as given.
+  std::string aluminium = kGood;
+  aluminium.replace(aluminium.find("\"outer_material\": \"ceramic\""), 27, "\"outer_material\": \"aluminium\"");
+  ReplayServer open({{200, completion(aluminium)}});
+  EXPECT_EQ(VlmRecognizer(config_for(open), {}).recognize({"mug"}).properties.outer_material, "aluminium");
 }
 
 TEST(Vlm, RetriesServerErrorsAndGivesUpAfterTimeouts) {

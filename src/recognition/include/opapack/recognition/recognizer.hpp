@@ -44,6 +44,12 @@ struct LabelledExample {
 /// The match is null when neither knows the name. Never throws.
 properties::MaterialMatch resolve_material_by_meaning(const std::string& name);
 
+/// What the offline chain reads from a name, as one line of evidence for other recognisers (the
+/// VLM prompt): the container and contents, the head concept's WordNet sense and hypernyms.
+/// "bottle of olive oil" -> "container bottle; contents olive oil; 'olive oil' sense 1/1 (food:
+/// vegetable oil > oil)". Never throws.
+std::string name_evidence(const std::string& name);
+
 /// Reads labelled objects (data/recognition/examples.csv layout).
 /// @throws Error(kInput) naming the file, line, column and value of a bad row.
 std::vector<LabelledExample> load_examples(const std::filesystem::path& csv);
