@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -25,7 +26,9 @@
 #include "opapack/core/version.hpp"
 #include "opapack/eval/evaluation.hpp"
 #include "opapack/eval/experiment.hpp"
+#include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mesh_io.hpp"
+#include "opapack/geometry/validation.hpp"
 #include "opapack/core/csv.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/properties/properties_io.hpp"
@@ -344,6 +347,20 @@ int cmd_catalog_stats(const CommonOptions& common) {
   return 0;
 }
 
+// What a mesh says about its object, for the recogniser; nothing for a surface that does not
+// enclose a volume (open, non-manifold or inside out), whose volume would mean nothing.
+std::optional<recognition::ShapeEvidence> shape_evidence(const geometry::TriangleMesh& mesh, const std::string& source) {
+  const geometry::MeshReport report = geometry::validate_mesh(mesh, source);
+  if (report.open_edges > 0 || report.nonmanifold_edges > 0 || report.inconsistent_edges > 0 || !(report.signed_volume_m3 > 0)) {
+    return std::nullopt;
+  }
+  recognition::ShapeEvidence e;
+  e.volume_cm3 = report.signed_volume_m3 * 1e6;
+  e.area_cm2 = mesh.area() * 1e4;
+  e.hull_volume_cm3 = geometry::convex_hull(mesh.vertices, source).volume_m3() * 1e6;
+  return e;
+}
+
 // Labels every mesh of a folder with the offline recogniser, from its file name ("bottle_of_bleach.obj")
 // and size, into a property CSV the user can review: <out without .json>.labels.csv.
 std::string label_meshes(const std::string& dir, const std::string& subset, const std::string& out) {
@@ -360,9 +377,12 @@ std::string label_meshes(const std::string& dir, const std::string& subset, cons
   for (const auto& mesh_file : meshes) {
     std::string name = mesh_file.stem().string();
     std::replace_if(name.begin(), name.end(), [](char c) { return c == '_' || c == '-'; }, ' ');
-    Eigen::Vector3d extent = geometry::load_mesh(mesh_file).bounds().extents() * 100.0;  // cm, longest first
+    const geometry::TriangleMesh mesh = geometry::load_mesh(mesh_file);
+    Eigen::Vector3d extent = mesh.bounds().extents() * 100.0;  // cm, longest first
     std::sort(extent.data(), extent.data() + 3, std::greater<>());
-    const auto r = recognizer.recognize({name, extent[0], extent[1], extent[2]});
+    recognition::ObjectDescription object(name, extent[0], extent[1], extent[2]);
+    object.shape = shape_evidence(mesh, mesh_file.string());
+    const auto r = recognizer.recognize(object);
     const std::string head = recognition::parse_name(name).head;
     csv += csv_escape(mesh_file.stem().string()) + "," + csv_escape(name) + "," + csv_escape(head.empty() ? "object" : head) + "," +
            subset + "," + csv_escape(mesh_file.filename().string());
@@ -466,8 +486,18 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
   try {
     for (const auto& row : table.rows()) {
       if (!scoring.split.empty() && row.required("split") != scoring.split) continue;
-      recognition::ObjectDescription object{row.required("name"), row.number("length_cm"), row.number("width_cm"),
-                                            row.number("height_cm")};
+      recognition::ObjectDescription object(row.required("name"), row.number("length_cm"), row.number("width_cm"),
+                                            row.number("height_cm"));
+      // A mesh (relative to the CSV's folder) and a weighed mass are evidence when given.
+      if (!row.text_or("mesh", "").empty()) {
+        const fs::path mesh_path = fs::path(in).parent_path() / row.text("mesh");
+        object.shape = shape_evidence(geometry::load_mesh(mesh_path), mesh_path.string());
+      }
+      if (!row.text_or("mass_kg", "").empty()) {
+        const double mass = row.number("mass_kg");
+        if (!(mass > 0)) throw_input(row.where(), "column 'mass_kg' value '" + row.text("mass_kg") + "' is not a positive mass");
+        object.mass_kg = mass;
+      }
       if (!scoring.score_json.empty()) truth.push_back({object.name, properties::from_csv_row(row, true)});
       const auto r = recognizer->recognize(object);
       if (!scoring.score_json.empty()) answers.push_back(r);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -539,6 +540,7 @@ std::string describe_concept(const Reading& r) {
 struct Materials {
   std::string outer, inner, outer_why;
   bool named_outside = false;  ///< a material word names the outside
+  bool guessed = false;        ///< the name left a material open (a default, an example's, an unknown filling)
 };
 
 // Step 1: the outer and inner materials.
@@ -563,21 +565,24 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   } else if (!r.kind.empty()) {
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
   } else if (nearest != nullptr && similarity_to_nearest >= 0.2) {
-    m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'";
+    m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'", m.guessed = true;
   } else {
-    m.outer = "plastic", m.outer_why = "default";
+    m.outer = "plastic", m.outer_why = "default", m.guessed = true;
   }
   if (!parsed.container.empty()) {
     // The contents: a material word among them ("box of steel screws"), a drink, fresh produce,
     // a known filling, the kind's usual material; else a liquid or paste, as most things sold in
     // containers are.
     static const std::set<std::string> fresh_containers = {"punnet", "basket", "bunch", "sack", "head", "bulb", "crate", "net"};
-    if (!parsed.materials.empty() && !parsed.material_on_container) m.inner = parsed.materials.back();
+    // A material word is the contents' own only for things made of materials ("box of steel
+    // screws"), not for substances it merely qualifies ("glass cleaner", "fabric conditioner").
+    const bool made_of_materials = r.concept_of.domain == Domain::kArtifact || r.concept_of.sense == 0;
+    if (!parsed.materials.empty() && !parsed.material_on_container && made_of_materials) m.inner = parsed.materials.back();
     if (m.inner.empty() && r.is_beverage) m.inner = "water";
     if (m.inner.empty() && fresh_containers.count(parsed.container) && r.kind_inner == "fruits") m.inner = "fruits";
     if (m.inner.empty()) m.inner = contents_material(parsed.subject);
     if (m.inner.empty() && !r.kind.empty()) m.inner = r.kind_inner == "air" ? r.kind_outer : r.kind_inner;
-    if (m.inner.empty()) m.inner = r.concept_of.domain == Domain::kArtifact ? m.outer : "water";
+    if (m.inner.empty()) m.inner = r.concept_of.domain == Domain::kArtifact ? m.outer : "water", m.guessed = true;
   } else if (m.named_outside && !head_known && r.kind.empty()) {
     m.inner = m.outer;
   } else if (head_known) {
@@ -595,6 +600,12 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
 }
 
 std::string yes(bool value) { return value ? "yes" : "no"; }
+
+std::string format_density(double mass_kg, double volume_cm3, double density_g_cm3) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3g kg over %.3g cm3 is %.2f g/cm3", mass_kg, volume_cm3, density_g_cm3);
+  return text;
+}
 
 }  // namespace
 
@@ -619,7 +630,19 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   }
 
   // 1. Materials: outer, then inner.
-  const Materials m = choose_materials(r, nearest != nullptr ? &nearest->labels : nullptr, best);
+  Materials m = choose_materials(r, nearest != nullptr ? &nearest->labels : nullptr, best);
+  // A thin shell around a cavity is hollow whatever the name suggests: a scanned mug, a bowl, a
+  // toy shell (walls under 4 mm and less than 30% of the convex hull filled).
+  const bool thin_shell = object.shape && object.shape->volume_cm3 > 0 && object.shape->wall_thickness_mm() < 4.0 &&
+                          object.shape->solidity() < 0.3;
+  std::string inner_why;
+  if (thin_shell && parsed.container.empty() && m.inner != "air") {
+    m.inner = "air";
+    char text[96];
+    std::snprintf(text, sizeof text, " (a hollow shell: walls %.1f mm, %.0f%% of its hull)", object.shape->wall_thickness_mm(),
+                  100.0 * object.shape->solidity());
+    inner_why = text;
+  }
   const std::string& outer = m.outer;
   const std::string& inner = m.inner;
   p.outer_material = outer;
@@ -639,6 +662,30 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   } else {
     p.density_level = nearest != nullptr ? nearest->labels.properties.density_level : 2;
     density_why = nearest != nullptr ? "like the example '" + nearest->labels.name + "'" : "default";
+  }
+
+  // 2b. Where the name left a material open, a weighed object's density settles the level: which
+  // of its two materials has the mass, or the level nearest the measured density when the name's
+  // is three or more levels off. Named materials stand: measured on the YCB scans, a mass
+  // overruling them was more often wrong than right (sets weighed as one, hollow scans, and steel
+  // tools whose plastic handles outweigh the steel).
+  if (object.mass_kg && *object.mass_kg > 0 && object.shape && object.shape->volume_cm3 > 0 && options_.materials_first &&
+      om.known && im.known && m.guessed) {
+    const double density = 1000.0 * *object.mass_kg / object.shape->volume_cm3;  // g/cm^3
+    const auto distance = [density](int level) {
+      return std::abs(std::log(density / (properties::mean_density_kg_m3(level) / 1000.0)));
+    };
+    int implied = 1;
+    for (int level = 2; level <= properties::kMaxDensityLevel; ++level) implied = distance(level) < distance(implied) ? level : implied;
+    const std::string measured = format_density(*object.mass_kg, object.shape->volume_cm3, density);
+    if (inner != "air" && om.level != im.level && im.level > 0 && om.level > 0) {
+      const bool shell = distance(om.level) <= distance(im.level);
+      p.density_level = shell ? om.level : im.level;
+      density_why = measured + ": mass in the " + (shell ? outer : inner);
+    } else if (std::abs(implied - p.density_level) >= 3) {
+      p.density_level = implied;
+      density_why = measured + ", not the name's level";
+    }
   }
 
   // 3. The other properties from category cues on what the object is.
@@ -713,6 +760,17 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     p.household_chemical = true, because[Flag::kHouseholdChemical] = "a " + w + " " + parsed.head;
   }
   const bool is_tool = any_in(concepts, {"tool", "power tool", "edge tool"});
+  // Thin-walled plastic cups crush (docs/properties.md): said by the name, or measured on the mesh.
+  const bool drinking_vessel = any_in(concepts, {"cup", "drinking vessel", "tumbler", "beaker"});
+  if (drinking_vessel && outer == "plastic" && !p.fragile) {
+    if (const auto w = first_modifier({"thin", "thin-walled", "disposable", "flimsy"}); !w.empty()) {
+      p.fragile = true, because[Flag::kFragile] = "a " + w + " plastic cup";
+    } else if (object.shape && object.shape->volume_cm3 > 0 && object.shape->wall_thickness_mm() < 3.0) {
+      char text[64];
+      std::snprintf(text, sizeof text, "plastic walls of %.1f mm", object.shape->wall_thickness_mm());
+      p.fragile = true, because[Flag::kFragile] = text;
+    }
+  }
   if (const auto w = first_modifier(electronic_modifiers()); !w.empty() && !is_tool && !p.sharp && !p.fragile) {
     p.fragile = true, because[Flag::kFragile] = "small electronics ('" + w + "')";
   }
@@ -743,7 +801,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   }
 
   // One clause per decision, naming its evidence.
-  std::string why = describe_concept(r) + "; outer " + outer + " (" + m.outer_why + "), inner " + inner + "; density " +
+  std::string why = describe_concept(r) + "; outer " + outer + " (" + m.outer_why + "), inner " + inner + inner_why + "; density " +
                     std::to_string(p.density_level) + " (" + density_why + ")";
   for (auto flag : properties::kAllFlags) {
     why += "; " + std::string(properties::flag_name(flag)) + " " + yes(p.get(flag));

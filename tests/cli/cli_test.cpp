@@ -134,6 +134,24 @@ TEST_F(Cli, RecognizeScoresOneSplitAgainstItsLabels) {
                         "missing column(s) 'outer_material'");
 }
 
+TEST_F(Cli, RecognizeReadsMeshesAndMassesAsEvidence) {
+  // A closed 10 cm cube, 1 kg: the name guesses plastic, the mass says 1 g/cm3.
+  test::write_file(home / "cube.obj",
+                   "v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nv 0 0 0.1\nv 0.1 0 0.1\nv 0.1 0.1 0.1\nv 0 0.1 0.1\n"
+                   "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  test::write_file(home / "objects.csv", "name,length_cm,width_cm,height_cm,mesh,mass_kg\nzorblax,10,10,10,cube.obj,7.8\n");
+  const std::string out = (home / "labels.csv").string();
+  const auto r = run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + out + "' --explain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(test::read_file(out).find("7.8 kg over 1e+03 cm3 is 7.80 g/cm3"), std::string::npos) << test::read_file(out);
+  EXPECT_NE(test::read_file(out).find("zorblax,0,0,0,5"), std::string::npos) << test::read_file(out);
+  test::write_file(home / "bad.csv", "name,length_cm,width_cm,height_cm,mesh,mass_kg\nzorblax,10,10,10,cube.obj,-1\n");
+  expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out x.csv"), 3,
+                        "bad.csv:2: column 'mass_kg' value '-1' is not a positive mass");
+  test::write_file(home / "missing.csv", "name,length_cm,width_cm,height_cm,mesh\nzorblax,10,10,10,nowhere.obj\n");
+  expect_one_line_error(run("recognize --in '" + (home / "missing.csv").string() + "' --out x.csv"), 3, "nowhere.obj");
+}
+
 // Small enough to checkpoint within seconds.
 const char* kTinyTraining =
     "train --method opa --subset kitchen --sequence-length 20 --envs 2 --batch 8 --warmup 16 --replay 200 --workers 1 "

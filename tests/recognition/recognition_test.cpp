@@ -345,6 +345,46 @@ TEST_F(Recognise, MaterialsDecideFragilityAndDensity) {
   EXPECT_FALSE(labels("tin of shortbread").fragile);          // a steel tin shields it
 }
 
+// The mesh settles what the name leaves open; a mass overrules only a guessed material.
+TEST_F(Recognise, MeshAndMassAreEvidenceWhereTheNameIsOpen) {
+  ShapeEvidence thin_cup;  // 2 mm walls around a cavity: 10% of the hull is plastic
+  thin_cup.volume_cm3 = 20, thin_cup.area_cm2 = 200, thin_cup.hull_volume_cm3 = 200;
+  EXPECT_DOUBLE_EQ(thin_cup.wall_thickness_mm(), 2.0);
+  EXPECT_DOUBLE_EQ(thin_cup.solidity(), 0.1);
+  ObjectDescription cup("plastic stacking cup", 9, 9, 10);
+  EXPECT_FALSE(recognizer_.recognize(cup).properties.fragile);
+  cup.shape = thin_cup;
+  const Recognition measured = recognizer_.recognize(cup);
+  EXPECT_TRUE(measured.properties.fragile);
+  EXPECT_NE(measured.rationale.find("fragile yes (plastic walls of 2.0 mm)"), std::string::npos) << measured.rationale;
+  // A thin shell is hollow even when the name reads as solid.
+  ObjectDescription dinosaur("plastic toy dinosaur", 15, 6, 8);
+  EXPECT_EQ(recognizer_.recognize(dinosaur).properties.inner_material, "plastic");
+  dinosaur.shape = thin_cup;
+  const Recognition shell = recognizer_.recognize(dinosaur);
+  EXPECT_EQ(shell.properties.inner_material, "air");
+  EXPECT_NE(shell.rationale.find("a hollow shell: walls 2.0 mm, 10% of its hull"), std::string::npos) << shell.rationale;
+  // A solid block is no shell.
+  ShapeEvidence block;
+  block.volume_cm3 = 1000, block.area_cm2 = 600, block.hull_volume_cm3 = 1000;
+  dinosaur.shape = block;
+  EXPECT_EQ(recognizer_.recognize(dinosaur).properties.inner_material, "plastic");
+  // An unknown name guesses plastic; 1 kg in 128 cm3 is steel's 7.8 g/cm3.
+  ObjectDescription unknown("zorblax thingamajig", 8, 4, 4);
+  block.volume_cm3 = 128, block.area_cm2 = 160, block.hull_volume_cm3 = 128;
+  unknown.shape = block;
+  unknown.mass_kg = 1.0;
+  const Recognition weighed = recognizer_.recognize(unknown);
+  EXPECT_EQ(weighed.properties.density_level, 5);
+  EXPECT_NE(weighed.rationale.find("1 kg over 128 cm3 is 7.81 g/cm3"), std::string::npos) << weighed.rationale;
+  // A named steel tool keeps the steel's level however light its handle makes it.
+  ObjectDescription screwdriver("steel screwdriver", 20, 3, 3);
+  block.volume_cm3 = 77;
+  screwdriver.shape = block;
+  screwdriver.mass_kg = 0.097;
+  EXPECT_EQ(recognizer_.recognize(screwdriver).properties.density_level, 5);
+}
+
 TEST(MaterialsByMeaning, TableSynonymsThenWordNet) {
   EXPECT_EQ(resolve_material_by_meaning("steel").via, "table");
   EXPECT_EQ(resolve_material_by_meaning("aluminium").material->name, "steel");

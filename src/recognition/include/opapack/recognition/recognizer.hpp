@@ -7,16 +7,36 @@
 /// category cues; the nearest labelled examples fill in what the cues leave open.
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "opapack/properties/properties.hpp"
 
 namespace opapack::recognition {
 
+/// What an object's mesh says about it, measured by the caller on a closed surface (the CLI does
+/// it for `recognize --in` rows with a mesh and for `catalog import --dir`).
+struct ShapeEvidence {
+  double volume_cm3 = 0;       ///< enclosed by the surface; a scanned cup's cavity is not in it
+  double area_cm2 = 0;         ///< of the surface
+  double hull_volume_cm3 = 0;  ///< of the surface's convex hull
+  /// 2 V / A in mm: a thin shell's wall thickness (both faces count), a third of a cube's side.
+  double wall_thickness_mm() const { return area_cm2 > 0 ? 20.0 * volume_cm3 / area_cm2 : 0.0; }
+  /// V / V_hull in 0..1: near 1 for a solid block, small for a cup, a bowl or a hollow toy.
+  double solidity() const { return hull_volume_cm3 > 0 ? volume_cm3 / hull_volume_cm3 : 1.0; }
+};
+
 struct ObjectDescription {
+  ObjectDescription() = default;
+  // Not explicit: {"mug", 12, 8, 10} reads as a description.
+  ObjectDescription(std::string name_, double length = 0, double width = 0, double height = 0)  // NOLINT(google-explicit-constructor)
+      : name(std::move(name_)), length_cm(length), width_cm(width), height_cm(height) {}
   std::string name;
   double length_cm = 0, width_cm = 0, height_cm = 0;  ///< 0 when unknown
+  std::optional<ShapeEvidence> shape;                  ///< when a mesh is given
+  std::optional<double> mass_kg;                       ///< when the object was weighed
 };
 
 struct Recognition {
