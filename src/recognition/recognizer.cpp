@@ -727,6 +727,23 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
         value = false, vetoed.insert(flag), why = pet ? "pet food" : "sturdy produce";
       }
     }
+    // Hard balls are balls that do not give (the veto words above qualify a ball; these are one).
+    if (flag == Flag::kSoft && value &&
+        std::set<std::string>{"baseball", "softball", "marble", "croquet ball", "hockey ball", "lacrosse ball"}.count(
+            r.concept_of.phrase) != 0) {
+      value = false, why = "a hard ball";
+    }
+    // Foam, sponge and fibre give under a hand whatever shape they are cut to ("foam brick").
+    static const std::set<std::string> soft_materials = {"foam", "sponge", "plush", "fleece", "wool", "woollen", "felt",
+                                                         "memory foam", "down", "feather"};
+    if (flag == Flag::kSoft && !value && parsed.container.empty()) {
+      for (const auto& t : parsed.tokens) {
+        if (soft_materials.count(t) != 0) {
+          value = true, why = "made of " + t;
+          break;
+        }
+      }
+    }
     // Crisp things crush but do not give under a hand, unless in a bag ("bag of crisps").
     if (flag == Flag::kSoft && value && parsed.container != "bag" &&
         any_in(concepts, {"cracker", "crisp", "biscuit", "cookie", "wafer", "pretzel", "shortbread", "chip"})) {
