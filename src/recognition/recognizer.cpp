@@ -300,6 +300,19 @@ Concept head_concept(const ParsedName& parsed) {
   std::vector<NounSense> senses;
   Words modifiers;
   const std::size_t n = parsed.subject.size();
+  // A compound that starts with a material word names a thing of its own ("steel wool", "paper
+  // towel", "rubber band"); the parser keeps material words out of the subject, so try it first.
+  if (n >= 1) {
+    const auto head_at = std::find(parsed.tokens.rbegin(), parsed.tokens.rend(), parsed.subject.back());
+    if (head_at != parsed.tokens.rend() && std::next(head_at) != parsed.tokens.rend() && material_word(*std::next(head_at))) {
+      const std::string phrase = *std::next(head_at) + " " + parsed.head;
+      senses = wordnet.senses(phrase);
+      if (!senses.empty()) {
+        c.phrase = phrase;
+        modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
+      }
+    }
+  }
   for (std::size_t len = std::min<std::size_t>(3, n); len >= 1 && senses.empty(); --len) {
     std::string phrase;
     for (std::size_t i = n - len; i < n; ++i) phrase += (phrase.empty() ? "" : " ") + (i + 1 == n ? parsed.head : parsed.subject[i]);
@@ -486,19 +499,41 @@ struct Reading {
   std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
 };
 
+// Whether the head concept is a compound that starts with a material word ("steel wool").
+bool material_compound_of(const Reading& r) {
+  const std::string& phrase = r.concept_of.phrase;
+  const auto space = phrase.find(' ');
+  return phrase != r.parsed.head && space != std::string::npos && material_word(phrase.substr(0, space)).has_value();
+}
+
 Reading read_name(const std::string& name) {
   Reading r;
   r.parsed = parse_name(name);
   const ParsedName& parsed = r.parsed;
   r.words = phrases(parsed);
   r.concept_of = head_concept(parsed);
-  if (!parsed.head.empty()) {
+  // A compound with a material word ("steel wool") is a thing of its own: its head alone ("wool")
+  // would name something else.
+  if (!parsed.head.empty() && !material_compound_of(r)) {
     r.concepts.push_back(parsed.head);
     if (parsed.subject.size() >= 2) r.concepts.push_back(parsed.subject[parsed.subject.size() - 2] + " " + parsed.head);
   }
   if (r.concept_of.phrase != parsed.head) r.concepts.push_back(r.concept_of.phrase);
   for (const auto& t : parsed.tokens) {
     if (t == "aerosol") r.concepts.push_back(t);
+  }
+  // A product named with its form ("hand sanitiser gel", "glue stick", "bleach spray") is the
+  // product: the word before the form counts as the object's own name when it is a product cue.
+  static const std::set<std::string> forms = {"gel", "spray", "liquid", "powder", "cream", "wipe", "tablet", "drop", "foam",
+                                              "paste", "stick", "pod", "capsule", "granule", "pen", "roll-on", "refill"};
+  if (forms.count(parsed.head) != 0 && parsed.subject.size() >= 2) {
+    const std::string product = singular(parsed.subject[parsed.subject.size() - 2]);
+    for (const Flag flag : {Flag::kHouseholdChemical, Flag::kMedicine, Flag::kFlammable}) {
+      if (cues().at(flag).count(product) != 0) {
+        r.concepts.push_back(product);
+        break;
+      }
+    }
   }
   // A toy of any kind is a toy: "soft toy rabbit" is no meat.
   r.is_toy = any_in(parsed.tokens, {"toy", "plush", "stuffed", "cuddly", "teddy"});
@@ -736,7 +771,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     // Foam, sponge and fibre give under a hand whatever shape they are cut to ("foam brick").
     static const std::set<std::string> soft_materials = {"foam", "sponge", "plush", "fleece", "wool", "woollen", "felt",
                                                          "memory foam", "down", "feather"};
-    if (flag == Flag::kSoft && !value && parsed.container.empty()) {
+    if (flag == Flag::kSoft && !value && parsed.container.empty() && !material_compound_of(r)) {
       for (const auto& t : parsed.tokens) {
         if (soft_materials.count(t) != 0) {
           value = true, why = "made of " + t;
@@ -801,6 +836,8 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   // chemical ("nasal spray").
   if (p.medicine && p.edible) p.edible = false, because[Flag::kEdible] = "medicine, not food";
   if (p.medicine && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "medicine";
+  // A household chemical is not for eating ("surgical spirit" is alcohol, but not a drink).
+  if (p.household_chemical && p.edible) p.edible = false, because[Flag::kEdible] = "a household chemical";
   // What lights a fire is no cleaning chemical ("box of fire lighters").
   if (p.ignition && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "it lights fires";
   // Something soft that is mostly air is light: an inflated ball, a plush toy, a woollen hat.

@@ -328,6 +328,23 @@ TEST_F(Recognise, ContentsDecideContainers) {
   EXPECT_FALSE(gummies.edible);
 }
 
+// Compounds and product forms: "steel wool" is no wool, "hand sanitiser gel" is sanitiser.
+TEST_F(Recognise, CompoundsAndProductFormsNameTheProduct) {
+  const auto wool = labels("steel wool");
+  EXPECT_FALSE(wool.soft);
+  EXPECT_EQ(wool.density_level, 5);
+  EXPECT_NE(why("steel wool").find("'steel wool' sense"), std::string::npos) << why("steel wool");
+  const auto gel = labels("bottle of hand sanitiser gel");
+  EXPECT_TRUE(gel.medicine);
+  EXPECT_TRUE(gel.flammable);
+  EXPECT_TRUE(labels("glue stick").household_chemical);
+  // A chemical is never food, though it is alcohol.
+  const auto spirit = labels("bottle of surgical spirit");
+  EXPECT_TRUE(spirit.household_chemical);
+  EXPECT_TRUE(spirit.flammable);
+  EXPECT_FALSE(spirit.edible);
+}
+
 // Materials first: the named material decides fragility, the material with the mass the level.
 TEST_F(Recognise, MaterialsDecideFragilityAndDensity) {
   EXPECT_EQ(labels("ceramic serving bowl").density_level, 4);
