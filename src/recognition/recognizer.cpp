@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
+#include <iomanip>
 #include <map>
+#include <sstream>
 #include <set>
 
 #include "opapack/core/csv.hpp"
@@ -636,10 +637,16 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
 
 std::string yes(bool value) { return value ? "yes" : "no"; }
 
+// A number with `digits` significant digits (general) or decimals (fixed), for rationales.
+std::string number(double value, int digits, bool fixed) {
+  std::ostringstream out;
+  if (fixed) out << std::fixed;
+  out << std::setprecision(digits) << value;
+  return out.str();
+}
+
 std::string format_density(double mass_kg, double volume_cm3, double density_g_cm3) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.3g kg over %.3g cm3 is %.2f g/cm3", mass_kg, volume_cm3, density_g_cm3);
-  return text;
+  return number(mass_kg, 3, false) + " kg over " + number(volume_cm3, 3, false) + " cm3 is " + number(density_g_cm3, 2, true) + " g/cm3";
 }
 
 }  // namespace
@@ -673,10 +680,8 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   std::string inner_why;
   if (thin_shell && parsed.container.empty() && m.inner != "air") {
     m.inner = "air";
-    char text[96];
-    std::snprintf(text, sizeof text, " (a hollow shell: walls %.1f mm, %.0f%% of its hull)", object.shape->wall_thickness_mm(),
-                  100.0 * object.shape->solidity());
-    inner_why = text;
+    inner_why = " (a hollow shell: walls " + number(object.shape->wall_thickness_mm(), 1, true) + " mm, " +
+                number(100.0 * object.shape->solidity(), 0, true) + "% of its hull)";
   }
   const std::string& outer = m.outer;
   const std::string& inner = m.inner;
@@ -818,9 +823,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     if (const auto w = first_modifier({"thin", "thin-walled", "disposable", "flimsy"}); !w.empty()) {
       p.fragile = true, because[Flag::kFragile] = "a " + w + " plastic cup";
     } else if (object.shape && object.shape->volume_cm3 > 0 && object.shape->wall_thickness_mm() < 3.0) {
-      char text[64];
-      std::snprintf(text, sizeof text, "plastic walls of %.1f mm", object.shape->wall_thickness_mm());
-      p.fragile = true, because[Flag::kFragile] = text;
+      p.fragile = true, because[Flag::kFragile] = "plastic walls of " + number(object.shape->wall_thickness_mm(), 1, true) + " mm";
     }
   }
   if (const auto w = first_modifier(electronic_modifiers()); !w.empty() && !is_tool && !p.sharp && !p.fragile) {
