@@ -11,6 +11,7 @@ option(OPAPACK_BUILD_TESTS "Build the unit tests" ${OPAPACK_MAIN_PROJECT})
 option(OPAPACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OPAPACK_MAIN_PROJECT})
 option(OPAPACK_BUILD_CLI "Build the opapack command" ON)
 option(OPAPACK_WERROR "Treat warnings in opapack's own targets as errors" OFF)
+option(OPAPACK_INSTALL "Generate install rules (libraries, headers, the CLI, models and data, CMake package)" ${OPAPACK_MAIN_PROJECT})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -53,6 +54,19 @@ add_subdirectory(src/viz)
 add_subdirectory(src/eval)
 if(OPAPACK_BUILD_CLI)
   add_subdirectory(src/cli)
+endif()
+
+# The build tree's programs find the source tree's data and models through share/opapack,
+# laid out as an installation is (core/paths.hpp): nothing of the source tree is compiled in.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/opapack)
+foreach(folder IN ITEMS data models)
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/share/opapack/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${CMAKE_BINARY_DIR}/share/opapack/${folder} SYMBOLIC)
+  endif()
+endforeach()
+
+if(OPAPACK_INSTALL)
+  include(OpapackInstall)
 endif()
 
 if(OPAPACK_BUILD_TESTS)

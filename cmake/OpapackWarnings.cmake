@@ -7,6 +7,9 @@ function(opapack_set_warnings target)
   if(OPAPACK_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # __FILE__ in opapack's and its dependencies' macros names files relative to the source tree,
+  # so no path of the build machine ends up in the binaries.
+  target_compile_options(${target} PRIVATE -fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 endfunction()
 
 # A library module: sources in src/<name>, public headers in src/<name>/include/opapack/<name>.

@@ -48,3 +48,9 @@ find_package(Torch REQUIRED)
 target_include_directories(test_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_include_directories(test_learning PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)
 target_link_libraries(test_learning PRIVATE ${TORCH_LIBRARIES})
+# Installing and building a project against the installed package (cmake --install, find_package).
+if(OPAPACK_INSTALL AND TARGET opapack)
+  add_test(NAME Install.ConsumerBuildsWithFindPackageAndTheInstalledCliPacks
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.ConsumerBuildsWithFindPackageAndTheInstalledCliPacks PROPERTIES TIMEOUT 900)
+endif()

@@ -3,4 +3,3 @@ opapack_module(catalog
   PUBLIC_DEPS opapack::geometry opapack::properties
   PRIVATE_DEPS ${HACD_LIBRARY})
 target_include_directories(opapack_catalog SYSTEM PRIVATE ${HACD_INCLUDE_DIR})
-target_compile_definitions(opapack_catalog PRIVATE OPAPACK_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -7,6 +7,7 @@
 #include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/paths.hpp"
 #include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/properties/properties_io.hpp"
@@ -175,12 +176,7 @@ void save_catalog_json(const Catalog& catalog, const fs::path& path) {
   write_json_file(path, {{"format", "opapack-catalog"}, {"version", 1}, {"objects", objects}});
 }
 
-fs::path default_ycb_properties() {
-  if (const char* dir = std::getenv("OPAPACK_DATA_DIR"); dir != nullptr && *dir != '\0') {
-    return fs::path(dir) / "ycb_properties.csv";
-  }
-  return fs::path(OPAPACK_SOURCE_DATA_DIR) / "ycb_properties.csv";
-}
+fs::path default_ycb_properties() { return data_dir() / "ycb_properties.csv"; }
 
 Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
   if (!fs::is_directory(folder)) throw_input(folder.string(), "YCB folder does not exist");

@@ -7,4 +7,3 @@ opapack_module(learning
   PRIVATE_DEPS ${TORCH_LIBRARIES})
 # Torch's headers are third-party: no project warnings from them.
 target_include_directories(opapack_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_compile_definitions(opapack_learning PRIVATE OPAPACK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

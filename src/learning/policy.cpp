@@ -7,6 +7,7 @@
 #include "model_file.hpp"
 #include "threads.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/core/paths.hpp"
 
 namespace opapack::learning {
 namespace {
@@ -108,8 +109,7 @@ class LearnedPolicy final : public packing::Policy {
 }  // namespace
 
 std::filesystem::path default_models_dir() {
-  if (const char* env = std::getenv("OPAPACK_MODELS"); env != nullptr && *env != '\0') return env;
-  return OPAPACK_MODELS_DIR;
+  return opapack::models_dir();
 }
 
 std::filesystem::path model_path(const std::filesystem::path& models_dir, const std::string& method) {

@@ -7,4 +7,3 @@ find_package(OpenSSL REQUIRED)
 opapack_module(recognition SOURCES name_parser.cpp wordnet.cpp recognizer.cpp scoring.cpp vlm_backend.cpp PUBLIC_DEPS opapack::properties
   PRIVATE_DEPS ${WORDNET_LIBRARY} ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json)
 target_include_directories(opapack_recognition SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
-target_compile_definitions(opapack_recognition PRIVATE OPAPACK_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "opapack/core/csv.hpp"
+#include "opapack/core/paths.hpp"
 #include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/wordnet.hpp"
@@ -468,10 +469,7 @@ std::vector<LabelledExample> load_examples(const std::filesystem::path& csv) {
 }
 
 std::filesystem::path default_examples() {
-  if (const char* dir = std::getenv("OPAPACK_DATA_DIR"); dir != nullptr && *dir != '\0') {
-    return std::filesystem::path(dir) / "recognition" / "examples.csv";
-  }
-  return std::filesystem::path(OPAPACK_SOURCE_DATA_DIR) / "recognition" / "examples.csv";
+  return data_dir() / "recognition" / "examples.csv";
 }
 
 OfflineRecognizer::OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options) : options_(options) {

@@ -12,8 +12,8 @@
 
 namespace opapack::learning {
 
-/// The models directory: $OPAPACK_MODELS when set, else the `models/` folder of the source
-/// tree this build came from.
+/// The models directory: opapack::models_dir() ($OPAPACK_MODELS, else share/opapack/models beside
+/// the running program or under the install prefix; core/paths.hpp).
 std::filesystem::path default_models_dir();
 /// `<models_dir>/<method>/model.pt`.
 std::filesystem::path model_path(const std::filesystem::path& models_dir, const std::string& method);
