@@ -8,7 +8,13 @@ target_link_libraries(opapack_test_support PUBLIC opapack::catalog GTest::gtest)
 opapack_set_warnings(opapack_test_support)
 
 set(OPAPACK_YCB_DIR "${PROJECT_SOURCE_DIR}/../shared/datasets/ycb" CACHE PATH "YCB meshes for the tests that need them")
-target_compile_definitions(opapack_test_support PRIVATE OPAPACK_BINARY="$<TARGET_FILE:opapack>" OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}")
+# The CLI tests run the opapack command; without it (-DOPAPACK_BUILD_CLI=OFF) they are left out.
+if(TARGET opapack)
+  set(OPAPACK_BINARY_FILE "$<TARGET_FILE:opapack>")
+else()
+  set(OPAPACK_BINARY_FILE "")
+endif()
+target_compile_definitions(opapack_test_support PRIVATE OPAPACK_BINARY="${OPAPACK_BINARY_FILE}" OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}")
 
 # One test program per module, tests/<module>/*.cpp.
 function(opapack_test module)
@@ -21,7 +27,7 @@ function(opapack_test module)
     OPAPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     OPAPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OPAPACK_YCB_DIR="${OPAPACK_YCB_DIR}"
-    OPAPACK_BINARY="$<TARGET_FILE:opapack>")
+    OPAPACK_BINARY="${OPAPACK_BINARY_FILE}")
   opapack_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -40,8 +46,10 @@ opapack_test(eval LIBS opapack::eval)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(TinyGLTF REQUIRED)
 opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc TinyGLTF::TinyGLTF)
-opapack_test(cli LIBS opapack::eval)
-add_dependencies(test_cli opapack)
+if(TARGET opapack)
+  opapack_test(cli LIBS opapack::eval)
+  add_dependencies(test_cli opapack)
+endif()
 # The learning tests reach OPA-Net through the module's internal headers.
 opapack_test(learning LIBS opapack::learning opapack::sim opapack::catalog)
 find_package(Torch REQUIRED)
@@ -54,3 +62,6 @@ if(OPAPACK_INSTALL AND TARGET opapack)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Install.ConsumerBuildsWithFindPackageAndTheInstalledCliPacks PROPERTIES TIMEOUT 900)
 endif()
+add_test(NAME Install.EmbedsWithAddSubdirectory
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/embed_with_add_subdirectory.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.EmbedsWithAddSubdirectory PROPERTIES TIMEOUT 900)
