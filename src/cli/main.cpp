@@ -22,6 +22,7 @@
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/named.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/version.hpp"
 #include "opapack/eval/evaluation.hpp"
@@ -456,7 +457,7 @@ void print_recognition_score(const recognition::RecognitionScore& score) {
 int cmd_recognize(const std::string& in, const std::string& out, const std::string& backend, bool explain,
                   const recognition::OfflineOptions& options, recognition::VlmConfig vlm, const RecognizeScoring& scoring) {
   const auto started = std::chrono::steady_clock::now();
-  if (backend != "offline" && backend != "vlm") throw_usage("unknown recogniser backend '" + backend + "' (known: offline, vlm)");
+  require_one_of(backend, {"offline", "vlm"}, "recogniser backend");
   check_output(out, {in});
   if (!scoring.score_json.empty()) check_output(scoring.score_json, {in, out});
   const CsvTable table = CsvTable::read_file(in);

@@ -12,6 +12,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/named.hpp"
 #include "opapack/core/parallel.hpp"
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
@@ -58,9 +59,7 @@ std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, c
   sim::BulletConfig config;
   config.friction = parameters.friction;
   config.restitution = parameters.restitution;
-  if (parameters.settle != "fast" && parameters.settle != "full") {
-    throw_usage("unknown settle mode '" + parameters.settle + "' (known: fast, full)");
-  }
+  require_one_of(parameters.settle, {"fast", "full"}, "settle mode");
   config.freeze_at_rest = parameters.settle == "fast";
   return sim::make_simulator(physics, config);
 }
@@ -78,7 +77,7 @@ std::unique_ptr<packing::Policy> make_run_policy(const std::string& method, cons
 void RunConfig::validate() const {
   container.validate();
   if (max_boxes == 0 || max_boxes > 1000) throw_usage("boxes " + std::to_string(max_boxes) + " must be in 1..1000, or auto");
-  if (safety != "none" && safety != "hard") throw_usage("unknown safety mode '" + safety + "' (known: none, hard)");
+  require_one_of(safety, {"none", "hard"}, "safety mode");
   if (safety == "hard") {
     packing::SafetyOptions options = safety_options;
     options.close_distance_m = metrics.close_distance_m;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/named.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mass.hpp"
@@ -524,9 +525,9 @@ std::optional<std::vector<double>> BulletSimulator::contact_loads(const packing:
 }
 
 std::unique_ptr<packing::Simulator> make_simulator(const std::string& physics, const BulletConfig& config) {
+  require_one_of(physics, {"none", "bullet"}, "physics mode");
   if (physics == "none") return std::make_unique<packing::NoPhysics>();
-  if (physics == "bullet") return std::make_unique<BulletSimulator>(config);
-  throw_usage("unknown physics mode '" + physics + "' (known: none, bullet)");
+  return std::make_unique<BulletSimulator>(config);
 }
 
 }  // namespace opapack::sim

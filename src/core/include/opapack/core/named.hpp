@@ -3,6 +3,7 @@
 /// Lookup of a named entry (a method, an experiment) in a registry, with the one error message
 /// every command gives for an unknown name.
 
+#include <initializer_list>
 #include <string>
 
 #include "opapack/core/error.hpp"
@@ -25,6 +26,17 @@ const auto& find_named(const Items& items, const std::string& name, const std::s
     if (item.name == name) return item;
   }
   throw_usage("unknown " + what + " '" + name + "' (known: " + joined_names(items) + ")");
+}
+
+/// Checks a choice among fixed names (a mode, a backend).
+/// @throws Error (usage) "unknown <what> '<value>' (known: <names>)" when `value` is none of them.
+inline void require_one_of(const std::string& value, std::initializer_list<const char*> known, const std::string& what) {
+  std::string names;
+  for (const char* k : known) {
+    if (value == k) return;
+    names += (names.empty() ? "" : ", ") + std::string(k);
+  }
+  throw_usage("unknown " + what + " '" + value + "' (known: " + names + ")");
 }
 
 }  // namespace opapack
