@@ -19,6 +19,7 @@
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/rules.hpp"
 #include "opapack/packing/safety.hpp"
+#include "opapack/packing/simulator.hpp"
 
 namespace opapack::eval {
 
@@ -34,8 +35,8 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method, const st
                                              double close_distance_m = 0.01);
 /// Contact parameters of the physics mode (see docs/physics.md for the other defaults).
 struct PhysicsParameters {
-  double friction = 0.6;
-  double restitution = 0.05;
+  double friction = packing::kDefaultFriction;
+  double restitution = packing::kDefaultRestitution;
   /// "fast": objects at rest stay static until something moving touches them; "full": every
   /// object touching the pile is simulated at every step (the reference; about 5x slower).
   std::string settle = "fast";

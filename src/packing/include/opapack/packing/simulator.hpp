@@ -11,6 +11,12 @@
 
 namespace opapack::packing {
 
+/// Contact defaults of the physics mode, kept here once for the simulator and the evaluation's
+/// parameters: Coulomb friction typical for cardboard, plastic and wood, and a restitution at
+/// which most packed goods barely bounce.
+inline constexpr double kDefaultFriction = 0.6;
+inline constexpr double kDefaultRestitution = 0.05;
+
 struct StepOutcome {
   int fallen = 0;  ///< objects that left the container during this step
   int moved = 0;   ///< objects that, during this step, first ended more than 2 cm from where they were placed

@@ -23,8 +23,8 @@ namespace opapack::sim {
 
 struct BulletConfig {
   double time_step_s = 1.0 / 240.0;
-  double friction = 0.6;          ///< Coulomb friction, typical for cardboard, plastic and wood
-  double restitution = 0.05;      ///< most packed goods barely bounce
+  double friction = packing::kDefaultFriction;
+  double restitution = packing::kDefaultRestitution;
   double rolling_friction = 0.01; ///< rolling and spinning resistance (m), so round objects stop
   double linear_damping = 0.04;   ///< PyBullet's default, stands in for air and contact losses
   double angular_damping = 0.1;
