@@ -160,7 +160,7 @@ ParsedName parse_name(const std::string& name) {
   // tin; "drops for cats" are drops.
   std::size_t subject_end = out.tokens.size();
   for (std::size_t i = 1; i < out.tokens.size(); ++i) {
-    if (!preposition_words().count(out.tokens[i]) || (i >= 1 && out.tokens[i - 1] == "of")) continue;
+    if (!preposition_words().count(out.tokens[i]) || out.tokens[i - 1] == "of") continue;
     subject_end = i;
     std::size_t k = i + 1;
     // Articles and material words may stand before the container ("in a glass jar").

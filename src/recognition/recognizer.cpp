@@ -494,7 +494,7 @@ struct Reading {
   Words concepts;
   std::size_t own_names = 0;
   Words modifiers;    ///< every word before the head noun, material words included
-  bool is_toy = false, is_food = false, is_beverage = false;
+  bool is_food = false, is_beverage = false;
   std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
 };
 
@@ -535,8 +535,7 @@ Reading read_name(const std::string& name) {
     }
   }
   // A toy of any kind is a toy: "soft toy rabbit" is no meat.
-  r.is_toy = any_in(parsed.tokens, {"toy", "plush", "stuffed", "cuddly", "teddy"});
-  if (r.is_toy) {
+  if (any_in(parsed.tokens, {"toy", "plush", "stuffed", "cuddly", "teddy"})) {
     r.concepts.push_back("toy");
     if (any_in(parsed.tokens, {"soft", "plush", "stuffed", "cuddly", "teddy"})) r.concepts.push_back("soft toy");
     r.own_names = r.concepts.size();

@@ -146,10 +146,12 @@ TEST_F(Cli, RecognizeReadsMeshesAndMassesAsEvidence) {
   EXPECT_NE(test::read_file(out).find("7.8 kg over 1e+03 cm3 is 7.80 g/cm3"), std::string::npos) << test::read_file(out);
   EXPECT_NE(test::read_file(out).find("zorblax,0,0,0,5"), std::string::npos) << test::read_file(out);
   test::write_file(home / "bad.csv", "name,length_cm,width_cm,height_cm,mesh,mass_kg\nzorblax,10,10,10,cube.obj,-1\n");
-  expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out x.csv"), 3,
+  // These fail mid-run, after the output is opened: keep it in the test's folder.
+  const std::string failed = (home / "failed.csv").string();
+  expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out '" + failed + "'"), 3,
                         "bad.csv:2: column 'mass_kg' value '-1' is not a positive mass");
   test::write_file(home / "missing.csv", "name,length_cm,width_cm,height_cm,mesh\nzorblax,10,10,10,nowhere.obj\n");
-  expect_one_line_error(run("recognize --in '" + (home / "missing.csv").string() + "' --out x.csv"), 3, "nowhere.obj");
+  expect_one_line_error(run("recognize --in '" + (home / "missing.csv").string() + "' --out '" + failed + "'"), 3, "nowhere.obj");
 }
 
 // Small enough to checkpoint within seconds.
