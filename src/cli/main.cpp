@@ -530,7 +530,7 @@ int cmd_recognize(const std::string& in, const std::string& out, const std::stri
     report["materials_first"] = options.materials_first;
     report["commit"] = git_commit();
     report["seconds"] = seconds;
-    write_text_file_atomic(scoring.score_json, report.dump(2) + "\n");
+    write_json_file(scoring.score_json, report);
     std::printf("wrote %s\n", scoring.score_json.c_str());
   }
   return 0;
