@@ -10,6 +10,7 @@ endif()
 option(OPAPACK_BUILD_TESTS "Build the unit tests" ${OPAPACK_MAIN_PROJECT})
 option(OPAPACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OPAPACK_MAIN_PROJECT})
 option(OPAPACK_BUILD_CLI "Build the opapack command" ON)
+option(OPAPACK_BUILD_VIEWER "Bundle the HTML viewer page (three.js from npm at build time; needs npm)" ON)
 option(OPAPACK_WERROR "Treat warnings in opapack's own targets as errors" OFF)
 option(OPAPACK_INSTALL "Generate install rules (libraries, headers, the CLI, models and data, CMake package)" ${OPAPACK_MAIN_PROJECT})
 
@@ -38,6 +39,8 @@ find_package(Qhull REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(fcl REQUIRED)
 find_package(Threads REQUIRED)
+# Text formatting without fixed buffers (Debian libfmt-dev).
+find_package(fmt REQUIRED)
 # Bullet's HACD (libbullet-extras-dev) has no CMake package: locate it directly.
 find_path(HACD_INCLUDE_DIR hacdHACD.h PATH_SUFFIXES bullet/HACD REQUIRED)
 find_path(BULLET_DYNAMICS_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake ninja-build ccache pkg-config git
-  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libassimp-dev libqhull-dev libfcl-dev
   libbullet-dev libbullet-extras-dev
   libopencv-dev

@@ -33,8 +33,7 @@ std::vector<std::size_t> Catalog::subset_indices(const std::string& subset) cons
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const std::string& s = objects_[i].subset;
-    const bool paper_subset = s == "kitchen" || s == "hardware_stationery" || s == "daily_necessities";
-    if (s == subset || (subset == "all" && paper_subset)) out.push_back(i);
+    if (s == subset || (subset == "all" && is_paper_subset(s))) out.push_back(i);
   }
   if (out.empty()) {
     std::string known = "all";

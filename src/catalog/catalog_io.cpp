@@ -53,10 +53,12 @@ std::string text_field(const json& j, const char* key, const std::string& source
 }
 
 void check_subset(const std::string& subset, const std::string& where) {
+  std::string names;
   for (const char* known : kSubsets) {
     if (subset == known) return;
+    names += (names.empty() ? "" : ", ") + std::string(known);
   }
-  throw_input(where, "unknown subset '" + subset + "' (use kitchen, hardware_stationery, daily_necessities or ycb)");
+  throw_input(where, "unknown subset '" + subset + "' (known: " + names + ")");
 }
 
 }  // namespace
@@ -214,6 +216,35 @@ Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
     catalog.add(std::move(object));
   }
   return catalog;
+}
+
+nlohmann::json object_summary_json(const CatalogObject& o) {
+  const auto extent = o.mesh.bounds().extents();
+  return {{"id", o.id},
+          {"name", o.name},
+          {"category", o.category},
+          {"subset", o.subset},
+          {"properties", properties::to_json(o.properties)},
+          {"volume_m3", o.mass.volume_m3},
+          {"weight_kg", o.weight_kg},
+          {"extent_m", {extent.x(), extent.y(), extent.z()}}};
+}
+
+nlohmann::json object_detail_json(const CatalogObject& o) {
+  nlohmann::json j = object_summary_json(o);
+  nlohmann::json poses = nlohmann::json::array();
+  for (const auto& p : o.poses) poses.push_back({{"probability", p.probability}, {"hull_facet", p.facet}});
+  j["source"] = o.source;
+  j["triangles"] = o.mesh.faces.size();
+  j["watertight"] = o.watertight;
+  j["mass_method"] = geometry::to_string(o.mass.method);
+  j["center_of_mass_m"] = {o.mass.center_of_mass_m.x(), o.mass.center_of_mass_m.y(), o.mass.center_of_mass_m.z()};
+  j["convex_parts"] = o.convex_parts.size();
+  j["decomposition"] = to_string(o.decomposition);
+  j["stable_poses"] = poses;
+  j["warnings"] = o.warnings;
+  if (o.measured_mass_kg) j["measured_mass_kg"] = *o.measured_mass_kg;
+  return j;
 }
 
 }  // namespace opapack::catalog

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <functional>
 #include <sstream>
+#include <fmt/format.h>
 
 #include "generator_shapes.hpp"
 #include "opapack/core/error.hpp"
@@ -46,9 +47,9 @@ struct Category {
   std::function<Pieces(Draw&, Rng&)> shape;
 };
 
-const char* K = "kitchen";
-const char* H = "hardware_stationery";
-const char* D = "daily_necessities";
+const char* K = kSubsets[0];
+const char* H = kSubsets[1];
+const char* D = kSubsets[2];
 
 // Short builders for the table below.
 auto box_of(double l0, double l1, double w0, double w1, double h0, double h1) {
@@ -115,13 +116,8 @@ properties::Properties label(const Category& c, const Variant& v) {
 
 std::string volume_words(double volume_m3) {
   const double ml = volume_m3 * 1e6;
-  char buffer[32];
-  if (ml >= 950) {
-    std::snprintf(buffer, sizeof buffer, "%.1f L", std::round(ml / 100) / 10);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%.0f ml", std::max(10.0, std::round(ml / 10) * 10));
-  }
-  return buffer;
+  if (ml >= 950) return fmt::format("{:.1f} L", std::round(ml / 100) / 10);
+  return fmt::format("{:.0f} ml", std::max(10.0, std::round(ml / 10) * 10));
 }
 
 const std::vector<Category>& categories() {
@@ -381,9 +377,7 @@ std::vector<CatalogObject> generate_objects(std::size_t workers) {
     Rng rng(Rng::derive_seed(kGeneratorSeed, job.stream));
     Draw draw{rng};
     CatalogObject& o = objects[k];
-    char id[96];
-    std::snprintf(id, sizeof id, "%s_%02d", c.slug, job.instance + 1);
-    o.id = id;
+    o.id = fmt::format("{}_{:02}", c.slug, job.instance + 1);
     o.category = category_name(c);
     o.subset = c.subset;
     o.source = "builtin";

@@ -6,6 +6,15 @@
 
 namespace opapack::catalog {
 
+std::vector<std::string> paper_subsets() { return {std::begin(kSubsets), std::begin(kSubsets) + kPaperSubsetCount}; }
+
+bool is_paper_subset(const std::string& subset) {
+  for (std::size_t i = 0; i < kPaperSubsetCount; ++i) {
+    if (subset == kSubsets[i]) return true;
+  }
+  return false;
+}
+
 const char* to_string(Decomposition d) {
   switch (d) {
     case Decomposition::kConstructed: return "constructed";

@@ -1,6 +1,7 @@
 opapack_module(core
   SOURCES error.cpp rng.cpp progress.cpp csv.cpp io.cpp parallel.cpp paths.cpp ${OPAPACK_VERSION_CPP}
-  PUBLIC_DEPS nlohmann_json::nlohmann_json Threads::Threads)
+  PUBLIC_DEPS nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE_DEPS fmt::fmt)
 add_dependencies(opapack_core opapack_version_info)
 # Installed programs find share/opapack next to bin/; programs of other projects fall back to the
 # configured prefix. No path of the source tree is compiled in.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <fmt/format.h>
 
 namespace opapack {
 namespace {
@@ -12,13 +13,8 @@ namespace {
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
   const auto total = static_cast<long>(seconds + 0.5);
-  char buffer[32];
-  if (total >= 3600) {
-    std::snprintf(buffer, sizeof buffer, "%ld:%02ld:%02ld", total / 3600, (total / 60) % 60, total % 60);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%02ld:%02ld", total / 60, total % 60);
-  }
-  return buffer;
+  if (total >= 3600) return fmt::format("{}:{:02}:{:02}", total / 3600, (total / 60) % 60, total % 60);
+  return fmt::format("{:02}:{:02}", total / 60, total % 60);
 }
 
 }  // namespace
@@ -39,11 +35,8 @@ std::string ProgressBar::format_line(const std::string& label, std::size_t done,
   bar.resize(static_cast<std::size_t>(width), '.');
   const double rate = elapsed_s > 0 ? static_cast<double>(done) / elapsed_s : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total - done) / rate : std::numeric_limits<double>::quiet_NaN();
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, "%s [%s] %zu/%zu %.1f/s elapsed %s ETA %s", label.c_str(),
-                bar.c_str(), done, total, rate, format_duration(elapsed_s).c_str(),
-                format_duration(eta).c_str());
-  return buffer;
+  return fmt::format("{} [{}] {}/{} {:.1f}/s elapsed {} ETA {}", label, bar, done, total, rate, format_duration(elapsed_s),
+                     format_duration(eta));
 }
 
 void ProgressBar::tick(std::size_t n) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <fmt/format.h>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
@@ -113,9 +114,7 @@ void check_objects_fit(const packing::PackingModel& model, const std::string& su
       if (o.maps.nx <= c.nx() && o.maps.ny <= c.ny() && static_cast<double>(o.maps.height_m) <= c.height_m + 1e-5) return;
     }
   }
-  char size[96];
-  std::snprintf(size, sizeof size, "%.1f x %.1f x %.1f cm", c.width_m * 100, c.length_m * 100, c.height_m * 100);
-  throw_usage(std::string("container ") + size + " is too small for every object of subset '" + subset + "'");
+  throw_usage(fmt::format("container {:.1f} x {:.1f} x {:.1f} cm", c.width_m * 100, c.length_m * 100, c.height_m * 100) + " is too small for every object of subset '" + subset + "'");
 }
 
 }  // namespace
@@ -511,43 +510,24 @@ json report_json(const EvalReport& report) {
 std::string format_table(const EvalReport& report) {
   const bool physics = report.config.run.physics != "none";
   std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-10s %12s %12s %16s %10s %14s", "method", "compactness", "avoid. acc.",
-                "press. frag (kg)", "packed", "decision (ms)");
-  out += line;
-  if (physics) {
-    std::snprintf(line, sizeof line, " %8s %8s %18s %11s", "fallen", "moved", "contact frag (kg)", "settle (ms)");
-    out += line;
-  }
-  if (report.config.audit_avoidance) {
-    std::snprintf(line, sizeof line, " %16s %13s %18s", "unsafe avoidable", "unsafe forced", "failed forced only");
-    out += line;
-  }
+  out += fmt::format("{:<10} {:>12} {:>12} {:>16} {:>10} {:>14}", "method", "compactness", "avoid. acc.", "press. frag (kg)", "packed",
+                     "decision (ms)");
+  if (physics) out += fmt::format(" {:>8} {:>8} {:>18} {:>11}", "fallen", "moved", "contact frag (kg)", "settle (ms)");
+  if (report.config.audit_avoidance) out += fmt::format(" {:>16} {:>13} {:>18}", "unsafe avoidable", "unsafe forced", "failed forced only");
   const bool hard = report.config.run.safety == "hard";
   const bool boxes = report.config.run.several_boxes();
   if (hard) out += "  set aside";
   if (boxes) out += "  boxes  compact. closed";
   out += "\n";
   for (const auto& s : report.methods) {
-    std::snprintf(line, sizeof line, "%-10s %12.3f %11.2f%% %16.2f %10.1f %14.3f", s.name.c_str(), s.compactness,
-                  100 * s.avoidance_accuracy, s.pressure_fragile_kg, s.objects_packed, s.decision_ms);
-    out += line;
-    if (physics) {
-      std::snprintf(line, sizeof line, " %8.2f %8.2f %18.2f %11.2f", s.fallen, s.moved, s.pressure_fragile_contact_kg, s.settle_ms);
-      out += line;
-    }
+    out += fmt::format("{:<10} {:12.3f} {:11.2f}% {:16.2f} {:10.1f} {:14.3f}", s.name, s.compactness, 100 * s.avoidance_accuracy,
+                       s.pressure_fragile_kg, s.objects_packed, s.decision_ms);
+    if (physics) out += fmt::format(" {:8.2f} {:8.2f} {:18.2f} {:11.2f}", s.fallen, s.moved, s.pressure_fragile_contact_kg, s.settle_ms);
     if (report.config.audit_avoidance) {
-      std::snprintf(line, sizeof line, " %16.2f %13.2f %17.2f%%", s.unsafe_avoidable, s.unsafe_forced, 100 * s.failed_forced_only);
-      out += line;
+      out += fmt::format(" {:16.2f} {:13.2f} {:17.2f}%", s.unsafe_avoidable, s.unsafe_forced, 100 * s.failed_forced_only);
     }
-    if (hard) {
-      std::snprintf(line, sizeof line, " %10.2f", s.set_aside);
-      out += line;
-    }
-    if (boxes) {
-      std::snprintf(line, sizeof line, " %6.2f %16.3f", s.boxes_used, s.compactness_closed);
-      out += line;
-    }
+    if (hard) out += fmt::format(" {:10.2f}", s.set_aside);
+    if (boxes) out += fmt::format(" {:6.2f} {:16.3f}", s.boxes_used, s.compactness_closed);
     out += "\n";
   }
   return out;

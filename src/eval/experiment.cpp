@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <fmt/format.h>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
@@ -20,22 +21,18 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kPaperSubsets = {"kitchen", "hardware_stationery", "daily_necessities"};
+const std::vector<std::string> kPaperSubsets = catalog::paper_subsets();
 
 PaperFigure paper(double compactness, double avoidance, double pressure) { return {compactness, avoidance, pressure}; }
 
 std::string percent(double share) {
   if (std::isnan(share)) return "";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f%%", share * 100.0);
-  return text;
+  return fmt::format("{:.2f}%", share * 100.0);
 }
 
 std::string fixed(double v, int decimals) {
   if (std::isnan(v)) return "";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*f", decimals, v);
-  return text;
+  return fmt::format("{:.{}f}", v, decimals);
 }
 
 json number_or_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }

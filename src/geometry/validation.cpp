@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <unordered_map>
+#include <fmt/format.h>
 
 #include "opapack/core/error.hpp"
 #include "opapack/geometry/self_intersection.hpp"
@@ -10,11 +11,7 @@
 namespace opapack::geometry {
 namespace {
 
-std::string format_m(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g m", value);
-  return buffer;
-}
+std::string format_m(double value) { return fmt::format("{:.6g} m", value); }
 
 }  // namespace
 
@@ -23,9 +20,8 @@ void check_finite(const TriangleMesh& mesh, const std::string& source) {
     const auto& v = mesh.vertices[i];
     for (int axis = 0; axis < 3; ++axis) {
       if (!std::isfinite(v[axis])) {
-        char buffer[128];
-        std::snprintf(buffer, sizeof buffer, "%g, %g, %g", v.x(), v.y(), v.z());
-        throw_input(source, "vertex " + std::to_string(i) + " has a non-finite coordinate (" + buffer + ")");
+        throw_input(source, "vertex " + std::to_string(i) + " has a non-finite coordinate (" +
+                                fmt::format("{:g}, {:g}, {:g}", v.x(), v.y(), v.z()) + ")");
       }
     }
   }

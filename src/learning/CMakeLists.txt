@@ -3,7 +3,8 @@
 find_package(Torch REQUIRED)
 opapack_module(learning
   SOURCES config.cpp observation.cpp reward.cpp replay.cpp opa_net.cpp model_file.cpp policy.cpp threads.cpp trainer.cpp
+          training_log.cpp
   PUBLIC_DEPS opapack::packing opapack::sim
-  PRIVATE_DEPS ${TORCH_LIBRARIES})
+  PRIVATE_DEPS ${TORCH_LIBRARIES} fmt::fmt)
 # Torch's headers are third-party: no project warnings from them.
 target_include_directories(opapack_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -74,4 +74,47 @@ LoadedModel load_model(const std::filesystem::path& path) {
   return out;
 }
 
+void save_checkpoint(OpaNet& online, OpaNet& target, torch::optim::Optimizer& optimizer, const nlohmann::json& metadata,
+                     const std::filesystem::path& path) {
+  torch::serialize::OutputArchive archive, online_archive, target_archive, optimizer_archive;
+  online->save(online_archive);
+  target->save(target_archive);
+  optimizer.save(optimizer_archive);
+  archive.write("online", online_archive);
+  archive.write("target", target_archive);
+  archive.write("optimizer", optimizer_archive);
+  archive.write("opapack_checkpoint", c10::IValue(metadata.dump()));
+  save_archive(archive, path);
+}
+
+CheckpointReader::CheckpointReader(const std::filesystem::path& path) : source_(path.string()) {
+  c10::IValue meta_value;
+  try {
+    archive_.load_from(source_);
+    archive_.read("opapack_checkpoint", meta_value);
+  } catch (const c10::Error& e) {
+    throw_input(source_, "not a training checkpoint: " + std::string(e.what_without_backtrace()).substr(0, 200));
+  }
+  if (!meta_value.isString()) throw_input(source_, "not a training checkpoint (its metadata is not text)");
+  try {
+    metadata_ = nlohmann::json::parse(meta_value.toStringRef());
+  } catch (const nlohmann::json::exception& e) {
+    throw_input(source_, std::string("checkpoint metadata is not JSON: ") + e.what());
+  }
+}
+
+void CheckpointReader::load(OpaNet& online, OpaNet& target, torch::optim::Optimizer& optimizer) {
+  torch::serialize::InputArchive online_archive, target_archive, optimizer_archive;
+  try {
+    archive_.read("online", online_archive);
+    archive_.read("target", target_archive);
+    archive_.read("optimizer", optimizer_archive);
+    online->load(online_archive);
+    target->load(target_archive);
+    optimizer.load(optimizer_archive);
+  } catch (const c10::Error& e) {
+    throw_input(source_, "checkpoint weights do not load: " + std::string(e.what_without_backtrace()).substr(0, 200));
+  }
+}
+
 }  // namespace opapack::learning

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <iostream>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "model_file.hpp"
 #include "threads.hpp"
@@ -19,6 +19,7 @@
 #include "opapack/core/version.hpp"
 #include "opapack/learning/replay.hpp"
 #include "opapack/learning/reward.hpp"
+#include "opapack/learning/training_log.hpp"
 #include "opapack/packing/model.hpp"
 #include "opapack/packing/simulator.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
@@ -121,14 +122,8 @@ void copy_parameters(OpaNet& from, OpaNet& to) {
 
 std::string format_duration(double seconds) {
   const auto s = static_cast<long>(std::max(0.0, seconds));
-  char text[32];
-  std::snprintf(text, sizeof text, "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
-  return text;
+  return fmt::format("{}h{:02}m{:02}s", s / 3600, (s / 60) % 60, s % 60);
 }
-
-const char* kMetricsHeader =
-    "elapsed_s,env_steps,learn_steps,episodes,epsilon,return,compactness,avoidance_ok,fragile_loaded,loss,q_mean,"
-    "env_steps_per_s,learn_steps_per_s";
 
 }  // namespace
 
@@ -168,23 +163,515 @@ TrainConfig make_train_config(const std::string& method) {
   return c;
 }
 
-TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
-  config.validate();
-  const auto checkpoint_path = config.out / "checkpoint.pt";
-  const auto model_file = config.out / "model.pt";
-  const auto metrics_path = config.out / "metrics.csv";
-  // Nothing a user trained is overwritten: a fresh run needs a folder without a run in it, and a
-  // resume needs the checkpoint (a shipped model folder has model.pt but no checkpoint).
+namespace {
+
+struct RunFiles {
+  std::filesystem::path checkpoint, model, metrics;
+};
+
+RunFiles run_files(const TrainConfig& config) {
+  return {config.out / "checkpoint.pt", config.out / "model.pt", config.out / "metrics.csv"};
+}
+
+// The constant part of a run, fixed before its first step (after MuJoCo's mjModel).
+struct TrainerSetup {
+  const TrainConfig& config;
+  const packing::PackingModel& model;
+  const ObjectTable& table;
+  const std::vector<std::size_t>& pool;
+  std::size_t workers = 1;
+  int nx = 0, ny = 0;
+  std::size_t state_capacity = 0;  ///< stored buffer observations: the replay's plus those still pending
+  ObserverOptions observer_options;
+  double budget_s = 0;
+  RunFiles files;
+};
+
+// The mutable part: networks, optimiser, replay memory, environments, counters and clocks
+// (after MuJoCo's mjData). The stages below each advance it by one named step.
+struct TrainerState {
+  explicit TrainerState(const TrainerSetup& setup)
+      : online(setup.config.net, setup.nx, setup.ny),
+        target(setup.config.net, setup.nx, setup.ny),
+        optimizer(online->parameters(), torch::optim::AdamOptions(setup.config.learning_rate)),
+        states(setup.state_capacity),
+        transitions(setup.config.replay_capacity),
+        replay(setup.config.replay_capacity, setup.config.priority_alpha) {}
+
+  OpaNet online, target;
+  torch::optim::Adam optimizer;
+  TrainSummary summary;
+  std::uint64_t next_episode = 0;
+  nlohmann::json runs = nlohmann::json::array();  ///< every run that trained this model, resumed ones included
+  nlohmann::json started_from;                     ///< the model a run started from (--init-from), else null
+
+  std::vector<StoredState> states;  ///< ring, indexed by state id modulo its size
+  std::uint64_t next_state_id = 0;
+  std::vector<Transition> transitions;
+  PrioritizedReplay replay;
+  Rng learner_rng{0};
+
+  std::vector<Env> envs;
+  std::deque<EpisodeStats> recent;
+  double loss_sum = 0, q_sum = 0;
+  std::size_t loss_count = 0;
+
+  Clock::time_point run_start, last_log, last_checkpoint;
+  std::uint64_t run_start_env = 0, run_start_learn = 0;
+  double elapsed_at_start = 0;
+
+  // One iteration's scratch, kept between iterations.
+  std::vector<const BufferObservation*> observation_ptr;
+  std::vector<const CandidateObservation*> candidate_ptr;
+  torch::Tensor object_q, tokens, place_q;
+
+  double elapsed_total() const { return elapsed_at_start + std::chrono::duration<double>(Clock::now() - run_start).count(); }
+};
+
+// Nothing a user trained is overwritten: a fresh run needs a folder without a run in it, and a
+// resume needs the checkpoint (a shipped model folder has model.pt but no checkpoint).
+void refuse_to_overwrite(const TrainConfig& config, const RunFiles& files) {
   if (!config.resume) {
-    for (const auto& existing : {checkpoint_path, model_file, metrics_path}) {
+    for (const auto& existing : {files.checkpoint, files.model, files.metrics}) {
       if (std::filesystem::exists(existing)) {
         throw_output(config.out.string(), "already holds a training run (" + existing.filename().string() +
                                               "); pass --resume to continue it or choose another --out");
       }
     }
-  } else if (!std::filesystem::exists(checkpoint_path) && std::filesystem::exists(model_file)) {
+  } else if (!std::filesystem::exists(files.checkpoint) && std::filesystem::exists(files.model)) {
     throw_output(config.out.string(), "has model.pt but no checkpoint.pt to resume from; choose another --out to train anew");
   }
+}
+
+void resume_from_checkpoint(const TrainerSetup& m, TrainerState& s) {
+  const auto& config = m.config;
+  CheckpointReader checkpoint(m.files.checkpoint);
+  const nlohmann::json& meta = checkpoint.metadata();
+  const std::string source = m.files.checkpoint.string();
+  const auto field = [&](const std::string& key) -> const nlohmann::json& { return json_member(meta, key, source, "checkpoint"); };
+  const auto counter = [&](const std::string& key) {
+    const auto& v = field(key);
+    if (!v.is_number_unsigned()) throw_input(source, "field 'checkpoint." + key + "' is not a count: " + v.dump());
+    return v.get<std::uint64_t>();
+  };
+  if (field("method") != config.method) {
+    throw_input(source, "method " + field("method").dump() + " differs from --method '" + config.method + "'");
+  }
+  if (net_config_from_json(field("net"), source) != config.net) throw_input(source, "net configuration differs from this run's");
+  // Checkpoints written before d_close was recorded were all trained at the 1 cm default.
+  const double trained_close_m = meta.value("close_distance_m", 0.01);
+  if (std::abs(trained_close_m - config.metrics.close_distance_m) > 1e-9) {
+    throw_input(source, "close distance " + std::to_string(trained_close_m) + " m differs from this run's " +
+                            std::to_string(config.metrics.close_distance_m) + " m");
+  }
+  checkpoint.load(s.online, s.target, s.optimizer);
+  s.summary.env_steps = counter("env_steps");
+  s.summary.learn_steps = counter("learn_steps");
+  s.summary.episodes = counter("episodes");
+  s.next_episode = counter("next_episode");
+  if (!field("elapsed_s").is_number()) throw_input(source, "field 'checkpoint.elapsed_s' is not a number");
+  s.summary.elapsed_s = field("elapsed_s").get<double>();
+  if (meta.contains("init_from")) s.started_from = meta["init_from"];
+  if (meta.contains("runs") && meta["runs"].is_array()) {
+    s.runs = meta["runs"];
+  } else {  // a checkpoint from before runs were recorded: its last command stands for them
+    s.runs.push_back({{"command", meta.value("command", "")}, {"commit", meta.value("commit", "")}, {"from_elapsed_s", 0.0},
+                      {"from_env_steps", 0}});
+  }
+  // Rows logged after the checkpoint describe training that is now lost.
+  if (std::filesystem::exists(m.files.metrics)) keep_training_log_until(m.files.metrics, s.summary.elapsed_s);
+}
+
+void start_new_run(const TrainerSetup& m, TrainerState& s) {
+  const auto& config = m.config;
+  if (!config.init_from.empty()) {
+    LoadedModel start = load_model(config.init_from);
+    try {
+      init_from(*s.online, *start.net);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kUsage) throw;
+      throw_usage("train: --init-from " + config.init_from.string() + ": " + e.what());
+    }
+    s.started_from = {{"path", config.init_from.string()}, {"method", start.metadata.value("method", "")},
+                      {"commit", start.metadata.value("commit", "")}, {"env_steps", start.metadata.value("env_steps", 0)},
+                      {"elapsed_s", start.metadata.value("elapsed_s", 0.0)}};
+  }
+  copy_parameters(s.online, s.target);
+  std::filesystem::create_directories(config.out);  // only now: a refused start leaves no folder behind
+  write_text_file_atomic(m.files.metrics, training_log_header());
+}
+
+std::uint64_t store_state(const TrainerSetup& m, TrainerState& s, const BufferObservation& o) {
+  const std::uint64_t id = s.next_state_id++;
+  s.states[id % m.state_capacity].store(id, o);
+  return id;
+}
+
+void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
+  const auto& config = m.config;
+  // A sequence whose whole first buffer fits nowhere teaches nothing: draw the next one.
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const std::uint64_t episode = s.next_episode++;
+    Rng sequence_rng(Rng::derive_seed(config.seed, kSequenceStream + episode));
+    env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
+    env.state = std::make_unique<packing::PackingState>(m.model, packing::make_sequence(m.pool, config.sequence_length, sequence_rng),
+                                                        config.buffer_size);
+    if (config.randomization.varies()) {  // a world of its own for every episode
+      env.simulator = sim::make_simulator(
+          config.physics, sim::randomized({}, config.randomization, Rng::derive_seed(config.seed, kPhysicsStream + episode)));
+    } else if (!env.simulator) {
+      env.simulator = sim::make_simulator(config.physics);
+    }
+    if (!env.observer) env.observer = std::make_unique<Observer>(m.model, m.table, m.observer_options);
+    env.simulator->reset(m.model, *env.state);
+    env.observer->reset(*env.state);
+    env.observer->observe(*env.state, env.observation);
+    env.stats = {};
+    env.pairs.reset();
+    env.pending.clear();
+    env.done = !env.observation.any_fits();
+    if (!env.done) {
+      env.state_id = store_state(m, s, env.observation);
+      return;
+    }
+  }
+  throw_usage("train: no object of subset '" + config.subset + "' fits the container in 1000 sequences");
+}
+
+void start_environments(const TrainerSetup& m, TrainerState& s) {
+  s.envs = std::vector<Env>(m.config.envs);
+  for (auto& env : s.envs) start_episode(m, s, env);
+  s.observation_ptr.resize(s.envs.size());
+  s.candidate_ptr.resize(s.envs.size());
+  s.run_start = s.last_log = s.last_checkpoint = Clock::now();
+  s.run_start_env = s.summary.env_steps;
+  s.run_start_learn = s.summary.learn_steps;
+  s.elapsed_at_start = s.summary.elapsed_s;
+}
+
+bool budget_left(const TrainerSetup& m, const TrainerState& s) {
+  return s.elapsed_total() < m.budget_s && (m.config.max_env_steps == 0 || s.summary.env_steps < m.config.max_env_steps);
+}
+
+// Stage 1: the objects' Q-values, one batched forward over every environment.
+void score_objects(const TrainerSetup& m, TrainerState& s) {
+  for (std::size_t e = 0; e < s.envs.size(); ++e) s.observation_ptr[e] = &s.envs[e].observation;
+  c10::InferenceMode guard;
+  const auto out = s.online->objects(make_object_batch(m.table, s.observation_ptr, m.nx, m.ny));
+  s.object_q = out.q.contiguous();
+  s.tokens = out.tokens.contiguous();
+}
+
+// Stage 2: each environment picks an object (epsilon-greedy among those that fit) and observes
+// its candidate placements; an object without candidates is masked and the next one tried.
+void choose_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
+  const auto k = s.object_q.size(1);
+  const float* all_q = s.object_q.data_ptr<float>();
+  parallel_for(s.envs.size(), m.workers, [&](std::size_t e, std::size_t) {
+    Env& env = s.envs[e];
+    std::vector<float> q(all_q + static_cast<std::int64_t>(e) * k, all_q + static_cast<std::int64_t>(e + 1) * k);
+    for (;;) {
+      int slot = -1;
+      if (env.explore.uniform01() < epsilon) {
+        std::vector<int> valid;
+        for (std::size_t i = 0; i < env.observation.count; ++i) {
+          if (q[i] > kMaskedQ * 0.5f) valid.push_back(static_cast<int>(i));
+        }
+        if (!valid.empty()) slot = valid[env.explore.uniform_index(valid.size())];
+      } else {
+        slot = argmax_valid(q.data(), env.observation.count);
+      }
+      if (slot < 0) throw_internal("train: an environment with a fitting object found no candidates");
+      env.observer->observe_candidates(*env.state, env.observation, static_cast<std::size_t>(slot), env.candidates);
+      if (env.candidates.size() > 0) {
+        env.slot = static_cast<std::size_t>(slot);
+        return;
+      }
+      q[static_cast<std::size_t>(slot)] = kMaskedQ;
+    }
+  });
+}
+
+// Stage 3: the placements' Q-values, one batched forward over the chosen objects' candidates.
+void score_placements(TrainerState& s) {
+  for (std::size_t e = 0; e < s.envs.size(); ++e) s.candidate_ptr[e] = &s.envs[e].candidates;
+  c10::InferenceMode guard;
+  std::vector<std::int64_t> chosen;
+  for (const auto& env : s.envs) chosen.push_back(static_cast<std::int64_t>(env.slot));
+  const auto token = s.tokens.index({torch::arange(static_cast<std::int64_t>(s.envs.size())), torch::tensor(chosen, torch::kLong)});
+  s.place_q = s.online->placements(token, make_placement_batch(s.candidate_ptr)).q.contiguous();
+}
+
+// Stage 4: each environment makes its placement (epsilon-greedy), settles it, earns its reward
+// and observes the next state.
+void place_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
+  const auto n = s.place_q.size(1);
+  const float* all_q = s.place_q.data_ptr<float>();
+  parallel_for(s.envs.size(), m.workers, [&](std::size_t e, std::size_t) {
+    Env& env = s.envs[e];
+    const float* q = all_q + static_cast<std::int64_t>(e) * n;
+    env.action = env.explore.uniform01() < epsilon ? env.explore.uniform_index(env.candidates.size())
+                                                   : static_cast<std::size_t>(argmax_valid(q, env.candidates.size()));
+    const packing::Placement placement = env.candidates.placements[env.action];
+    env.simulator->place(m.model, *env.state, placement);
+    env.state->consume(env.slot);
+    env.last_reward = step_reward(m.model, env.state->placed(), env.state->placed().size() - 1, env.pairs, m.config.reward,
+                                  m.config.metrics);
+    env.observer->observe(*env.state, env.observation);
+    env.done = !env.observation.any_fits();
+  });
+}
+
+void push_transition(TrainerState& s, const PendingStep& step, CandidateObservation candidates, double n_step_return, bool terminal,
+                     std::uint64_t next_state, double discount) {
+  Transition& t = s.transitions[s.replay.push()];
+  t.state = step.state;
+  t.slot = step.slot;
+  t.action = step.action;
+  t.candidates = std::move(candidates);
+  t.candidates.placements.clear();
+  t.reward = n_step_return;
+  t.terminal = terminal;
+  t.next_state = next_state;
+  t.discount = discount;
+}
+
+// n-step bookkeeping after an environment's step landing in state `next` (terminal or not):
+// the oldest pending step becomes a transition once it has n rewards, or at the episode's end.
+void record_step(const TrainerSetup& m, TrainerState& s, Env& env, PendingStep step, std::uint64_t next, bool terminal) {
+  env.pending.push_back(std::move(step));
+  const auto flush_front = [&](bool is_terminal) {
+    double n_step_return = 0, discount = 1;
+    for (const auto& p : env.pending) {
+      n_step_return += discount * p.reward;
+      discount *= m.config.gamma;
+    }
+    PendingStep& front = env.pending.front();
+    push_transition(s, front, std::move(front.candidates), n_step_return, is_terminal, next, discount);
+    env.pending.pop_front();
+  };
+  if (terminal) {
+    while (!env.pending.empty()) flush_front(true);
+  } else if (env.pending.size() == static_cast<std::size_t>(m.config.n_step)) {
+    flush_front(false);
+  }
+}
+
+// Stage 5, in environment order: store states and transitions, count steps, finish episodes
+// and start the next ones.
+void record_steps(const TrainerSetup& m, TrainerState& s) {
+  for (auto& env : s.envs) {
+    const std::uint64_t next = env.done ? 0 : store_state(m, s, env.observation);
+    PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total()};
+    env.candidates = {};
+    record_step(m, s, env, std::move(step), next, env.done);
+    env.stats.reward += env.last_reward.total();
+    env.stats.compactness += env.last_reward.compactness / m.config.reward.theta;
+    env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.avoidance_broken;
+    env.stats.fragile_loaded += env.last_reward.fragile_loaded;
+    env.state_id = next;
+    ++s.summary.env_steps;
+    if (env.done) {
+      ++s.summary.episodes;
+      s.recent.push_back(env.stats);
+      if (s.recent.size() > kRecentEpisodes) s.recent.pop_front();
+      start_episode(m, s, env);
+    }
+  }
+}
+
+// One double-DQN step on a prioritised batch: the online net picks the next object, the target
+// net values it; both the chosen object's and the chosen placement's Q-values regress to the
+// n-step target.
+void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
+  std::vector<std::size_t> slots;
+  std::vector<double> weights;
+  s.replay.sample(m.config.batch_size, beta, s.learner_rng, slots, weights);
+  std::vector<BufferObservation> now(slots.size()), next(slots.size());
+  std::vector<const BufferObservation*> now_ptr, next_ptr;
+  std::vector<const CandidateObservation*> candidate_ptr;
+  std::vector<std::int64_t> slot_index, action_index, next_rows;
+  std::vector<float> rewards, discounts;
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const Transition& t = s.transitions[slots[i]];
+    if (s.states[t.state % m.state_capacity].id != t.state ||
+        (!t.terminal && s.states[t.next_state % m.state_capacity].id != t.next_state)) {
+      throw_internal("train: a replayed transition outlived its stored state");
+    }
+    s.states[t.state % m.state_capacity].restore(now[i]);
+    now_ptr.push_back(&now[i]);
+    candidate_ptr.push_back(&t.candidates);
+    slot_index.push_back(static_cast<std::int64_t>(t.slot));
+    action_index.push_back(static_cast<std::int64_t>(t.action));
+    rewards.push_back(static_cast<float>(t.reward));
+    discounts.push_back(t.terminal ? 0.0f : static_cast<float>(t.discount));
+    if (!t.terminal) {
+      s.states[t.next_state % m.state_capacity].restore(next[i]);
+      next_ptr.push_back(&next[i]);
+      next_rows.push_back(static_cast<std::int64_t>(i));
+    }
+  }
+  const auto b = static_cast<std::int64_t>(slots.size());
+  torch::Tensor bootstrap = torch::zeros({b});
+  if (!next_ptr.empty()) {
+    torch::NoGradGuard guard;
+    const auto next_batch = make_object_batch(m.table, next_ptr, m.nx, m.ny);
+    const auto choice = s.online->objects(next_batch).q.argmax(1, true);
+    const auto value = s.target->objects(next_batch).q.gather(1, choice).squeeze(1);
+    bootstrap.index_copy_(0, torch::tensor(next_rows, torch::kLong), value);
+  }
+  const auto y = torch::tensor(rewards) + torch::tensor(discounts) * bootstrap;
+  const auto objects = s.online->objects(make_object_batch(m.table, now_ptr, m.nx, m.ny));
+  const auto slot_t = torch::tensor(slot_index, torch::kLong);
+  const auto q_object = objects.q.gather(1, slot_t.unsqueeze(1)).squeeze(1);
+  const auto token = objects.tokens.index({torch::arange(b), slot_t});
+  const auto q_place = s.online->placements(token, make_placement_batch(candidate_ptr))
+                           .q.gather(1, torch::tensor(action_index, torch::kLong).unsqueeze(1))
+                           .squeeze(1);
+  const auto w = torch::tensor(std::vector<float>(weights.begin(), weights.end()));
+  const auto huber = [&](const torch::Tensor& q) {
+    return torch::nn::functional::huber_loss(q, y, torch::nn::functional::HuberLossFuncOptions().reduction(torch::kNone));
+  };
+  const auto loss = (w * (huber(q_place) + huber(q_object))).mean();
+  s.optimizer.zero_grad();
+  loss.backward();
+  torch::nn::utils::clip_grad_norm_(s.online->parameters(), 10.0);
+  s.optimizer.step();
+  const auto td = (q_place.detach() - y).abs().contiguous();
+  for (std::size_t i = 0; i < slots.size(); ++i) s.replay.update(slots[i], td[static_cast<std::int64_t>(i)].item<float>());
+  s.loss_sum += loss.item<double>();
+  s.q_sum += q_place.detach().mean().item<double>();
+  ++s.loss_count;
+  ++s.summary.learn_steps;
+  if (s.summary.learn_steps % m.config.target_update == 0) copy_parameters(s.online, s.target);
+}
+
+// Stage 6: learning, once the memory holds the warm-up; the priority exponent anneals to 1.
+void learn(const TrainerSetup& m, TrainerState& s) {
+  const auto& config = m.config;
+  if (s.replay.size() < config.warmup) return;
+  const double progress =
+      std::min(1.0, static_cast<double>(s.summary.env_steps) / static_cast<double>(std::max<std::uint64_t>(config.priority_beta_steps, 1)));
+  const double beta = config.priority_beta + progress * (1.0 - config.priority_beta);
+  for (std::size_t i = 0; i < config.learn_steps_per_iteration; ++i) learn_step(m, s, beta);
+}
+
+nlohmann::json run_metadata(const TrainerSetup& m, const TrainerState& s) {
+  const auto& config = m.config;
+  return nlohmann::json{{"method", config.method},
+                        {"reward", to_json(config.reward)},
+                        {"close_distance_m", config.metrics.close_distance_m},
+                        {"subset", config.subset},
+                        {"seed", config.seed},
+                        {"env_steps", s.summary.env_steps},
+                        {"learn_steps", s.summary.learn_steps},
+                        {"episodes", s.summary.episodes},
+                        {"elapsed_s", s.summary.elapsed_s},
+                        {"command", config.command},
+                        {"commit", git_commit()},
+                        {"runs", s.runs},
+                        {"init_from", s.started_from},
+                        {"container", {{"width_m", config.container.width_m}, {"length_m", config.container.length_m},
+                                       {"height_m", config.container.height_m}, {"cell_m", config.container.cell_m}}}};
+}
+
+nlohmann::json hyperparameters(const TrainConfig& config) {
+  return {{"learning_rate", config.learning_rate}, {"batch_size", config.batch_size},
+          {"gamma", config.gamma}, {"n_step", config.n_step},
+          {"replay_capacity", config.replay_capacity}, {"warmup", config.warmup},
+          {"envs", config.envs}, {"epsilon_start", config.epsilon_start},
+          {"epsilon_end", config.epsilon_end}, {"epsilon_decay_steps", config.epsilon_decay_steps},
+          {"target_update", config.target_update}, {"priority_alpha", config.priority_alpha},
+          {"priority_beta", config.priority_beta},
+          {"priority_beta_steps", config.priority_beta_steps}, {"physics", config.physics},
+          {"physics_randomization",
+           {{"friction", {config.randomization.friction_min, config.randomization.friction_max}},
+            {"restitution", {config.randomization.restitution_min, config.randomization.restitution_max}},
+            {"mass_scale", {config.randomization.mass_scale_min, config.randomization.mass_scale_max}}}},
+          {"hours", config.hours}, {"sequence_length", config.sequence_length},
+          {"buffer_size", config.buffer_size}};
+}
+
+// model.pt, checkpoint.pt and train.json, each atomically.
+void write_outputs(const TrainerSetup& m, TrainerState& s) {
+  s.summary.elapsed_s = s.elapsed_total();
+  const auto meta = run_metadata(m, s);
+  save_model(s.online, meta, m.files.model);
+  auto checkpoint_meta = meta;
+  checkpoint_meta["next_episode"] = s.next_episode;
+  checkpoint_meta["net"] = to_json(m.config.net);
+  save_checkpoint(s.online, s.target, s.optimizer, checkpoint_meta, m.files.checkpoint);
+  auto train_json = meta;
+  train_json["net"] = to_json(m.config.net);
+  train_json["hyperparameters"] = hyperparameters(m.config);
+  train_json["machine"] = {{"threads", m.workers}};
+  write_json_file(m.config.out / "train.json", train_json);
+}
+
+// One metrics.csv row (and a status line): means over the last episodes and learning steps.
+void log_metrics(const TrainerSetup& m, TrainerState& s) {
+  const auto& config = m.config;
+  auto& summary = s.summary;
+  const double run_s = std::chrono::duration<double>(Clock::now() - s.run_start).count();
+  double ret = 0, comp = 0, ok = 0, frag = 0;
+  for (const auto& e : s.recent) {
+    ret += e.reward;
+    comp += e.compactness;
+    ok += e.avoidance_ok ? 1 : 0;
+    frag += e.fragile_loaded;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(s.recent.size()));
+  summary.recent_return = ret / n;
+  summary.recent_compactness = comp / n;
+  summary.recent_avoidance_ok = ok / n;
+  summary.env_steps_per_s = static_cast<double>(summary.env_steps - s.run_start_env) / std::max(run_s, 1e-9);
+  summary.learn_steps_per_s = static_cast<double>(summary.learn_steps - s.run_start_learn) / std::max(run_s, 1e-9);
+  TrainingLogRow row;
+  row.elapsed_s = s.elapsed_total();
+  row.env_steps = summary.env_steps;
+  row.learn_steps = summary.learn_steps;
+  row.episodes = summary.episodes;
+  row.epsilon = epsilon_at(config, summary.env_steps);
+  row.episode_return = summary.recent_return;
+  row.compactness = summary.recent_compactness;
+  row.avoidance_ok = summary.recent_avoidance_ok;
+  row.fragile_loaded = frag / n;
+  row.loss = s.loss_count ? s.loss_sum / static_cast<double>(s.loss_count) : 0.0;
+  row.q_mean = s.loss_count ? s.q_sum / static_cast<double>(s.loss_count) : 0.0;
+  row.env_steps_per_s = summary.env_steps_per_s;
+  row.learn_steps_per_s = summary.learn_steps_per_s;
+  std::ofstream(m.files.metrics, std::ios::app) << format_training_log_row(row);
+  s.loss_sum = s.q_sum = 0;
+  s.loss_count = 0;
+  if (config.progress) {
+    const double done = std::min(s.elapsed_total(), m.budget_s);
+    std::cerr << ProgressBar::format_line("train " + config.method, static_cast<std::size_t>(done - s.elapsed_at_start),
+                                          static_cast<std::size_t>(std::max(1.0, m.budget_s - s.elapsed_at_start)), run_s)
+              << " | env " << summary.env_steps << " (" << static_cast<int>(summary.env_steps_per_s) << "/s) learn "
+              << summary.learn_steps << " | return " << summary.recent_return << " compactness " << summary.recent_compactness
+              << " avoid-ok " << summary.recent_avoidance_ok << " eps " << epsilon_at(config, summary.env_steps)
+              << " | left " << format_duration(m.budget_s - s.elapsed_total()) << "\n";
+  }
+}
+
+void log_and_checkpoint_when_due(const TrainerSetup& m, TrainerState& s) {
+  const auto now = Clock::now();
+  if (std::chrono::duration<double>(now - s.last_log).count() >= m.config.log_seconds) {
+    log_metrics(m, s);
+    s.last_log = now;
+  }
+  if (std::chrono::duration<double>(now - s.last_checkpoint).count() >= m.config.checkpoint_minutes * 60.0) {
+    write_outputs(m, s);
+    s.last_checkpoint = now;
+  }
+}
+
+}  // namespace
+
+TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
+  config.validate();
+  const RunFiles files = run_files(config);
+  refuse_to_overwrite(config, files);
   torch::manual_seed(config.seed);
   const std::size_t workers = std::min(resolve_workers(config.workers), config.envs);
   set_compute_threads(static_cast<int>(workers));
@@ -193,448 +680,47 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   const auto pool = catalog.subset_indices(config.subset);
   const packing::PackingModel model(catalog, config.container, pool, workers, config.cache_dir);
   const ObjectTable table = build_object_table(model, config.net.points);
-  const int nx = config.container.nx(), ny = config.container.ny();
-
-  OpaNet online(config.net, nx, ny), target(config.net, nx, ny);
-  torch::optim::Adam optimizer(online->parameters(), torch::optim::AdamOptions(config.learning_rate));
-  TrainSummary summary;
-  std::uint64_t next_episode = 0;
-  nlohmann::json runs = nlohmann::json::array();  // every run that trained this model, resumed ones included
-  nlohmann::json started_from;                     // the model a run started from (--init-from), else null
-  if (config.resume && std::filesystem::exists(checkpoint_path)) {
-    torch::serialize::InputArchive archive;
-    c10::IValue meta_value;
-    try {
-      archive.load_from(checkpoint_path.string());
-      archive.read("opapack_checkpoint", meta_value);
-    } catch (const c10::Error& e) {
-      throw_input(checkpoint_path.string(), "not a training checkpoint: " + std::string(e.what_without_backtrace()).substr(0, 200));
-    }
-    nlohmann::json meta;
-    try {
-      meta = nlohmann::json::parse(meta_value.toStringRef());
-    } catch (const nlohmann::json::exception& e) {
-      throw_input(checkpoint_path.string(), std::string("checkpoint metadata is not JSON: ") + e.what());
-    }
-    const std::string source = checkpoint_path.string();
-    const auto field = [&](const std::string& key) -> const nlohmann::json& { return json_member(meta, key, source, "checkpoint"); };
-    const auto counter = [&](const std::string& key) {
-      const auto& v = field(key);
-      if (!v.is_number_unsigned()) throw_input(source, "field 'checkpoint." + key + "' is not a count: " + v.dump());
-      return v.get<std::uint64_t>();
-    };
-    if (field("method") != config.method) {
-      throw_input(source, "method " + field("method").dump() + " differs from --method '" + config.method + "'");
-    }
-    if (net_config_from_json(field("net"), source) != config.net) throw_input(source, "net configuration differs from this run's");
-    // Checkpoints written before d_close was recorded were all trained at the 1 cm default.
-    const double trained_close_m = meta.value("close_distance_m", 0.01);
-    if (std::abs(trained_close_m - config.metrics.close_distance_m) > 1e-9) {
-      throw_input(source, "close distance " + std::to_string(trained_close_m) + " m differs from this run's " +
-                              std::to_string(config.metrics.close_distance_m) + " m");
-    }
-    torch::serialize::InputArchive online_archive, target_archive, optimizer_archive;
-    try {
-      archive.read("online", online_archive);
-      archive.read("target", target_archive);
-      archive.read("optimizer", optimizer_archive);
-      online->load(online_archive);
-      target->load(target_archive);
-      optimizer.load(optimizer_archive);
-    } catch (const c10::Error& e) {
-      throw_input(source, "checkpoint weights do not load: " + std::string(e.what_without_backtrace()).substr(0, 200));
-    }
-    summary.env_steps = counter("env_steps");
-    summary.learn_steps = counter("learn_steps");
-    summary.episodes = counter("episodes");
-    next_episode = counter("next_episode");
-    if (!field("elapsed_s").is_number()) throw_input(source, "field 'checkpoint.elapsed_s' is not a number");
-    summary.elapsed_s = field("elapsed_s").get<double>();
-    if (meta.contains("init_from")) started_from = meta["init_from"];
-    if (meta.contains("runs") && meta["runs"].is_array()) {
-      runs = meta["runs"];
-    } else {  // a checkpoint from before runs were recorded: its last command stands for them
-      runs.push_back({{"command", meta.value("command", "")}, {"commit", meta.value("commit", "")}, {"from_elapsed_s", 0.0},
-                      {"from_env_steps", 0}});
-    }
-    // Rows logged after the checkpoint describe training that is now lost.
-    if (std::filesystem::exists(metrics_path)) {
-      std::istringstream in(read_text_file(metrics_path));
-      std::string line, kept;
-      while (std::getline(in, line)) {
-        if (kept.empty() || std::stod(line.substr(0, line.find(','))) <= summary.elapsed_s + 1e-6) kept += line + "\n";
-      }
-      write_text_file_atomic(metrics_path, kept);
-    }
-  } else {
-    if (!config.init_from.empty()) {
-      LoadedModel start = load_model(config.init_from);
-      try {
-        init_from(*online, *start.net);
-      } catch (const Error& e) {
-        if (e.kind() != ErrorKind::kUsage) throw;
-        throw_usage("train: --init-from " + config.init_from.string() + ": " + e.what());
-      }
-      started_from = {{"path", config.init_from.string()}, {"method", start.metadata.value("method", "")},
-                      {"commit", start.metadata.value("commit", "")}, {"env_steps", start.metadata.value("env_steps", 0)},
-                      {"elapsed_s", start.metadata.value("elapsed_s", 0.0)}};
-    }
-    copy_parameters(online, target);
-    std::filesystem::create_directories(config.out);  // only now: a refused start leaves no folder behind
-    write_text_file_atomic(metrics_path, std::string(kMetricsHeader) + "\n");
-  }
-  target->eval();
-  runs.push_back({{"command", config.command}, {"commit", git_commit()}, {"from_elapsed_s", summary.elapsed_s},
-                  {"from_env_steps", summary.env_steps}});
-
-  const double budget_s = config.hours * 3600.0;
-  const std::size_t state_capacity = config.replay_capacity + config.envs * static_cast<std::size_t>(config.n_step + 2);
-  std::vector<StoredState> states(state_capacity);
-  std::uint64_t next_state_id = 0;
-  std::vector<Transition> transitions(config.replay_capacity);
-  PrioritizedReplay replay(config.replay_capacity, config.priority_alpha);
-  Rng learner_rng(Rng::derive_seed(config.seed, kLearnerStream + summary.learn_steps));
-
   ObserverOptions observer_options;
   observer_options.close_distance_m = config.metrics.close_distance_m;
   observer_options.contact_tolerance_m = config.metrics.contact_tolerance_m;
   observer_options.clearance_summary = config.net.map_encoders;
-  std::vector<Env> envs(config.envs);
-  auto store_state = [&](const BufferObservation& o) {
-    const std::uint64_t id = next_state_id++;
-    states[id % state_capacity].store(id, o);
-    return id;
-  };
-  auto start_episode = [&](Env& env) {
-    // A sequence whose whole first buffer fits nowhere teaches nothing: draw the next one.
-    for (int attempt = 0; attempt < 1000; ++attempt) {
-      const std::uint64_t episode = next_episode++;
-      Rng sequence_rng(Rng::derive_seed(config.seed, kSequenceStream + episode));
-      env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
-      env.state = std::make_unique<packing::PackingState>(model, packing::make_sequence(pool, config.sequence_length, sequence_rng),
-                                                          config.buffer_size);
-      if (config.randomization.varies()) {  // a world of its own for every episode
-        env.simulator = sim::make_simulator(
-            config.physics, sim::randomized({}, config.randomization, Rng::derive_seed(config.seed, kPhysicsStream + episode)));
-      } else if (!env.simulator) {
-        env.simulator = sim::make_simulator(config.physics);
-      }
-      if (!env.observer) env.observer = std::make_unique<Observer>(model, table, observer_options);
-      env.simulator->reset(model, *env.state);
-      env.observer->reset(*env.state);
-      env.observer->observe(*env.state, env.observation);
-      env.stats = {};
-      env.pairs.reset();
-      env.pending.clear();
-      env.done = !env.observation.any_fits();
-      if (!env.done) return;
-    }
-    throw_usage("train: no object of subset '" + config.subset + "' fits the container in 1000 sequences");
-  };
-  for (auto& env : envs) {
-    start_episode(env);
-    env.state_id = store_state(env.observation);
+  const TrainerSetup setup{.config = config,
+                           .model = model,
+                           .table = table,
+                           .pool = pool,
+                           .workers = workers,
+                           .nx = config.container.nx(),
+                           .ny = config.container.ny(),
+                           .state_capacity = config.replay_capacity + config.envs * static_cast<std::size_t>(config.n_step + 2),
+                           .observer_options = observer_options,
+                           .budget_s = config.hours * 3600.0,
+                           .files = files};
+
+  TrainerState state(setup);
+  if (config.resume && std::filesystem::exists(files.checkpoint)) {
+    resume_from_checkpoint(setup, state);
+  } else {
+    start_new_run(setup, state);
   }
-
-  std::deque<EpisodeStats> recent;
-  double loss_sum = 0, q_sum = 0;
-  std::size_t loss_count = 0;
-  const auto run_start = Clock::now();
-  auto last_checkpoint = run_start, last_log = run_start;
-  const std::uint64_t run_start_env = summary.env_steps, run_start_learn = summary.learn_steps;
-  const double elapsed_at_start = summary.elapsed_s;
-  auto elapsed_total = [&] { return elapsed_at_start + std::chrono::duration<double>(Clock::now() - run_start).count(); };
-
-  auto emit = [&](std::uint64_t state, std::size_t slot, std::size_t action, CandidateObservation candidates, double reward,
-                  bool terminal, std::uint64_t next_state, double discount) {
-    const std::size_t s = replay.push();
-    Transition& t = transitions[s];
-    t.state = state;
-    t.slot = slot;
-    t.action = action;
-    t.candidates = std::move(candidates);
-    t.candidates.placements.clear();
-    t.reward = reward;
-    t.terminal = terminal;
-    t.next_state = next_state;
-    t.discount = discount;
-  };
-  // n-step bookkeeping after env's step with reward r landing in state `next` (terminal or not).
-  auto record = [&](Env& env, PendingStep step, std::uint64_t next, bool terminal) {
-    env.pending.push_back(std::move(step));
-    auto flush_front = [&](bool is_terminal) {
-      double ret = 0, discount = 1;
-      for (const auto& p : env.pending) {
-        ret += discount * p.reward;
-        discount *= config.gamma;
-      }
-      PendingStep& front = env.pending.front();
-      emit(front.state, front.slot, front.action, std::move(front.candidates), ret, is_terminal, next, discount);
-      env.pending.pop_front();
-    };
-    if (terminal) {
-      while (!env.pending.empty()) flush_front(true);
-    } else if (env.pending.size() == static_cast<std::size_t>(config.n_step)) {
-      flush_front(false);
-    }
-  };
-
-  auto learn = [&](double beta) {
-    std::vector<std::size_t> slots;
-    std::vector<double> weights;
-    replay.sample(config.batch_size, beta, learner_rng, slots, weights);
-    std::vector<BufferObservation> now(slots.size()), next(slots.size());
-    std::vector<const BufferObservation*> now_ptr, next_ptr;
-    std::vector<const CandidateObservation*> candidate_ptr;
-    std::vector<std::int64_t> slot_index, action_index, next_rows;
-    std::vector<float> rewards, discounts;
-    for (std::size_t i = 0; i < slots.size(); ++i) {
-      const Transition& t = transitions[slots[i]];
-      if (states[t.state % state_capacity].id != t.state || (!t.terminal && states[t.next_state % state_capacity].id != t.next_state)) {
-        throw_internal("train: a replayed transition outlived its stored state");
-      }
-      states[t.state % state_capacity].restore(now[i]);
-      now_ptr.push_back(&now[i]);
-      candidate_ptr.push_back(&t.candidates);
-      slot_index.push_back(static_cast<std::int64_t>(t.slot));
-      action_index.push_back(static_cast<std::int64_t>(t.action));
-      rewards.push_back(static_cast<float>(t.reward));
-      discounts.push_back(t.terminal ? 0.0f : static_cast<float>(t.discount));
-      if (!t.terminal) {
-        states[t.next_state % state_capacity].restore(next[i]);
-        next_ptr.push_back(&next[i]);
-        next_rows.push_back(static_cast<std::int64_t>(i));
-      }
-    }
-    const auto b = static_cast<std::int64_t>(slots.size());
-    torch::Tensor bootstrap = torch::zeros({b});
-    if (!next_ptr.empty()) {
-      torch::NoGradGuard guard;
-      const auto next_batch = make_object_batch(table, next_ptr, nx, ny);
-      const auto choice = online->objects(next_batch).q.argmax(1, true);
-      const auto value = target->objects(next_batch).q.gather(1, choice).squeeze(1);
-      bootstrap.index_copy_(0, torch::tensor(next_rows, torch::kLong), value);
-    }
-    const auto y = torch::tensor(rewards) + torch::tensor(discounts) * bootstrap;
-    const auto objects = online->objects(make_object_batch(table, now_ptr, nx, ny));
-    const auto slot_t = torch::tensor(slot_index, torch::kLong);
-    const auto q_object = objects.q.gather(1, slot_t.unsqueeze(1)).squeeze(1);
-    const auto token = objects.tokens.index({torch::arange(b), slot_t});
-    const auto q_place = online->placements(token, make_placement_batch(candidate_ptr))
-                             .q.gather(1, torch::tensor(action_index, torch::kLong).unsqueeze(1))
-                             .squeeze(1);
-    const auto w = torch::tensor(std::vector<float>(weights.begin(), weights.end()));
-    const auto huber = [&](const torch::Tensor& q) {
-      return torch::nn::functional::huber_loss(q, y, torch::nn::functional::HuberLossFuncOptions().reduction(torch::kNone));
-    };
-    const auto loss = (w * (huber(q_place) + huber(q_object))).mean();
-    optimizer.zero_grad();
-    loss.backward();
-    torch::nn::utils::clip_grad_norm_(online->parameters(), 10.0);
-    optimizer.step();
-    const auto td = (q_place.detach() - y).abs().contiguous();
-    for (std::size_t i = 0; i < slots.size(); ++i) replay.update(slots[i], td[static_cast<std::int64_t>(i)].item<float>());
-    loss_sum += loss.item<double>();
-    q_sum += q_place.detach().mean().item<double>();
-    ++loss_count;
-    ++summary.learn_steps;
-    if (summary.learn_steps % config.target_update == 0) copy_parameters(online, target);
-  };
-
-  auto metadata = [&] {
-    return nlohmann::json{{"method", config.method},
-                          {"reward", to_json(config.reward)},
-                          {"close_distance_m", config.metrics.close_distance_m},
-                          {"subset", config.subset},
-                          {"seed", config.seed},
-                          {"env_steps", summary.env_steps},
-                          {"learn_steps", summary.learn_steps},
-                          {"episodes", summary.episodes},
-                          {"elapsed_s", summary.elapsed_s},
-                          {"command", config.command},
-                          {"commit", git_commit()},
-                          {"runs", runs},
-                          {"init_from", started_from},
-                          {"container", {{"width_m", config.container.width_m}, {"length_m", config.container.length_m},
-                                         {"height_m", config.container.height_m}, {"cell_m", config.container.cell_m}}}};
-  };
-  auto write_outputs = [&] {
-    summary.elapsed_s = elapsed_total();
-    const auto meta = metadata();
-    save_model(online, meta, model_file);
-    auto checkpoint_meta = meta;
-    checkpoint_meta["next_episode"] = next_episode;
-    checkpoint_meta["net"] = to_json(config.net);
-    torch::serialize::OutputArchive archive, online_archive, target_archive, optimizer_archive;
-    online->save(online_archive);
-    target->save(target_archive);
-    optimizer.save(optimizer_archive);
-    archive.write("online", online_archive);
-    archive.write("target", target_archive);
-    archive.write("optimizer", optimizer_archive);
-    archive.write("opapack_checkpoint", c10::IValue(checkpoint_meta.dump()));
-    save_archive(archive, checkpoint_path);
-    auto train_json = meta;
-    train_json["net"] = to_json(config.net);
-    train_json["hyperparameters"] = {{"learning_rate", config.learning_rate}, {"batch_size", config.batch_size},
-                                     {"gamma", config.gamma}, {"n_step", config.n_step},
-                                     {"replay_capacity", config.replay_capacity}, {"warmup", config.warmup},
-                                     {"envs", config.envs}, {"epsilon_start", config.epsilon_start},
-                                     {"epsilon_end", config.epsilon_end}, {"epsilon_decay_steps", config.epsilon_decay_steps},
-                                     {"target_update", config.target_update}, {"priority_alpha", config.priority_alpha},
-                                     {"priority_beta", config.priority_beta},
-                                     {"priority_beta_steps", config.priority_beta_steps}, {"physics", config.physics},
-                                     {"physics_randomization",
-                                      {{"friction", {config.randomization.friction_min, config.randomization.friction_max}},
-                                       {"restitution", {config.randomization.restitution_min, config.randomization.restitution_max}},
-                                       {"mass_scale", {config.randomization.mass_scale_min, config.randomization.mass_scale_max}}}},
-                                     {"hours", config.hours}, {"sequence_length", config.sequence_length},
-                                     {"buffer_size", config.buffer_size}};
-    train_json["machine"] = {{"threads", workers}};
-    write_json_file(config.out / "train.json", train_json);
-  };
-  auto log_row = [&] {
-    const double run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
-    double ret = 0, comp = 0, ok = 0, frag = 0;
-    for (const auto& e : recent) {
-      ret += e.reward;
-      comp += e.compactness;
-      ok += e.avoidance_ok ? 1 : 0;
-      frag += e.fragile_loaded;
-    }
-    const double n = std::max<double>(1.0, static_cast<double>(recent.size()));
-    summary.recent_return = ret / n;
-    summary.recent_compactness = comp / n;
-    summary.recent_avoidance_ok = ok / n;
-    summary.env_steps_per_s = static_cast<double>(summary.env_steps - run_start_env) / std::max(run_s, 1e-9);
-    summary.learn_steps_per_s = static_cast<double>(summary.learn_steps - run_start_learn) / std::max(run_s, 1e-9);
-    const double loss = loss_count ? loss_sum / static_cast<double>(loss_count) : 0.0;
-    const double q = loss_count ? q_sum / static_cast<double>(loss_count) : 0.0;
-    char row[512];
-    std::snprintf(row, sizeof row, "%.1f,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.4f,%.3f,%.5f,%.4f,%.2f,%.2f\n", elapsed_total(),
-                  static_cast<unsigned long long>(summary.env_steps), static_cast<unsigned long long>(summary.learn_steps),
-                  static_cast<unsigned long long>(summary.episodes), epsilon_at(config, summary.env_steps), summary.recent_return,
-                  summary.recent_compactness, summary.recent_avoidance_ok, frag / n, loss, q, summary.env_steps_per_s,
-                  summary.learn_steps_per_s);
-    std::ofstream(metrics_path, std::ios::app) << row;
-    loss_sum = q_sum = 0;
-    loss_count = 0;
-    if (config.progress) {
-      const double done = std::min(elapsed_total(), budget_s);
-      std::cerr << ProgressBar::format_line("train " + config.method, static_cast<std::size_t>(done - elapsed_at_start),
-                                            static_cast<std::size_t>(std::max(1.0, budget_s - elapsed_at_start)), run_s)
-                << " | env " << summary.env_steps << " (" << static_cast<int>(summary.env_steps_per_s) << "/s) learn "
-                << summary.learn_steps << " | return " << summary.recent_return << " compactness " << summary.recent_compactness
-                << " avoid-ok " << summary.recent_avoidance_ok << " eps " << epsilon_at(config, summary.env_steps)
-                << " | left " << format_duration(budget_s - elapsed_total()) << "\n";
-    }
-  };
-
-  std::vector<const BufferObservation*> observation_ptr(envs.size());
-  std::vector<const CandidateObservation*> candidate_ptr(envs.size());
-  while (elapsed_total() < budget_s && (config.max_env_steps == 0 || summary.env_steps < config.max_env_steps)) {
-    const double epsilon = epsilon_at(config, summary.env_steps);
-    // 1. Objects: one batched forward over every environment.
-    for (std::size_t e = 0; e < envs.size(); ++e) observation_ptr[e] = &envs[e].observation;
-    torch::Tensor object_q, tokens;
-    {
-      c10::InferenceMode guard;
-      const auto out = online->objects(make_object_batch(table, observation_ptr, nx, ny));
-      object_q = out.q.contiguous();
-      tokens = out.tokens.contiguous();
-    }
-    const auto k = object_q.size(1);
-    // 2. Each environment picks an object (epsilon-greedy among those that fit) and observes its candidates.
-    parallel_for(envs.size(), workers, [&](std::size_t e, std::size_t) {
-      Env& env = envs[e];
-      std::vector<float> q(object_q.data_ptr<float>() + static_cast<std::int64_t>(e) * k,
-                           object_q.data_ptr<float>() + static_cast<std::int64_t>(e + 1) * k);
-      for (;;) {
-        int slot = -1;
-        if (env.explore.uniform01() < epsilon) {
-          std::vector<int> valid;
-          for (std::size_t s = 0; s < env.observation.count; ++s) {
-            if (q[s] > kMaskedQ * 0.5f) valid.push_back(static_cast<int>(s));
-          }
-          if (!valid.empty()) slot = valid[env.explore.uniform_index(valid.size())];
-        } else {
-          slot = argmax_valid(q.data(), env.observation.count);
-        }
-        if (slot < 0) throw_internal("train: an environment with a fitting object found no candidates");
-        env.observer->observe_candidates(*env.state, env.observation, static_cast<std::size_t>(slot), env.candidates);
-        if (env.candidates.size() > 0) {
-          env.slot = static_cast<std::size_t>(slot);
-          return;
-        }
-        q[static_cast<std::size_t>(slot)] = kMaskedQ;
-      }
-    });
-    // 3. Placements: one batched forward over the chosen objects' candidates.
-    for (std::size_t e = 0; e < envs.size(); ++e) candidate_ptr[e] = &envs[e].candidates;
-    torch::Tensor place_q;
-    {
-      c10::InferenceMode guard;
-      std::vector<std::int64_t> chosen;
-      for (const auto& env : envs) chosen.push_back(static_cast<std::int64_t>(env.slot));
-      const auto token = tokens.index({torch::arange(static_cast<std::int64_t>(envs.size())), torch::tensor(chosen, torch::kLong)});
-      place_q = online->placements(token, make_placement_batch(candidate_ptr)).q.contiguous();
-    }
-    const auto n = place_q.size(1);
-    // 4. Each environment executes its placement, earns its reward and observes the next state.
-    parallel_for(envs.size(), workers, [&](std::size_t e, std::size_t) {
-      Env& env = envs[e];
-      const float* q = place_q.data_ptr<float>() + static_cast<std::int64_t>(e) * n;
-      env.action = env.explore.uniform01() < epsilon ? env.explore.uniform_index(env.candidates.size())
-                                                     : static_cast<std::size_t>(argmax_valid(q, env.candidates.size()));
-      const packing::Placement placement = env.candidates.placements[env.action];
-      env.simulator->place(model, *env.state, placement);
-      env.state->consume(env.slot);
-      env.last_reward = step_reward(model, env.state->placed(), env.state->placed().size() - 1, env.pairs, config.reward,
-                                    config.metrics);
-      env.observer->observe(*env.state, env.observation);
-      env.done = !env.observation.any_fits();
-    });
-    // 5. In environment order: store states and transitions, finish episodes.
-    for (auto& env : envs) {
-      const std::uint64_t next = env.done ? 0 : store_state(env.observation);
-      PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total()};
-      env.candidates = {};
-      record(env, std::move(step), next, env.done);
-      env.stats.reward += env.last_reward.total();
-      env.stats.compactness += env.last_reward.compactness / config.reward.theta;
-      env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.avoidance_broken;
-      env.stats.fragile_loaded += env.last_reward.fragile_loaded;
-      env.state_id = next;
-      ++summary.env_steps;
-      if (env.done) {
-        ++summary.episodes;
-        recent.push_back(env.stats);
-        if (recent.size() > kRecentEpisodes) recent.pop_front();
-        start_episode(env);
-        env.state_id = store_state(env.observation);
-      }
-    }
-    // 6. Learning.
-    if (replay.size() >= config.warmup) {
-      const double progress =
-          std::min(1.0, static_cast<double>(summary.env_steps) / static_cast<double>(std::max<std::uint64_t>(config.priority_beta_steps, 1)));
-      const double beta = config.priority_beta + progress * (1.0 - config.priority_beta);
-      for (std::size_t i = 0; i < config.learn_steps_per_iteration; ++i) learn(beta);
-    }
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_log).count() >= config.log_seconds) {
-      log_row();
-      last_log = now;
-    }
-    if (std::chrono::duration<double>(now - last_checkpoint).count() >= config.checkpoint_minutes * 60.0) {
-      write_outputs();
-      last_checkpoint = now;
-    }
+  state.target->eval();
+  state.runs.push_back({{"command", config.command}, {"commit", git_commit()}, {"from_elapsed_s", state.summary.elapsed_s},
+                        {"from_env_steps", state.summary.env_steps}});
+  state.learner_rng = Rng(Rng::derive_seed(config.seed, kLearnerStream + state.summary.learn_steps));
+  start_environments(setup, state);
+  while (budget_left(setup, state)) {
+    const double epsilon = epsilon_at(config, state.summary.env_steps);
+    score_objects(setup, state);
+    choose_objects(setup, state, epsilon);
+    score_placements(state);
+    place_objects(setup, state, epsilon);
+    record_steps(setup, state);
+    learn(setup, state);
+    log_and_checkpoint_when_due(setup, state);
   }
-  log_row();
-  write_outputs();
-  summary.run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
-  return summary;
+  log_metrics(setup, state);
+  write_outputs(setup, state);
+  state.summary.run_s = std::chrono::duration<double>(Clock::now() - state.run_start).count();
+  return state.summary;
 }
 
 }  // namespace opapack::learning

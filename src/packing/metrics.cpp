@@ -179,17 +179,22 @@ void AvoidanceAudit::record(const PackingModel& model, const PackingState& state
   ++(safe_placement_exists(model, state, close_distance_m_, scratch_) ? avoidable_ : forced_);
 }
 
+GridFootprint footprint_of(const PackingModel& model, const PlacedObject& placed) {
+  if (placed.settled_maps) {
+    const auto& s = *placed.settled_maps;
+    return {s.x, s.y, s.maps.nx, s.maps.ny, s.z, &s.maps};
+  }
+  const auto& p = placed.placement;
+  const auto& maps = model.object(p.object).orientations[static_cast<std::size_t>(p.orientation)].maps;
+  return {p.x, p.y, maps.nx, maps.ny, p.z_m, &maps};
+}
+
 std::vector<GridFootprint> scene_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed) {
   std::vector<GridFootprint> out;
   out.reserve(placed.size());
   for (const auto& p : placed) {
-    if (p.settled_maps) {
-      const auto& s = *p.settled_maps;
-      out.push_back({s.x, s.y, p.inside ? s.maps.nx : 0, p.inside ? s.maps.ny : 0, s.z, &s.maps});
-      continue;
-    }
-    const auto& maps = model.object(p.placement.object).orientations[static_cast<std::size_t>(p.placement.orientation)].maps;
-    out.push_back({p.placement.x, p.placement.y, p.inside ? maps.nx : 0, p.inside ? maps.ny : 0, p.placement.z_m, &maps});
+    out.push_back(footprint_of(model, p));
+    if (!p.inside) out.back().nx = out.back().ny = 0;
   }
   return out;
 }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <string>
 
 #include "opapack/core/error.hpp"
@@ -14,6 +13,7 @@
 #include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mass.hpp"
 #include "opapack/geometry/raster.hpp"
+#include "opapack/packing/metrics.hpp"
 
 namespace opapack::sim {
 namespace {
@@ -54,6 +54,7 @@ void BulletConfig::validate() const {
   check_positive("rest angular speed", rest_angular_rad_s);
   check_positive("margin", margin_m);
   check_positive("moved threshold", moved_threshold_m);
+  check_positive("sleep time", sleep_after_s);
   check_positive("wake speed", wake_speed_m_s);
   if (!(touch_m >= 0) || !std::isfinite(touch_m)) throw_usage("physics touch distance " + std::to_string(touch_m) + " m must be >= 0");
   if (!(friction >= 0) || !std::isfinite(friction)) throw_usage("physics friction " + std::to_string(friction) + " must be >= 0");
@@ -161,12 +162,60 @@ struct BulletSimulator::Body {
   btTransform mapped_at;    ///< the pose `maps` were made at
 };
 
+// Bullet's world with its own sleep time instead of the process-wide gDeactivationTime: the same
+// activation update as btDiscreteDynamicsWorld's (Bullet 3.24), with btRigidBody::wantsSleeping
+// reading `sleep_after_s`.
+class DynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  DynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
+                btCollisionConfiguration* configuration, btScalar sleep_after_s)
+      : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, configuration), sleep_after_s_(sleep_after_s) {}
+
+ protected:
+  void updateActivationState(btScalar time_step) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); i++) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      if (body == nullptr) continue;
+      body->updateDeactivation(time_step);
+      if (wants_sleeping(*body)) {
+        if (body->isStaticOrKinematicObject()) {
+          body->setActivationState(ISLAND_SLEEPING);
+        } else {
+          if (body->getActivationState() == ACTIVE_TAG) body->setActivationState(WANTS_DEACTIVATION);
+          if (body->getActivationState() == ISLAND_SLEEPING) {
+            body->setAngularVelocity(btVector3(0, 0, 0));
+            body->setLinearVelocity(btVector3(0, 0, 0));
+          }
+        }
+      } else if (body->getActivationState() != DISABLE_DEACTIVATION) {
+        body->setActivationState(ACTIVE_TAG);
+      }
+    }
+  }
+
+ private:
+  bool wants_sleeping(const btRigidBody& body) const {
+    const int state = body.getActivationState();
+    if (state == DISABLE_DEACTIVATION || gDisableDeactivation) return false;
+    if (state == ISLAND_SLEEPING || state == WANTS_DEACTIVATION) return true;
+    return body.getDeactivationTime() > sleep_after_s_;
+  }
+  btScalar sleep_after_s_;
+};
+
 struct BulletSimulator::World {
+  explicit World(btScalar sleep_after_s) : dynamics(&dispatcher, &broadphase, &solver, &configuration, sleep_after_s) {
+    dynamics.setGravity(btVector3(0, 0, -kGravity));
+    // Static objects never move: only simulated objects need their bounds recomputed each step.
+    dynamics.setForceUpdateAllAabbs(false);
+    // Deep, heavily loaded stacks jitter with the default 10 solver iterations.
+    dynamics.getSolverInfo().m_numIterations = 30;
+  }
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld dynamics{&dispatcher, &broadphase, &solver, &configuration};
+  DynamicsWorld dynamics;
   std::vector<std::unique_ptr<btBoxShape>> static_shapes;
   std::vector<std::unique_ptr<btDefaultMotionState>> static_states;
   std::vector<std::unique_ptr<btRigidBody>> static_bodies;
@@ -175,13 +224,6 @@ struct BulletSimulator::World {
   std::vector<Body*> to_wake;  ///< scratch of wake_touched(), kept to allocate once
   Rng mass_rng{0};              ///< draws the mass scales (BulletConfig::mass_scale_min/max)
 
-  World() {
-    dynamics.setGravity(btVector3(0, 0, -kGravity));
-    // Static objects never move: only simulated objects need their bounds recomputed each step.
-    dynamics.setForceUpdateAllAabbs(false);
-    // Deep, heavily loaded stacks jitter with the default 10 solver iterations.
-    dynamics.getSolverInfo().m_numIterations = 30;
-  }
   ~World() {
     for (auto& b : bodies) dynamics.removeRigidBody(b->body.get());
     for (auto& s : static_bodies) dynamics.removeRigidBody(s.get());
@@ -256,14 +298,7 @@ struct BulletSimulator::World {
   }
 };
 
-BulletSimulator::BulletSimulator(BulletConfig config) : config_(config) {
-  config_.validate();
-  // Bullet puts a body to sleep after gDeactivationTime (a process-wide setting, 2 s by
-  // default) below its sleeping thresholds. Settled objects should sleep as soon as they count
-  // as at rest, so stepping a full container stays cheap. Set once; the value never changes.
-  static std::once_flag once;
-  std::call_once(once, [] { gDeactivationTime = btScalar(0.1); });
-}
+BulletSimulator::BulletSimulator(BulletConfig config) : config_(config) { config_.validate(); }
 BulletSimulator::~BulletSimulator() = default;
 
 int BulletSimulator::last_settle_steps() const { return world_ ? world_->last_steps : 0; }
@@ -288,7 +323,7 @@ void BulletSimulator::wake_all() {
 void BulletSimulator::reset(const packing::PackingModel& model, const packing::PackingState&) {
   // A fresh world per episode: Bullet's caches and warm starts would otherwise carry over and
   // break determinism.
-  world_ = std::make_unique<World>();
+  world_ = std::make_unique<World>(btScalar(config_.sleep_after_s));
   // The parts cache is keyed by catalog index, valid only for the catalog it was filled from.
   if (parts_catalog_ != &model.catalog()) {
     parts_.clear();
@@ -479,18 +514,15 @@ packing::StepOutcome BulletSimulator::read_back(const packing::PackingModel& mod
       b.mapped_at = now;
     }
     placed[i].settled_maps = b.maps;
-    const geometry::GridMaps planned{placed[i].placement.x, placed[i].placement.y, placed[i].placement.z_m, {}};
-    const geometry::GridMaps& m = b.maps ? *b.maps : planned;
-    const geometry::HeightMaps& maps =
-        b.maps ? b.maps->maps : model.object(b.object).orientations[static_cast<std::size_t>(placed[i].placement.orientation)].maps;
-    for (int u = 0; u < maps.nx; ++u) {
-      const int x = m.x + u;
+    const packing::GridFootprint f = packing::footprint_of(model, placed[i]);
+    for (int u = 0; u < f.nx; ++u) {
+      const int x = f.x + u;
       if (x < 0 || x >= nx) continue;
-      for (int v = 0; v < maps.ny; ++v) {
-        const int y = m.y + v;
-        if (y < 0 || y >= ny || !maps.covers(u, v)) continue;
+      for (int v = 0; v < f.ny; ++v) {
+        const int y = f.y + v;
+        if (y < 0 || y >= ny || !f.maps->covers(u, v)) continue;
         float& cell = hc[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
-        cell = std::max(cell, m.z + maps.top[maps.index(u, v)]);
+        cell = std::max(cell, f.top(u, v));
       }
     }
   }

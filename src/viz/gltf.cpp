@@ -103,6 +103,20 @@ std::vector<double> column_major(const Eigen::Isometry3d& pose) {
   return m;
 }
 
+// Writes binary glTF through a temporary file and a rename.
+void write_model(tinygltf::Model& gltf, const std::filesystem::path& path) {
+  const auto tmp = path.string() + ".tmp";
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToFile(&gltf, tmp, true, true, false, true)) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw_output(path.string(), "cannot write the glTF file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw_output(path.string(), "cannot write: " + ec.message());
+}
+
 }  // namespace
 
 void write_glb(const PackedScene& scene, const std::string& method, const nlohmann::json& metrics,
@@ -181,16 +195,31 @@ void write_glb(const PackedScene& scene, const std::string& method, const nlohma
   gltf.scenes.push_back(s);
   gltf.defaultScene = 0;
 
-  const auto tmp = path.string() + ".tmp";
-  tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&gltf, tmp, true, true, false, true)) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw_output(path.string(), "cannot write the glTF file");
+  write_model(gltf, path);
+}
+
+void write_mesh_glb(const geometry::TriangleMesh& mesh, const std::filesystem::path& path, const std::string& name) {
+  tinygltf::Model gltf;
+  gltf.asset.version = "2.0";
+  gltf.asset.generator = std::string("opapack ") + version();
+  gltf.buffers.emplace_back();
+  std::vector<float> positions;
+  positions.reserve(mesh.vertices.size() * 3);
+  for (const auto& v : mesh.vertices) positions.insert(positions.end(), {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())});
+  std::vector<std::uint32_t> indices;
+  indices.reserve(mesh.faces.size() * 3);
+  for (const auto& f : mesh.faces) {
+    for (const int corner : f) indices.push_back(static_cast<std::uint32_t>(corner));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw_output(path.string(), "cannot write: " + ec.message());
+  tinygltf::Node node;
+  node.name = name;
+  node.mesh = add_mesh(gltf, name, positions, indices, -1, TINYGLTF_MODE_TRIANGLES);
+  gltf.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  gltf.scenes.push_back(scene);
+  gltf.defaultScene = 0;
+  write_model(gltf, path);
 }
 
 }  // namespace opapack::viz

@@ -4,10 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <fmt/format.h>
 
-#include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
-#include "opapack/core/io.hpp"
 
 namespace opapack::viz {
 namespace {
@@ -35,30 +34,21 @@ std::string escape(const std::string& text) {
 }
 
 std::string number(double v) {
-  char text[32];
   const double a = std::abs(v);
   if (a >= 1e4 && a < 1e12 && v == std::round(v)) {  // step counts: 200,000 reads better than 2e+05
-    std::snprintf(text, sizeof text, "%.0f", a);
-    std::string digits = text, grouped = v < 0 ? "-" : "";
+    const std::string digits = fmt::format("{:.0f}", a);
+    std::string grouped = v < 0 ? "-" : "";
     for (std::size_t i = 0; i < digits.size(); ++i) {
       if (i > 0 && (digits.size() - i) % 3 == 0) grouped += ',';
       grouped += digits[i];
     }
     return grouped;
   }
-  if (a != 0 && (a >= 1e5 || a < 1e-3)) {
-    std::snprintf(text, sizeof text, "%.2g", v);
-  } else {
-    std::snprintf(text, sizeof text, "%.4g", v);
-  }
-  return text;
+  if (a != 0 && (a >= 1e5 || a < 1e-3)) return fmt::format("{:.2g}", v);
+  return fmt::format("{:.4g}", v);
 }
 
-std::string coordinate(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", v);
-  return text;
-}
+std::string coordinate(double v) { return fmt::format("{:.1f}", v); }
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
@@ -263,45 +253,19 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
   return svg;
 }
 
-namespace {
-
-// The trainer counts fragile objects loaded only when the fragility term is on, so a run
-// trained with lambda 0 (train.json) logs zeros that are not measurements.
-bool logs_fragile_loads(const std::filesystem::path& folder) {
-  const auto train_json = folder / "train.json";
-  if (!std::filesystem::exists(train_json)) return true;
-  const auto meta = read_json_file(train_json);
-  const auto reward = meta.find("reward");
-  return reward == meta.end() || !reward->is_object() || reward->value("lambda", 1.0) != 0.0;
-}
-
-}  // namespace
-
-std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std::filesystem::path>>& runs) {
-  const std::vector<std::pair<std::string, std::string>> metrics = {
-      {"return", "mean return (last 100 episodes)"},
-      {"compactness", "compactness (last 100 episodes)"},
-      {"avoidance_ok", "share of episodes with no avoidance penalty"},
-      {"fragile_loaded", "fragile objects loaded per episode"}};
+std::vector<Panel> training_panels(const std::vector<TrainingRun>& runs) {
+  const std::vector<std::pair<std::string, std::string>> titles = {{"return", "mean return (last 100 episodes)"},
+                                                                   {"compactness", "compactness (last 100 episodes)"},
+                                                                   {"avoidance_ok", "share of episodes with no avoidance penalty"},
+                                                                   {"fragile_loaded", "fragile objects loaded per episode"}};
   std::vector<Panel> panels;
-  for (const auto& [column, title] : metrics) panels.push_back({title, "environment steps", column, {}});
-  for (const auto& [label, folder] : runs) {
-    const CsvTable table = CsvTable::read_file((folder / "metrics.csv").string());
-    table.require_columns({"env_steps", "return", "compactness", "avoidance_ok", "fragile_loaded"});
-    const bool fragile_loads = logs_fragile_loads(folder);
-    for (std::size_t m = 0; m < metrics.size(); ++m) {
-      Series s{label, {}, {}};
-      // An empty series keeps the run's colour in the other panels.
-      if (metrics[m].first == "fragile_loaded" && !fragile_loads) {
-        panels[m].series.push_back(std::move(s));
-        continue;
-      }
-      for (const CsvRow& row : table.rows()) {
-        s.x.push_back(row.number("env_steps"));
-        s.y.push_back(row.number(metrics[m].first));
-      }
-      panels[m].series.push_back(std::move(s));
-    }
+  for (const auto& [column, title] : titles) panels.push_back({title, "environment steps", column, {}});
+  for (const auto& run : runs) {
+    panels[0].series.push_back({run.label, run.env_steps, run.episode_return});
+    panels[1].series.push_back({run.label, run.env_steps, run.compactness});
+    panels[2].series.push_back({run.label, run.env_steps, run.avoidance_ok});
+    // An empty series keeps the run's colour in the other panels.
+    panels[3].series.push_back(run.logs_fragile_loads ? Series{run.label, run.env_steps, run.fragile_loaded} : Series{run.label, {}, {}});
   }
   return panels;
 }

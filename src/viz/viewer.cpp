@@ -6,10 +6,12 @@
 #include "opapack/core/io.hpp"
 
 namespace opapack::viz {
+#if OPAPACK_HAVE_VIEWER
 namespace detail {
 extern const char* const kViewerTemplate;
 extern const char* const kViewerBundle;
 }  // namespace detail
+#endif
 
 namespace {
 
@@ -50,12 +52,13 @@ nlohmann::json mesh_json(const geometry::TriangleMesh& mesh) {
           {"indices", base64(indices.data(), indices.size() * sizeof(std::uint32_t))}};
 }
 
+#if OPAPACK_HAVE_VIEWER
 // JSON inside a <script> element: "</" would end the element early.
 std::string script_safe(std::string text) {
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) text.replace(at, 2, "<\\/");
   return text;
 }
-
+#endif
 
 }  // namespace
 
@@ -86,6 +89,9 @@ nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metr
           {"metrics", metrics}};
 }
 
+bool viewer_available() { return OPAPACK_HAVE_VIEWER != 0; }
+
+#if OPAPACK_HAVE_VIEWER
 std::string viewer_html(const nlohmann::json& scene) {
   // Cut the template at its two markers first, so text inside the scene is never taken for one.
   const std::string page = detail::kViewerTemplate;
@@ -100,6 +106,11 @@ std::string viewer_html(const nlohmann::json& scene) {
          page.substr(scene_at + scene_marker.size(), bundle_at - scene_at - scene_marker.size()) + bundle +
          page.substr(bundle_at + bundle_marker.size());
 }
+#else
+std::string viewer_html(const nlohmann::json&) {
+  throw_usage("this opapack was built with -DOPAPACK_BUILD_VIEWER=OFF and has no viewer page; write --gltf or --png instead");
+}
+#endif
 
 void write_viewer_html(const nlohmann::json& scene, const std::filesystem::path& path) {
   write_text_file_atomic(path, viewer_html(scene));

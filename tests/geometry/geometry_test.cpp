@@ -183,12 +183,6 @@ TEST(MeshIo, ReadsObjStlPlyGltfAndGlb) {
   // Round trips through our own writers.
   save_obj(load_mesh(dir / "t.stl"), dir / "back.obj");
   EXPECT_EQ(load_mesh(dir / "back.obj").faces.size(), 4u);
-  const TriangleMesh cylinder = shapes::cylinder(0.03, 0.1);
-  save_glb(cylinder, dir / "back.glb", "can");
-  const TriangleMesh reloaded = load_mesh(dir / "back.glb");
-  EXPECT_EQ(reloaded.faces.size(), cylinder.faces.size());
-  EXPECT_NEAR(surface_mass_properties(reloaded).volume_m3, surface_mass_properties(cylinder).volume_m3, 1e-9);
-  EXPECT_EQ(to_glb_bytes(cylinder, "can").size() % 4, 0u);
 }
 
 TEST(MeshIo, BadFilesGetOneLineErrors) {

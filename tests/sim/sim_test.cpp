@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <btBulletDynamicsCommon.h>
+
 #include "opapack/catalog/shapes.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
@@ -70,6 +72,13 @@ class Physics : public ::testing::TestWithParam<bool> {
     catalog.add(test::box_object("plate", {0.12, 0.12, 0.01}, plate_props));
     catalog.add(test::box_object("weight", {0.06, 0.06, 0.06}, heavy));
   }
+  // Resets `sim` and drops the 4 x 4 x 2 cm box flat at cell (8, 8) of the empty container.
+  packing::StepOutcome drop_box(const PackingModel& model, PackingState& state, BulletSimulator& sim) {
+    sim.reset(model, state);
+    const int o = axis_aligned(model, 0, 4, 4);
+    if (o < 0) throw std::logic_error("the box has no 4 x 4 footprint");
+    return sim.place(model, state, at(model, state, 0, o, 8, 8));
+  }
   catalog::Catalog catalog;
 };
 
@@ -77,15 +86,26 @@ TEST_P(Physics, ABoxDroppedOnTheFloorRestsAtTheAnalyticHeight) {
   const PackingModel model(catalog, ContainerConfig{0.2, 0.2, 0.2, 0.01});
   PackingState state(model, {});
   BulletSimulator sim(config());
-  sim.reset(model, state);
-  const int o = axis_aligned(model, 0, 4, 4);
-  ASSERT_GE(o, 0);
-  const auto outcome = sim.place(model, state, at(model, state, 0, o, 8, 8));
+  const auto outcome = drop_box(model, state, sim);
   EXPECT_EQ(outcome.fallen, 0);
   EXPECT_EQ(outcome.moved, 0);
   EXPECT_NEAR(lowest_point(catalog.objects()[0], state.placed()[0].pose), 0.0, 1e-3);
   EXPECT_NEAR(state.placed()[0].pose.translation().x(), packing::placement_pose(model, state.placed()[0].placement).translation().x(), 1e-3);
   EXPECT_LT(sim.last_settle_steps(), 1200);
+}
+
+// Bullet keeps its sleep time in a process-wide global (2 s); opapack's worlds apply their own
+// 0.1 s and leave the global to the other Bullet users of the process.
+TEST_P(Physics, LeavesBulletsProcessWideSleepTimeAlone) {
+  const btScalar before = gDeactivationTime;
+  const PackingModel model(catalog, ContainerConfig{0.2, 0.2, 0.2, 0.01});
+  PackingState state(model, {});
+  BulletSimulator sim(config());
+  drop_box(model, state, sim);
+  EXPECT_EQ(gDeactivationTime, before);
+  EXPECT_EQ(before, btScalar(2.0));
+  // The box still fell asleep or froze well before Bullet's 2 s default would have let it.
+  EXPECT_LT(sim.last_settle_steps(), 240);
 }
 
 TEST_P(Physics, ABoxOnABoxStaysAndTheMapsMatchTheCore) {

@@ -31,6 +31,7 @@ std::string headless(const std::string& browser) {
 }
 
 TEST(Browser, ViewerPageRendersAPackingWithoutErrors) {
+  if (!viewer_available()) GTEST_SKIP() << "built with -DOPAPACK_BUILD_VIEWER=OFF";
   const std::string browser = chromium();
   if (browser.empty()) GTEST_SKIP() << "Chromium is not installed (scripts/install_deps.sh --browser installs it)";
   // Forty catalog objects packed by hm: meshes of every kind, close avoidance pairs likely.

@@ -6,7 +6,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "knife_and_towel.hpp"
+#include "opapack/catalog/shapes.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/geometry/mass.hpp"
+#include "opapack/geometry/mesh_io.hpp"
 #include "opapack/viz/gltf.hpp"
 #include "opapack/viz/render.hpp"
 
@@ -99,6 +102,24 @@ TEST(Scene, SeveralBoxesStandSideBySide) {
   write_png(two, dir / "two.png");
   const cv::Mat image = cv::imread((dir / "two.png").string());
   ASSERT_FALSE(image.empty());
+}
+
+TEST(Gltf, OneMeshRoundTripsInItsOwnFrame) {
+  test::TempDir dir;
+  const geometry::TriangleMesh cylinder = catalog::shapes::cylinder(0.03, 0.1);
+  write_mesh_glb(cylinder, dir / "can.glb", "can");
+  const geometry::TriangleMesh reloaded = geometry::load_mesh(dir / "can.glb");
+  EXPECT_EQ(reloaded.faces.size(), cylinder.faces.size());
+  EXPECT_NEAR(geometry::surface_mass_properties(reloaded).volume_m3, geometry::surface_mass_properties(cylinder).volume_m3, 1e-9);
+  EXPECT_NEAR((reloaded.bounds().max - cylinder.bounds().max).norm(), 0.0, 1e-6);  // not rotated to y-up
+  tinygltf::Model model;
+  tinygltf::TinyGLTF reader;
+  std::string error, warning;
+  ASSERT_TRUE(reader.LoadBinaryFromFile(&model, &error, &warning, (dir / "can.glb").string())) << error;
+  ASSERT_EQ(model.nodes.size(), 1u);
+  EXPECT_EQ(model.nodes[0].name, "can");
+  EXPECT_EQ(model.meshes.at(0).name, "can");
+  EXPECT_THROW(write_mesh_glb(cylinder, dir / "missing" / "x" / "can.glb", "can"), Error);
 }
 
 TEST(Gltf, UnwritablePathIsAnOutputErrorNamingIt) {

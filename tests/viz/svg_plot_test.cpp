@@ -97,30 +97,23 @@ TEST(SvgPlot, RejectsMismatchedSeries) {
   EXPECT_THROW(svg_panels({}, 0, "t"), Error);
 }
 
-TEST(SvgPlot, TrainingPanelsReadMetricsFiles) {
-  test::TempDir dir;
-  test::write_file(dir / "metrics.csv",
-                   "elapsed_s,env_steps,learn_steps,episodes,epsilon,return,compactness,avoidance_ok,fragile_loaded,loss,q_mean,"
-                   "env_steps_per_s,learn_steps_per_s\n1,100,0,3,1,0.5,0.3,0.1,2,0,0,10,0\n2,200,5,6,0.9,0.7,0.35,0.2,1.5,0.1,0.2,10,1\n");
-  const auto panels = training_panels({{"opa", dir.path()}});
+TEST(SvgPlot, TrainingPanelsPlotEachRunsCurves) {
+  const TrainingRun opa{"opa", {100, 200}, {0.5, 0.7}, {0.3, 0.35}, {0.1, 0.2}, {2, 1.5}, true};
+  const auto panels = training_panels({opa});
   ASSERT_EQ(panels.size(), 4u);
   EXPECT_EQ(panels[1].series.at(0).y, (std::vector<double>{0.3, 0.35}));
   EXPECT_EQ(panels[0].series.at(0).x, (std::vector<double>{100, 200}));
-  EXPECT_EQ(panels[3].series.size(), 1u);
-  // A run trained without the fragility term logs no fragile loads: its zeros are not plotted.
-  test::write_file(dir / "train.json", R"({"method": "irbpp", "reward": {"theta": 10, "lambda": 0, "beta": 0}})");
-  const auto geometry_only = training_panels({{"irbpp", dir.path()}});
-  EXPECT_EQ(geometry_only[0].series.size(), 1u);
-  ASSERT_EQ(geometry_only[3].series.size(), 1u);
-  EXPECT_TRUE(geometry_only[3].series[0].y.empty());
-  EXPECT_EQ(count(svg_panels(geometry_only, 2, "t"), "<polyline"), 3);  // nothing drawn for the empty one
-  test::write_file(dir / "metrics.csv", "elapsed_s,env_steps\n1,100\n");
-  try {
-    training_panels({{"opa", dir.path()}});
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("return"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(panels[3].series.at(0).y, (std::vector<double>{2, 1.5}));
+  // A run trained without the fragility term logs no fragile loads: its zeros are not plotted,
+  // but the empty series keeps the run's colour in line with the other panels.
+  TrainingRun irbpp = opa;
+  irbpp.label = "irbpp";
+  irbpp.logs_fragile_loads = false;
+  const auto both = training_panels({opa, irbpp});
+  ASSERT_EQ(both[3].series.size(), 2u);
+  EXPECT_TRUE(both[3].series[1].y.empty());
+  EXPECT_EQ(both[3].series[1].name, "irbpp");
+  EXPECT_EQ(count(svg_panels(training_panels({irbpp}), 2, "t"), "<polyline"), 3);  // nothing drawn for the empty one
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ TEST(Viewer, SceneHoldsObjectsMeshesLoadsAndTheCloseAvoidancePairs) {
 }
 
 TEST(Viewer, PageInlinesTheSceneAndThreeJsAndNeedsNoNetwork) {
+  if (!viewer_available()) GTEST_SKIP() << "built with -DOPAPACK_BUILD_VIEWER=OFF";
   KnifeAndTowel s;
   const auto scene = viewer_scene(packed_scene(*s.model, s.episode(), {}), {{"compactness", 0.1}}, "hm", "a title");
   const std::string page = viewer_html(scene);

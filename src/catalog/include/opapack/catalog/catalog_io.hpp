@@ -18,6 +18,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "opapack/catalog/catalog.hpp"
 
 namespace opapack::catalog {
@@ -44,5 +46,13 @@ Catalog import_ycb(const std::filesystem::path& folder, const std::filesystem::p
 
 /// The YCB property file kept in the project (data/ycb_properties.csv).
 std::filesystem::path default_ycb_properties();
+
+/// One object as `catalog list --json` shows it: id, name, category, subset, properties,
+/// volume_m3, weight_kg and extent_m [x, y, z] (of the mesh's bounding box, object frame).
+nlohmann::json object_summary_json(const CatalogObject& object);
+/// The summary plus what `catalog show` adds: source, triangles, watertight, mass_method,
+/// center_of_mass_m (object frame), convex_parts, decomposition, stable_poses [{probability,
+/// hull_facet}], warnings and, when weighed, measured_mass_kg.
+nlohmann::json object_detail_json(const CatalogObject& object);
 
 }  // namespace opapack::catalog

@@ -26,8 +26,14 @@ enum class Decomposition {
 const char* to_string(Decomposition d);
 std::optional<Decomposition> decomposition_from_string(const std::string& s);
 
-/// The four subsets named by the paper plus `ycb` for imported real scans.
+/// Every subset name, kept here only: the three the paper names (the first kPaperSubsetCount;
+/// "all" is their union), then `ycb` for imported real scans.
 inline constexpr const char* kSubsets[] = {"kitchen", "hardware_stationery", "daily_necessities", "ycb"};
+inline constexpr std::size_t kPaperSubsetCount = 3;
+/// The paper's subsets, in kSubsets order.
+std::vector<std::string> paper_subsets();
+/// Whether `subset` is one of the paper's (a member of "all").
+bool is_paper_subset(const std::string& subset);
 
 /// Resting poses kept per object; orientations use the 4 most probable distinct ones.
 inline constexpr int kCandidatePoses = 12;

@@ -22,10 +22,6 @@ void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path);
 /// The OBJ text save_obj() writes.
 std::string to_obj_text(const TriangleMesh& mesh);
 
-/// Writes a binary glTF 2.0 file (one mesh, float32 positions in metres, uint32 indices),
-/// atomically. `name` becomes the mesh and node name. @throws Error(kOutput).
-void save_glb(const TriangleMesh& mesh, const std::filesystem::path& path, const std::string& name = "object");
-/// The GLB bytes save_glb() writes.
-std::string to_glb_bytes(const TriangleMesh& mesh, const std::string& name);
+// Binary glTF is written by one writer, tinygltf's, in viz (viz::write_mesh_glb).
 
 }  // namespace opapack::geometry

@@ -23,7 +23,9 @@ struct MetricsConfig {
   double contact_tolerance_m = 0.001;  ///< a bottom within this of a top is in contact
 };
 
-/// An object's bottom and top surfaces on the container grid, container frame, metres.
+/// An object's bottom and top surfaces on the container grid, container frame, metres: a view of
+/// maps owned elsewhere (an orientation's planned maps, or a simulator's geometry::GridMaps),
+/// placed at a cell offset and a height.
 struct GridFootprint {
   int x = 0, y = 0, nx = 0, ny = 0;  ///< covered cells [x, x+nx) x [y, y+ny)
   float z = 0;                       ///< offset added to the maps below
@@ -148,9 +150,13 @@ struct SequenceMetrics {
   std::vector<BoxMetrics> boxes;
 };
 
-/// Grid footprints of the placed objects where they are: each object's settled maps when a
-/// simulator recorded them (PlacedObject::settled_maps), else its planned maps at its placement.
-/// Objects that fell out get an empty footprint. The footprints point into `placed` and `model`.
+/// Where a placed object is on the grid: its settled maps when a simulator recorded them
+/// (PlacedObject::settled_maps), else its planned maps at its placement; the whole footprint,
+/// fallen out or not. It points into `placed` and `model`.
+GridFootprint footprint_of(const PackingModel& model, const PlacedObject& placed);
+
+/// footprint_of every placed object, in order, with an empty footprint (nx = ny = 0) for the
+/// objects that fell out.
 std::vector<GridFootprint> scene_footprints(const PackingModel& model, const std::vector<PlacedObject>& placed);
 
 SequenceMetrics compute_metrics(const PackingModel& model, const EpisodeResult& episode, const MetricsConfig& config = {});

@@ -35,6 +35,11 @@ struct BulletConfig {
   int max_steps = 480;            ///< at most 2 s per placement
   double moved_threshold_m = 0.02;  ///< a settled object this far from its planned position has moved
   double margin_m = 0.0002;       ///< Bullet collision margin of every shape (it pads the shapes)
+  /// Bullet puts a body to sleep after this long below its rest thresholds. Bullet keeps it in a
+  /// process-wide global (gDeactivationTime, 2 s by default); each opapack world applies its own,
+  /// so that other Bullet users in the process keep theirs. 0.1 s: settled objects sleep as soon
+  /// as they count as at rest, so stepping a full container stays cheap.
+  double sleep_after_s = 0.1;
   /// An object at rest for rest_steps consecutive steps becomes static, during a settle as soon
   /// as it is (while others still move) and at its end, and one wakes when an object moving faster
   /// than wake_speed_m_s (at the contact point) comes within touch_m of it. Off: every object

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "opapack/geometry/mesh.hpp"
 #include "opapack/viz/scene.hpp"
 
 namespace opapack::viz {
@@ -23,5 +24,11 @@ namespace opapack::viz {
 /// @throws Error(kOutput) naming the file when it cannot be written.
 void write_glb(const PackedScene& scene, const std::string& method, const nlohmann::json& metrics,
                const std::filesystem::path& path);
+
+/// Writes one mesh (metres) as a .glb file, atomically: one node `name` with a triangle mesh in
+/// the mesh's own frame, not rotated to y-up, so that reading it back gives the same
+/// coordinates (`catalog export --format glb`).
+/// @throws Error(kOutput) naming the file when it cannot be written.
+void write_mesh_glb(const geometry::TriangleMesh& mesh, const std::filesystem::path& path, const std::string& name);
 
 }  // namespace opapack::viz

@@ -47,11 +47,17 @@ std::string svg_bar_panels(const std::vector<BarPanel>& panels, int columns, con
 /// cannot be written; Error(kInternal) when the SVG does not parse.
 void write_svg_as_png(const std::string& svg, const std::filesystem::path& path, double scale = 2.0);
 
-/// Training curves of runs (label, folder with metrics.csv; docs/learning.md) against
-/// environment steps: return, compactness, avoidance ok and fragile objects loaded per episode
-/// (an empty series for a run whose train.json has lambda 0: its trainer does not count them).
-/// @throws Error(kInput) naming the file for a missing file or column, or a train.json that is
-/// not JSON.
-std::vector<Panel> training_panels(const std::vector<std::pair<std::string, std::filesystem::path>>& runs);
+/// One training run's curves, one value per logged row (learning/training_log.hpp reads them).
+struct TrainingRun {
+  std::string label;
+  std::vector<double> env_steps, episode_return, compactness, avoidance_ok, fragile_loaded;  ///< same length
+  /// False for a run trained without the fragility term (lambda 0), which logs zeros that are
+  /// not measurements: its fragile_loaded series is left empty.
+  bool logs_fragile_loads = true;
+};
+
+/// Training curves against environment steps, one series per run: return, compactness,
+/// avoidance ok and fragile objects loaded per episode (four panels, in that order).
+std::vector<Panel> training_panels(const std::vector<TrainingRun>& runs);
 
 }  // namespace opapack::viz

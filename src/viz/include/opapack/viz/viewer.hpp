@@ -27,10 +27,16 @@ namespace opapack::viz {
 nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metrics, const std::string& method,
                             const std::string& title);
 
+/// Whether this build has the viewer page: false when opapack was configured with
+/// -DOPAPACK_BUILD_VIEWER=OFF (no npm at build time), which leaves the page's script out.
+bool viewer_available();
+
 /// The page: the viewer template with `scene` and the bundled script inlined.
+/// @throws Error(kUsage) when !viewer_available().
 std::string viewer_html(const nlohmann::json& scene);
 
 /// Writes viewer_html(scene) atomically.
+/// @throws Error(kUsage) when !viewer_available().
 /// @throws Error(kOutput) naming the file when it cannot be written.
 void write_viewer_html(const nlohmann::json& scene, const std::filesystem::path& path);
 
