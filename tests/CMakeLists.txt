@@ -65,6 +65,9 @@ if(OPAPACK_INSTALL AND TARGET opapack)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Install.ConsumerBuildsWithFindPackageAndTheInstalledCliPacks PROPERTIES TIMEOUT 900)
 endif()
+add_test(NAME Install.EveryOptionCombinationConfigures
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/configure_every_combination.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.EveryOptionCombinationConfigures PROPERTIES TIMEOUT 600)
 add_test(NAME Install.EmbedsWithAddSubdirectory
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/embed_with_add_subdirectory.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.EmbedsWithAddSubdirectory PROPERTIES TIMEOUT 900)
