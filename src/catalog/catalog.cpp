@@ -1,6 +1,7 @@
 #include "opapack/catalog/catalog.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 
 #include "opapack/catalog/catalog_io.hpp"
@@ -9,7 +10,15 @@
 namespace opapack::catalog {
 
 void Catalog::add(CatalogObject object) {
+  check_object_id(object.id, object.source);
   if (by_id_.count(object.id) != 0) throw_input(object.source, "object id '" + object.id + "' appears twice in the catalog");
+  // Ids name mesh folders: two that differ only in case would share one on some file systems.
+  std::string folded = object.id;
+  std::transform(folded.begin(), folded.end(), folded.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (const auto it = by_folded_id_.find(folded); it != by_folded_id_.end()) {
+    throw_input(object.source, "object id '" + object.id + "' differs only in case from '" + objects_[it->second].id + "'");
+  }
+  by_folded_id_.emplace(folded, objects_.size());
   by_id_.emplace(object.id, objects_.size());
   objects_.push_back(std::move(object));
 }
@@ -56,6 +65,24 @@ std::filesystem::path data_home() {
     return std::filesystem::path(home) / ".local" / "share" / "opapack";
   }
   return std::filesystem::current_path() / ".opapack";
+}
+
+void check_import_ids(const Catalog& imported, const std::filesystem::path& destination) {
+  const auto refuse_clash = [&](const Catalog& existing, const std::string& name) {
+    for (const auto& o : imported.objects()) {
+      if (existing.find(o.id) != nullptr) {
+        throw_input(o.source, "object id '" + o.id + "' is already taken by " + name + "; give the import other ids");
+      }
+    }
+  };
+  refuse_clash(builtin_catalog(), "a built-in object");
+  const auto folder = data_home() / "catalogs";
+  std::error_code ec;
+  if (!std::filesystem::equivalent(std::filesystem::absolute(destination).parent_path(), folder, ec)) return;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    if (entry.path().extension() != ".json" || std::filesystem::equivalent(entry.path(), destination, ec)) continue;
+    refuse_clash(load_catalog_file(entry.path()), "the imported catalog " + entry.path().string());
+  }
 }
 
 Catalog load_default_catalog(const std::vector<std::filesystem::path>& extra) {

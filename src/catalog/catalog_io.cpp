@@ -1,5 +1,6 @@
 #include "opapack/catalog/catalog_io.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <sstream>
@@ -33,8 +34,12 @@ properties::Properties properties_from_json(const json& j, const std::string& so
     throw_input(source, "field '" + path + ".density_level' value " + level.dump() + " is not an integer in 0..5");
   }
   p.density_level = level.get<int>();
-  p.outer_material = j.value("outer_material", "");
-  p.inner_material = j.value("inner_material", "");
+  for (const auto& [key, material] : {std::pair{"outer_material", &p.outer_material}, std::pair{"inner_material", &p.inner_material}}) {
+    const auto it = j.find(key);
+    if (it == j.end() || it->is_null()) continue;
+    if (!it->is_string()) throw_input(source, "field '" + path + "." + key + "' value " + it->dump() + " is not a material name");
+    *material = it->get<std::string>();
+  }
   properties::validate(p, source + " (" + path + ")");
   return p;
 }
@@ -70,7 +75,9 @@ Catalog load_catalog_file(const fs::path& path) {
   throw_input(path.string(), "unknown catalog format '" + extension + "' (use .json or .csv)");
 }
 
-Catalog load_catalog_json(const fs::path& path) {
+namespace {
+
+Catalog parse_catalog_json(const fs::path& path) {
   const std::string source = path.string();
   const json root = read_json_file(path);
   if (!root.is_object() || root.value("format", "") != "opapack-catalog") {
@@ -85,6 +92,7 @@ Catalog load_catalog_json(const fs::path& path) {
     const json& j = objects[i];
     CatalogObject object;
     object.id = text_field(j, "id", source, where);
+    check_object_id(object.id, source + " (" + where + ".id)");
     object.name = text_field(j, "name", source, where);
     object.category = text_field(j, "category", source, where);
     object.subset = text_field(j, "subset", source, where);
@@ -101,7 +109,7 @@ Catalog load_catalog_json(const fs::path& path) {
       }
       object.decomposition = Decomposition::kProvided;
       if (j.contains("decomposition")) {
-        const auto d = decomposition_from_string(j["decomposition"].get<std::string>());
+        const auto d = j["decomposition"].is_string() ? decomposition_from_string(j["decomposition"].get<std::string>()) : std::nullopt;
         if (!d) throw_input(source, "field '" + where + ".decomposition' value " + j["decomposition"].dump() + " is unknown");
         object.decomposition = *d;
       }
@@ -118,6 +126,12 @@ Catalog load_catalog_json(const fs::path& path) {
   return catalog;
 }
 
+}  // namespace
+
+Catalog load_catalog_json(const fs::path& path) {
+  return json_input_errors(path.string(), [&] { return parse_catalog_json(path); });
+}
+
 Catalog load_catalog_csv(const fs::path& path) { return import_folder(path.parent_path(), path); }
 
 Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_csv) {
@@ -129,6 +143,7 @@ Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_cs
   for (const CsvRow& row : table.rows()) {
     CatalogObject object;
     object.id = row.required("id");
+    check_object_id(object.id, row.where() + ": column 'id'");
     object.name = row.required("name");
     object.category = row.required("category");
     object.subset = row.required("subset");
@@ -155,9 +170,32 @@ Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_cs
   return catalog;
 }
 
+namespace {
+
+// The mesh folders an existing catalog file uses (first components of its mesh paths), when it
+// parses; nothing otherwise.
+std::vector<fs::path> mesh_folders_of(const fs::path& catalog_file) {
+  std::vector<fs::path> folders;
+  try {
+    const json j = read_json_file(catalog_file);
+    for (const auto& o : j.at("objects")) {
+      const fs::path first = *fs::path(o.at("mesh").get<std::string>()).begin();
+      if (std::find(folders.begin(), folders.end(), first) == folders.end()) folders.push_back(first);
+    }
+  } catch (const std::exception&) {
+    folders.clear();  // not ours to clean up
+  }
+  return folders;
+}
+
+}  // namespace
+
 void save_catalog_json(const Catalog& catalog, const fs::path& path) {
   const fs::path folder = path.parent_path();
-  const std::string mesh_dir = path.stem().string() + "_meshes";
+  const std::string stem = path.stem().string() + "_meshes";
+  std::string mesh_dir = stem;
+  for (int generation = 2; fs::exists(folder / mesh_dir); ++generation) mesh_dir = stem + "_" + std::to_string(generation);
+  const std::vector<fs::path> replaced = fs::exists(path) ? mesh_folders_of(path) : std::vector<fs::path>{};
   json objects = json::array();
   for (const auto& o : catalog.objects()) {
     const fs::path relative = fs::path(mesh_dir) / o.id;
@@ -176,6 +214,14 @@ void save_catalog_json(const Catalog& catalog, const fs::path& path) {
     objects.push_back(entry);
   }
   write_json_file(path, {{"format", "opapack-catalog"}, {"version", 1}, {"objects", objects}});
+  // The old catalog's meshes, now unused; only folders named after this catalog are removed.
+  for (const auto& old : replaced) {
+    const std::string name = old.string();
+    if (name != mesh_dir && name.rfind(stem, 0) == 0 && name.find('/') == std::string::npos) {
+      std::error_code ec;
+      fs::remove_all(folder / old, ec);
+    }
+  }
 }
 
 fs::path default_ycb_properties() { return data_dir() / "ycb_properties.csv"; }
@@ -183,39 +229,42 @@ fs::path default_ycb_properties() { return data_dir() / "ycb_properties.csv"; }
 Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
   if (!fs::is_directory(folder)) throw_input(folder.string(), "YCB folder does not exist");
   const fs::path index_file = folder / "index.json";
-  const json index = read_json_file(index_file);
-  if (!index.is_array()) throw_input(index_file.string(), "expected a list of objects");
-  const CsvTable table = CsvTable::read_file(properties_csv.string());
-  std::vector<std::string> required = {"id", "name", "category"};
-  for (const auto& c : properties::csv_columns()) required.push_back(c);
-  table.require_columns(required);
-  std::map<std::string, const CsvRow*> labels;
-  for (const auto& row : table.rows()) labels[row.required("id")] = &row;
+  return json_input_errors(index_file.string(), [&] {
+    const json index = read_json_file(index_file);
+    if (!index.is_array()) throw_input(index_file.string(), "expected a list of objects");
+    const CsvTable table = CsvTable::read_file(properties_csv.string());
+    std::vector<std::string> required = {"id", "name", "category"};
+    for (const auto& c : properties::csv_columns()) required.push_back(c);
+    table.require_columns(required);
+    std::map<std::string, const CsvRow*> labels;
+    for (const auto& row : table.rows()) labels[row.required("id")] = &row;
 
-  Catalog catalog;
-  for (std::size_t i = 0; i < index.size(); ++i) {
-    const std::string where = "[" + std::to_string(i) + "]";
-    const std::string id = text_field(index[i], "name", index_file.string(), where);
-    const auto label = labels.find(id);
-    if (label == labels.end()) throw_input(properties_csv.string(), "no row for YCB object '" + id + "'");
-    const CsvRow& row = *label->second;
-    CatalogObject object;
-    object.id = "ycb_" + id;
-    object.name = row.required("name");
-    object.category = row.required("category");
-    object.subset = "ycb";
-    object.properties = properties::from_csv_row(row, false);
-    const fs::path mesh_file = folder / id / "mesh.obj";
-    object.source = mesh_file.string();
-    object.mesh = geometry::load_mesh(mesh_file);
-    const int hulls = index[i].value("num_hulls", 0);
-    for (int k = 0; k < hulls; ++k) object.convex_parts.push_back(load_convex_part(folder / id / ("hull_" + std::to_string(k) + ".obj")));
-    object.decomposition = object.convex_parts.empty() ? Decomposition::kSingleHull : Decomposition::kProvided;
-    if (index[i].contains("mass_kg") && index[i]["mass_kg"].is_number()) object.measured_mass_kg = index[i]["mass_kg"].get<double>();
-    finalize_object(object);
-    catalog.add(std::move(object));
-  }
-  return catalog;
+    Catalog catalog;
+    for (std::size_t i = 0; i < index.size(); ++i) {
+      const std::string where = "[" + std::to_string(i) + "]";
+      const std::string id = text_field(index[i], "name", index_file.string(), where);
+      const auto label = labels.find(id);
+      if (label == labels.end()) throw_input(properties_csv.string(), "no row for YCB object '" + id + "'");
+      const CsvRow& row = *label->second;
+      CatalogObject object;
+      object.id = "ycb_" + id;
+      check_object_id(object.id, index_file.string() + " (" + where + ".name)");
+      object.name = row.required("name");
+      object.category = row.required("category");
+      object.subset = "ycb";
+      object.properties = properties::from_csv_row(row, false);
+      const fs::path mesh_file = folder / id / "mesh.obj";
+      object.source = mesh_file.string();
+      object.mesh = geometry::load_mesh(mesh_file);
+      const int hulls = index[i].value("num_hulls", 0);
+      for (int k = 0; k < hulls; ++k) object.convex_parts.push_back(load_convex_part(folder / id / ("hull_" + std::to_string(k) + ".obj")));
+      object.decomposition = object.convex_parts.empty() ? Decomposition::kSingleHull : Decomposition::kProvided;
+      if (index[i].contains("mass_kg") && index[i]["mass_kg"].is_number()) object.measured_mass_kg = index[i]["mass_kg"].get<double>();
+      finalize_object(object);
+      catalog.add(std::move(object));
+    }
+    return catalog;
+  });
 }
 
 nlohmann::json object_summary_json(const CatalogObject& o) {

@@ -6,6 +6,19 @@
 
 namespace opapack::catalog {
 
+void check_object_id(const std::string& id, const std::string& where) {
+  const auto fail = [&](const std::string& why) { throw_input(where, "object id '" + id + "' " + why); };
+  if (id.empty()) fail("is empty");
+  if (id.size() > kMaxIdLength) fail("is longer than " + std::to_string(kMaxIdLength) + " characters");
+  const auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  if (!alnum(id.front())) fail("must start with a letter or a digit");
+  for (const char c : id) {
+    if (!alnum(c) && c != '_' && c != '-' && c != '.') {
+      fail("holds '" + std::string(1, c) + "'; ids may hold only letters, digits, '_', '-' and '.'");
+    }
+  }
+}
+
 std::vector<std::string> paper_subsets() { return {std::begin(kSubsets), std::begin(kSubsets) + kPaperSubsetCount}; }
 
 bool is_paper_subset(const std::string& subset) {

@@ -1,6 +1,5 @@
 #include "opapack/catalog/orientation_cache.hpp"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -162,17 +161,11 @@ void save(const std::filesystem::path& file, double cell_m,
     w.pod(static_cast<std::uint32_t>(list.size()));
     for (const auto& o : list) write_orientation(w, o);
   }
-  std::error_code ec;
-  std::filesystem::create_directories(file.parent_path(), ec);
-  const auto temporary = file.string() + ".tmp." + std::to_string(static_cast<long>(getpid()));
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return;
-    out << kMagic << w.data();
-    if (!out.flush()) return;
+  try {
+    write_text_file_atomic(file, std::string(kMagic) + w.data());
+  } catch (const Error&) {
+    // The cache only saves time: a run that cannot write it computes the maps again next time.
   }
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) std::filesystem::remove(temporary, ec);
 }
 
 }  // namespace

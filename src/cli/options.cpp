@@ -1,5 +1,8 @@
 #include "options.hpp"
 
+#include <charconv>
+#include <cstdint>
+#include <limits>
 #include <system_error>
 
 #include "opapack/catalog/catalog_io.hpp"
@@ -22,6 +25,19 @@ std::string centimetres_to_metres(const std::string& cm) {
   return std::to_string(value / 100.0);
 }
 
+CLI::Validator whole_number() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+          return "'" + text + "' is not a whole number in 0.." + std::to_string(std::numeric_limits<std::uint64_t>::max());
+        }
+        return "";
+      },
+      "UINT", "whole number");
+}
+
 void add_catalog_option(CLI::App& app, CommonOptions& common) {
   app.add_option("--catalog", common.catalogs, "Extra catalog file (.json or .csv); repeatable");
 }
@@ -33,8 +49,8 @@ void add_container_options(CLI::App& app, CommonOptions& common) {
 }
 
 void add_sequence_options(CLI::App& app, std::size_t& sequence_length, std::size_t* buffer) {
-  app.add_option("--sequence-length", sequence_length, "Objects per sequence")->capture_default_str();
-  if (buffer != nullptr) app.add_option("--buffer", *buffer, "Objects visible at once (k)")->capture_default_str();
+  app.add_option("--sequence-length", sequence_length, "Objects per sequence")->check(whole_number())->capture_default_str();
+  if (buffer != nullptr) app.add_option("--buffer", *buffer, "Objects visible at once (k)")->check(whole_number())->capture_default_str();
 }
 
 void add_physics_parameter_options(CLI::App& app, eval::PhysicsParameters& physics) {
@@ -103,7 +119,7 @@ void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run)
   add_safety_options(app, run);
   app.add_option("--subset", run.subset, "kitchen, hardware_stationery, daily_necessities, all, or ycb once imported")
       ->capture_default_str();
-  app.add_option("--seed", run.seed, "Seed of the sequence generator")->capture_default_str();
+  app.add_option("--seed", run.seed, "Seed of the sequence generator")->check(whole_number())->capture_default_str();
   add_sequence_options(app, run.sequence_length, &run.episode.buffer_size);
   app.add_option("--physics", run.physics, "Physics mode: none or bullet")->capture_default_str();
   add_physics_parameter_options(app, run.physics_parameters);

@@ -25,6 +25,10 @@ struct CommonOptions {
 /// CLI11 transform: options are given in cm, the configs hold metres.
 std::string centimetres_to_metres(const std::string& cm);
 
+/// CLI11 check for counts, seeds and sizes: digits only, and within 0..2^64-1. CLI11 itself
+/// reads "-1" into an unsigned option as 2^64-1 and clamps a value past it.
+CLI::Validator whole_number();
+
 /// --catalog (repeatable).
 void add_catalog_option(CLI::App& app, CommonOptions& common);
 /// --container-cm W,L,H and --cell-cm.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "opapack/core/error.hpp"
 
@@ -152,7 +153,9 @@ CsvTable CsvTable::read_file(const std::string& path) {
 CsvTable CsvTable::parse(const std::string& text, const std::string& source) {
   auto layout = std::make_shared<CsvLayout>();
   layout->source = source;
-  auto records = split_records(text, source);
+  // Spreadsheets save UTF-8 with a byte-order mark, which would become part of the first name.
+  const std::string_view bom = "\xEF\xBB\xBF";
+  auto records = split_records(text.compare(0, bom.size(), bom) == 0 ? text.substr(bom.size()) : text, source);
   if (records.empty()) throw_input(source, "empty CSV file (no header line)");
   for (const auto& name : records.front().first) layout->header.push_back(trim(name));
   for (std::size_t i = 0; i < layout->header.size(); ++i) {

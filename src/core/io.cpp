@@ -1,9 +1,12 @@
 #include "opapack/core/io.hpp"
 
+#include <atomic>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "opapack/core/error.hpp"
 
@@ -27,30 +30,92 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
   }
 }
 
-void write_text_file_atomic(const std::filesystem::path& path, const std::string& content) {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Follows a chain of symbolic links to the file it ends at (which may not exist yet).
+fs::path resolve_links(const fs::path& path) {
+  fs::path target = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(target, ec))) return target;
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec) throw_output(path.string(), "cannot read the symbolic link: " + ec.message());
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+  throw_output(path.string(), "too many levels of symbolic links");
+}
+
+// A name beside `target` that no other call, thread or process uses.
+fs::path temporary_beside(const fs::path& target) {
+  static std::atomic<unsigned long> counter{0};
+  return target.parent_path() /
+         fmt::format(".{}.tmp-{}-{}{}", target.stem().string(), static_cast<long>(getpid()), counter++, target.extension().string());
+}
+
+void copy_into(const fs::path& from, const fs::path& to, const fs::path& named) {
+  std::ifstream in(from, std::ios::binary);
+  std::ofstream out(to, std::ios::binary);
+  if (!in || !out) throw_output(named.string(), "cannot open for writing");
+  out << in.rdbuf();
+  out.flush();
+  if (!out) throw_output(named.string(), "write failed");
+}
+
+}  // namespace
+
+void write_file_atomic(const fs::path& path, const std::function<void(const fs::path& temporary)>& write) {
+  const fs::path target = resolve_links(path);
   std::error_code ec;
-  if (path.has_parent_path()) {
-    std::filesystem::create_directories(path.parent_path(), ec);
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::is_directory(status)) throw_output(path.string(), "is a folder, not a file");
+  const bool special = fs::exists(status) && !fs::is_regular_file(status);
+  if (!special && target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
     if (ec) throw_output(path.string(), "cannot create folder: " + ec.message());
   }
-  if (std::filesystem::is_directory(path)) throw_output(path.string(), "is a folder, not a file");
-  const std::filesystem::path temporary =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(getpid()));
-  {
+  // A special file is written into, through a temporary file elsewhere: replacing a device or a
+  // FIFO with a regular file would break whatever reads it.
+  const fs::path temporary = special ? temporary_beside(fs::temp_directory_path() / target.filename()) : temporary_beside(target);
+  const auto discard = [&] { fs::remove(temporary, ec); };
+  try {
+    write(temporary);
+  } catch (...) {
+    discard();
+    throw;
+  }
+  if (!fs::is_regular_file(temporary, ec)) {
+    discard();
+    throw_output(path.string(), "cannot write the file");
+  }
+  if (special) {
+    try {
+      copy_into(temporary, target, path);
+    } catch (...) {
+      discard();
+      throw;
+    }
+    discard();
+    return;
+  }
+  if (fs::exists(status)) fs::permissions(temporary, status.permissions(), ec);
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    const std::string reason = ec.message();
+    discard();
+    throw_output(path.string(), "cannot replace the file: " + reason);
+  }
+}
+
+void write_text_file_atomic(const fs::path& path, const std::string& content) {
+  write_file_atomic(path, [&](const fs::path& temporary) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw_output(path.string(), "cannot open for writing");
     out << content;
     out.flush();
-    if (!out) {
-      std::filesystem::remove(temporary, ec);
-      throw_output(path.string(), "write failed");
-    }
-  }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    throw_output(path.string(), "cannot replace file");
-  }
+    if (!out) throw_output(path.string(), "write failed");
+  });
 }
 
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& value) {

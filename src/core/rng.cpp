@@ -16,9 +16,10 @@ std::uint64_t Rng::uniform_index(std::uint64_t n) {
 
 std::int64_t Rng::uniform_int(std::int64_t lo, std::int64_t hi) {
   if (lo > hi) throw_internal("Rng::uniform_int called with lo > hi");
-  const auto span = static_cast<std::uint64_t>(hi - lo) + 1;
-  if (span == 0) return static_cast<std::int64_t>(next_u64());  // the full 64-bit range
-  return lo + static_cast<std::int64_t>(uniform_index(span));
+  // In unsigned arithmetic, where wrapping is defined: hi - lo overflows int64 for wide ranges.
+  const std::uint64_t span = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo) + 1;
+  const std::uint64_t offset = span == 0 ? next_u64() : uniform_index(span);  // span 0: the full 64-bit range
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(lo) + offset);
 }
 
 double Rng::uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }

@@ -48,8 +48,11 @@ std::unique_ptr<packing::Policy> make_policy(const std::string& method, const st
   const auto& learned = learning::learned_methods();
   if (std::any_of(learned.begin(), learned.end(), [&](const auto& m) { return m.name == method; }) ||
       std::find(kNoPhysicsModels.begin(), kNoPhysicsModels.end(), method) != kNoPhysicsModels.end()) {
+    // The models trained without physics are models of their method: "opa-nophys" holds an opa.
+    const std::string suffix = "-nophys";
+    const bool nophys = method.size() > suffix.size() && method.compare(method.size() - suffix.size(), suffix.size(), suffix) == 0;
     return learning::load_policy(learning::model_path(models_dir.empty() ? learning::default_models_dir() : models_dir, method), method,
-                                 close_distance_m);
+                                 close_distance_m, nophys ? method.substr(0, method.size() - suffix.size()) : method);
   }
   std::string known;
   for (const auto& n : available_methods()) known += (known.empty() ? "" : ", ") + n;

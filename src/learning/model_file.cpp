@@ -1,20 +1,18 @@
 #include "model_file.hpp"
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 
 namespace opapack::learning {
 
 void save_archive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
-  const auto tmp = path.string() + ".tmp";
-  try {
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    archive.save_to(tmp);
-    std::filesystem::rename(tmp, path);
-  } catch (const std::exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw_output(path.string(), std::string("cannot write: ") + e.what());
-  }
+  write_file_atomic(path, [&](const std::filesystem::path& temporary) {
+    try {
+      archive.save_to(temporary.string());
+    } catch (const c10::Error& e) {
+      throw_output(path.string(), "cannot write: " + std::string(e.what_without_backtrace()).substr(0, 200));
+    }
+  });
 }
 
 void save_model(OpaNet& net, nlohmann::json metadata, const std::filesystem::path& path) {
@@ -44,13 +42,20 @@ LoadedModel load_model(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     throw_input(path.string(), std::string("model metadata is not JSON: ") + e.what());
   }
-  if (out.metadata.value("format", "") != kModelFormat) throw_input(path.string(), "not an opapack model (format field)");
-  if (out.metadata.value("format_version", 0) != kModelFormatVersion) {
+  if (!out.metadata.is_object() || out.metadata.value("format", nlohmann::json()) != kModelFormat) {
+    throw_input(path.string(), "not an opapack model (format field)");
+  }
+  if (out.metadata.value("format_version", nlohmann::json()) != kModelFormatVersion) {
     throw_input(path.string(), "model format_version " + out.metadata.value("format_version", nlohmann::json()).dump() +
                                    " is not " + std::to_string(kModelFormatVersion));
   }
-  const NetConfig config = net_config_from_json(out.metadata.at("net"), path.string());
-  const int nx = out.metadata.at("grid").value("nx", 0), ny = out.metadata.at("grid").value("ny", 0);
+  const auto [config, nx, ny] = json_input_errors(path.string(), [&] {
+    return std::tuple{net_config_from_json(out.metadata.at("net"), path.string()), out.metadata.at("grid").value("nx", 0),
+                      out.metadata.at("grid").value("ny", 0)};
+  });
+  if (nx < 1 || ny < 1 || nx > 1024 || ny > 1024) {
+    throw_input(path.string(), "model grid " + std::to_string(nx) + " x " + std::to_string(ny) + " is outside 1..1024 cells a side");
+  }
   out.net = OpaNet(config, nx, ny);
   // LibTorch's load takes the archive's tensors whatever their shapes, so a model from an older
   // layout would only fail deep inside a forward pass: compare against the net built here.

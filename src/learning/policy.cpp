@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <fmt/format.h>
+
 #include "model_file.hpp"
 #include "threads.hpp"
 #include "opapack/core/error.hpp"
@@ -14,14 +16,17 @@ namespace {
 
 class LearnedPolicy final : public packing::Policy {
  public:
-  LearnedPolicy(LoadedModel model, std::string name, double close_distance_m)
+  LearnedPolicy(LoadedModel model, std::filesystem::path file, std::string name, double close_distance_m)
       : net_(std::move(model.net)),
+        file_(std::move(file)),
+        trained_container_(model.metadata.contains("container") ? model.metadata["container"] : nlohmann::json()),
         name_(std::move(name)),
         close_distance_m_(feature_close_distance(model.metadata, close_distance_m)) {}
   std::string name() const override { return name_; }
 
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
     if (model_ != &model) {
+      check_grid(model.config());
       table_ = build_object_table(model, net_->config().points);
       ObserverOptions options;
       options.clearance_summary = net_->config().map_encoders;
@@ -94,7 +99,27 @@ class LearnedPolicy final : public packing::Policy {
   }
 
  private:
+  // The network's maps are of the grid it was trained on; another grid is the user's choice to
+  // fix (a model for that container), not an internal error deep in a forward pass.
+  void check_grid(const packing::ContainerConfig& c) const {
+    if (c.nx() == net_->nx() && c.ny() == net_->ny()) return;
+    const auto metres = [&](const char* key) {
+      const auto it = trained_container_.is_object() ? trained_container_.find(key) : trained_container_.end();
+      return it != trained_container_.end() && it->is_number() ? it->get<double>() : 0.0;
+    };
+    std::string trained;
+    if (metres("cell_m") > 0) {
+      trained = fmt::format(" ({:.1f} x {:.1f} cm at {:.1f} cm cells)", 100 * metres("width_m"), 100 * metres("length_m"), 100 * metres("cell_m"));
+    }
+    throw_usage(fmt::format("method '{}': model {} was trained on a {} x {} cell grid{}; this run's container is {} x {} cells "
+                            "({:.1f} x {:.1f} cm at {:.1f} cm): train a model for it (opapack train --container-cm ... --cell-cm ...)",
+                            name_, file_.string(), net_->nx(), net_->ny(), trained, c.nx(), c.ny(), 100 * c.width_m, 100 * c.length_m,
+                            100 * c.cell_m));
+  }
+
   OpaNet net_;
+  std::filesystem::path file_;
+  nlohmann::json trained_container_;  ///< the container the model was trained with, when recorded
   std::string name_;
   double close_distance_m_;
   const packing::PackingModel* model_ = nullptr;
@@ -128,13 +153,22 @@ double feature_close_distance(const nlohmann::json& metadata, double run_close_d
 nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata; }
 
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,
-                                             double close_distance_m) {
+                                             double close_distance_m, const std::string& trained_as) {
   if (!std::isfinite(close_distance_m) || close_distance_m <= 0) {
     throw_usage("policy " + name + ": close distance " + std::to_string(close_distance_m) + " m must be positive");
   }
   set_compute_threads(1);
   keep_freed_memory();
-  return std::make_unique<LearnedPolicy>(load_model(model_file), name, close_distance_m);
+  LoadedModel model = load_model(model_file);
+  if (!trained_as.empty()) {
+    const auto recorded = model.metadata.find("method");
+    if (recorded == model.metadata.end() || !recorded->is_string() || recorded->get<std::string>() != trained_as) {
+      throw_input(model_file.string(), "holds a model of method " + (recorded == model.metadata.end() ? std::string("(none)") : recorded->dump()) +
+                                           ", not '" + trained_as + "'; load it under its own name, or under any name as " + name +
+                                           "=" + model_file.string());
+    }
+  }
+  return std::make_unique<LearnedPolicy>(std::move(model), model_file, name, close_distance_m);
 }
 
 }  // namespace opapack::learning

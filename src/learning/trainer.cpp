@@ -243,9 +243,9 @@ void refuse_to_overwrite(const TrainConfig& config, const RunFiles& files) {
   }
 }
 
-void resume_from_checkpoint(const TrainerSetup& m, TrainerState& s) {
+// Checks that a checkpoint belongs to this run, then takes its weights, counters and history.
+void resume_from(CheckpointReader& checkpoint, const TrainerSetup& m, TrainerState& s) {
   const auto& config = m.config;
-  CheckpointReader checkpoint(m.files.checkpoint);
   const nlohmann::json& meta = checkpoint.metadata();
   const std::string source = m.files.checkpoint.string();
   const auto field = [&](const std::string& key) -> const nlohmann::json& { return json_member(meta, key, source, "checkpoint"); };
@@ -264,6 +264,20 @@ void resume_from_checkpoint(const TrainerSetup& m, TrainerState& s) {
     throw_input(source, "close distance " + std::to_string(trained_close_m) + " m differs from this run's " +
                             std::to_string(config.metrics.close_distance_m) + " m");
   }
+  // The network's maps are of the container's grid: a resume in another container would train a
+  // model that no run of either container can use.
+  if (meta.contains("container")) {
+    const auto& c = meta["container"];
+    const packing::ContainerConfig& now = config.container;
+    const bool same = std::abs(c.at("width_m").get<double>() - now.width_m) < 1e-9 && std::abs(c.at("length_m").get<double>() - now.length_m) < 1e-9 &&
+                      std::abs(c.at("height_m").get<double>() - now.height_m) < 1e-9 && std::abs(c.at("cell_m").get<double>() - now.cell_m) < 1e-9;
+    if (!same) {
+      throw_input(source, fmt::format("was trained in a {:.1f} x {:.1f} x {:.1f} cm container at {:.1f} cm cells; this run's is {:.1f} x {:.1f} x "
+                                      "{:.1f} cm at {:.1f} cm (pass the run's own --container-cm and --cell-cm)",
+                                      100 * c.at("width_m").get<double>(), 100 * c.at("length_m").get<double>(), 100 * c.at("height_m").get<double>(),
+                                      100 * c.at("cell_m").get<double>(), 100 * now.width_m, 100 * now.length_m, 100 * now.height_m, 100 * now.cell_m));
+    }
+  }
   checkpoint.load(s.online, s.target, s.optimizer);
   s.summary.env_steps = counter("env_steps");
   s.summary.learn_steps = counter("learn_steps");
@@ -280,6 +294,11 @@ void resume_from_checkpoint(const TrainerSetup& m, TrainerState& s) {
   }
   // Rows logged after the checkpoint describe training that is now lost.
   if (std::filesystem::exists(m.files.metrics)) keep_training_log_until(m.files.metrics, s.summary.elapsed_s);
+}
+
+void resume_from_checkpoint(const TrainerSetup& m, TrainerState& s) {
+  CheckpointReader checkpoint(m.files.checkpoint);
+  json_input_errors(m.files.checkpoint.string(), [&] { resume_from(checkpoint, m, s); });
 }
 
 void start_new_run(const TrainerSetup& m, TrainerState& s) {

@@ -106,6 +106,7 @@ void keep_training_log_until(const std::filesystem::path& csv, double elapsed_s)
       kept = line + "\n";  // the header
       continue;
     }
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines, as the CSV reader skips them
     double logged_at = 0;
     try {
       logged_at = std::stod(line.substr(0, line.find(',')));

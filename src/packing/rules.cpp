@@ -139,7 +139,9 @@ PackingRules parse_rules(const json& j, const std::string& source) {
   return rules;
 }
 
-PackingRules load_rules(const std::filesystem::path& path) { return parse_rules(read_json_file(path), path.string()); }
+PackingRules load_rules(const std::filesystem::path& path) {
+  return json_input_errors(path.string(), [&] { return parse_rules(read_json_file(path), path.string()); });
+}
 
 json rules_json(const PackingRules& rules) {
   json avoid = json::array();

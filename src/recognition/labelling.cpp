@@ -41,7 +41,15 @@ std::vector<std::string> label_columns() {
 InputRow read_input_row(const CsvRow& row, const std::filesystem::path& mesh_folder, bool with_labels) {
   InputRow input;
   auto& object = input.object;
-  object = ObjectDescription(row.required("name"), row.number("length_cm"), row.number("width_cm"), row.number("height_cm"));
+  const auto size_cm = [&](const char* column) {
+    const double cm = row.number(column);
+    if (!(cm > 0 && cm <= kMaxSizeCm)) {
+      throw_input(row.where(), std::string("column '") + column + "' value '" + row.text(column) + "' is not a size in cm (0 < size <= " +
+                                   std::to_string(static_cast<int>(kMaxSizeCm)) + ")");
+    }
+    return cm;
+  };
+  object = ObjectDescription(row.required("name"), size_cm("length_cm"), size_cm("width_cm"), size_cm("height_cm"));
   if (!row.text_or("mesh", "").empty()) {
     const std::filesystem::path mesh_path = mesh_folder / row.text("mesh");
     object.shape = shape_evidence(geometry::load_mesh(mesh_path), mesh_path.string());

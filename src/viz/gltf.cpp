@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 #include "opapack/core/version.hpp"
 
 namespace opapack::viz {
@@ -103,18 +104,14 @@ std::vector<double> column_major(const Eigen::Isometry3d& pose) {
   return m;
 }
 
-// Writes binary glTF through a temporary file and a rename.
+// Writes binary glTF by core's output rules (write_file_atomic).
 void write_model(tinygltf::Model& gltf, const std::filesystem::path& path) {
-  const auto tmp = path.string() + ".tmp";
-  tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&gltf, tmp, true, true, false, true)) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw_output(path.string(), "cannot write the glTF file");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw_output(path.string(), "cannot write: " + ec.message());
+  write_file_atomic(path, [&](const std::filesystem::path& temporary) {
+    tinygltf::TinyGLTF writer;
+    if (!writer.WriteGltfSceneToFile(&gltf, temporary.string(), true, true, false, true)) {
+      throw_output(path.string(), "cannot write the glTF file");
+    }
+  });
 }
 
 }  // namespace

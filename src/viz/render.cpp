@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 
 namespace opapack::viz {
 namespace {
@@ -166,20 +167,18 @@ void write_png(const PackedScene& scene, const std::filesystem::path& path, cons
   cv::Mat image(options.height, options.width, CV_8UC3, rgb.data());
   cv::Mat bgr;
   cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
-  // imwrite picks the format by extension: the temporary file keeps ".png".
-  const auto tmp = path.parent_path() / (path.stem().string() + ".tmp.png");
-  bool written = false;
-  try {
-    written = cv::imwrite(tmp.string(), bgr);
-  } catch (const cv::Exception&) {
-    written = false;  // reported below with the file's name
-  }
-  std::error_code ec;
-  if (written) std::filesystem::rename(tmp, path, ec);
-  if (!written || ec) {
-    std::filesystem::remove(tmp, ec);
-    throw_output(path.string(), "cannot write the PNG file");
-  }
+  write_file_atomic(path, [&](const std::filesystem::path& temporary) {
+    bool written = false;
+    try {
+      // imwrite picks the format by extension: name the temporary file .png whatever the target is called.
+      const auto png = temporary.string() + (temporary.extension() == ".png" ? "" : ".png");
+      written = cv::imwrite(png, bgr);
+      if (written && png != temporary.string()) std::filesystem::rename(png, temporary);
+    } catch (const cv::Exception&) {
+      written = false;  // reported below with the file's name
+    }
+    if (!written) throw_output(path.string(), "cannot write the PNG file");
+  });
 }
 
 }  // namespace opapack::viz

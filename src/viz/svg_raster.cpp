@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/io.hpp"
 #include "opapack/viz/svg_plot.hpp"
 
 namespace opapack::viz {
@@ -34,15 +35,17 @@ void write_svg_as_png(const std::string& svg, const std::filesystem::path& path,
     cairo_surface_destroy(surface);
     throw_internal("plot SVG does not render: " + message);
   }
-  const auto tmp = path.string() + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
-  cairo_surface_destroy(surface);
-  std::error_code ec;
-  if (status == CAIRO_STATUS_SUCCESS) std::filesystem::rename(tmp, path, ec);
-  if (status != CAIRO_STATUS_SUCCESS || ec) {
-    std::filesystem::remove(tmp, ec);
-    throw_output(path.string(), std::string("cannot write the PNG file: ") + cairo_status_to_string(status));
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  try {
+    write_file_atomic(path, [&](const std::filesystem::path& temporary) {
+      status = cairo_surface_write_to_png(surface, temporary.c_str());
+      if (status != CAIRO_STATUS_SUCCESS) throw_output(path.string(), std::string("cannot write the PNG file: ") + cairo_status_to_string(status));
+    });
+  } catch (...) {
+    cairo_surface_destroy(surface);
+    throw;
   }
+  cairo_surface_destroy(surface);
 }
 
 }  // namespace opapack::viz

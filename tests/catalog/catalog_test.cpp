@@ -306,6 +306,27 @@ TEST(CatalogFiles, JsonErrorsNameThePath) {
   EXPECT_NE(error_of([&] { load_catalog_file(dir / "b.json"); }).find("b.json: not an opapack catalog"), std::string::npos);
   test::write_file(dir / "c.yaml", "x");
   EXPECT_NE(error_of([&] { load_catalog_file(dir / "c.yaml"); }).find("unknown catalog format '.yaml'"), std::string::npos);
+  // Values of the wrong JSON type are bad input naming the field, never an internal error.
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), dir / "m.obj");
+  const std::string props = R"("properties": {"soft": false, "sharp": false, "fragile": false, "density_level": 2, "medicine": false,
+      "edible": false, "household_chemical": false, "ignition": false, "flammable": false, "outer_material": 3})";
+  test::write_file(dir / "d.json", R"({"format": "opapack-catalog", "objects": [{"id": "x", "name": "x", "category": "c", "subset": "kitchen",
+      "mesh": "m.obj", )" + props + "}]}");
+  const auto kind_of = [&](const std::filesystem::path& file) {
+    try {
+      load_catalog_file(file);
+    } catch (const Error& e) {
+      return std::pair{e.kind(), std::string(e.what())};
+    }
+    return std::pair{ErrorKind::kInternal, std::string("accepted")};
+  };
+  EXPECT_EQ(kind_of(dir / "d.json"), std::pair(ErrorKind::kInput, (dir / "d.json").string() +
+                                                                     ": field 'objects[0].properties.outer_material' value 3 is not a material name"));
+  test::write_file(dir / "e.json", R"({"format": 3, "objects": []})");
+  EXPECT_EQ(kind_of(dir / "e.json").first, ErrorKind::kInput);
+  test::write_file(dir / "f.json", R"({"format": "opapack-catalog", "objects": [{"id": "x", "name": "x", "category": "c", "subset": "kitchen",
+      "mesh": "m.obj", "parts": ["m.obj"], "decomposition": 7, )" + props.substr(0, props.find(", \"outer")) + "}}]}");
+  EXPECT_EQ(kind_of(dir / "f.json").first, ErrorKind::kInput) << kind_of(dir / "f.json").second;
 }
 
 TEST(CatalogFiles, OpenScanFallsBackToVoxelisedParts) {

@@ -80,7 +80,7 @@ TEST_F(Cli, PhysicsModeReportsFallenMovedAndContactPressure) {
   EXPECT_EQ(row["settled_poses"][0]["quaternion_wxyz"].size(), 4u);
 }
 
-TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
+TEST_F(Cli, RecognizeLabelsACsvAndABadRowLeavesTheEarlierOutputWhole) {
   test::write_file(home / "objects.csv", "name,length_cm,width_cm,height_cm\nchef's knife,32,5,2\n1 L bottle of bleach,10,7,25\n");
   const std::string out = (home / "labels.csv").string();
   const auto r = run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + out + "' --explain");
@@ -92,7 +92,13 @@ TEST_F(Cli, RecognizeLabelsACsvAndKeepsRowsBeforeABadOne) {
   test::write_file(home / "bad.csv", "name,length_cm,width_cm,height_cm\nceramic mug,12,8,10\nspoon,abc,3,2\n");
   expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out '" + out + "'"), 3,
                         "bad.csv:3: column 'length_cm' value 'abc' is not a finite number");
-  EXPECT_NE(test::read_file(out).find("ceramic mug"), std::string::npos);  // the row before it is kept
+  EXPECT_EQ(test::read_file(out), labels);  // the earlier output is untouched, not replaced by a partial one
+  for (const char* size : {"0", "-3", "1e308"}) {
+    test::write_file(home / "size.csv", std::string("name,length_cm,width_cm,height_cm\nmug,12,") + size + ",10\n");
+    expect_one_line_error(run("recognize --in '" + (home / "size.csv").string() + "' --out '" + out + "'"), 3,
+                          "size.csv:2: column 'width_cm' value '" + std::string(size) + "' is not a size in cm");
+  }
+  EXPECT_EQ(test::read_file(out), labels);
   expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out x.csv --backend oracle"), 2,
                         "unknown recogniser backend 'oracle'");
   expect_one_line_error(run("recognize --in '" + (home / "objects.csv").string() + "' --out x.csv --backend vlm --model m"), 2,
@@ -146,12 +152,13 @@ TEST_F(Cli, RecognizeReadsMeshesAndMassesAsEvidence) {
   EXPECT_NE(test::read_file(out).find("7.8 kg over 1e+03 cm3 is 7.80 g/cm3"), std::string::npos) << test::read_file(out);
   EXPECT_NE(test::read_file(out).find("zorblax,0,0,0,5"), std::string::npos) << test::read_file(out);
   test::write_file(home / "bad.csv", "name,length_cm,width_cm,height_cm,mesh,mass_kg\nzorblax,10,10,10,cube.obj,-1\n");
-  // These fail mid-run, after the output is opened: keep it in the test's folder.
+  // A failed run writes nothing.
   const std::string failed = (home / "failed.csv").string();
   expect_one_line_error(run("recognize --in '" + (home / "bad.csv").string() + "' --out '" + failed + "'"), 3,
                         "bad.csv:2: column 'mass_kg' value '-1' is not a positive mass");
   test::write_file(home / "missing.csv", "name,length_cm,width_cm,height_cm,mesh\nzorblax,10,10,10,nowhere.obj\n");
   expect_one_line_error(run("recognize --in '" + (home / "missing.csv").string() + "' --out '" + failed + "'"), 3, "nowhere.obj");
+  EXPECT_FALSE(std::filesystem::exists(failed));
 }
 
 // Small enough to checkpoint within seconds.
@@ -234,7 +241,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   expect_one_line_error(run("train --method opa --out x --hours 0"), 2, "--hours 0.000000 must be positive");
   expect_one_line_error(run("train --method opa --out x --close-cm 0"), 2, "close distance 0.000000 m must be positive");
   expect_one_line_error(run("pack --close-cm 1cm"), 2, "--close-cm: '1cm' is not a length in cm");
-  expect_one_line_error(run("pack --sequence-length many"), 2, "--sequence-length = many");
+  expect_one_line_error(run("pack --sequence-length many"), 2, "--sequence-length: 'many' is not a whole number");
   expect_one_line_error(run("pack --method opa --models '" + home.path().string() + "'"), 3, "opa/model.pt: no model file here");
   expect_one_line_error(run("eval --methods hm,nope --sequences 1"), 2, "unknown method 'nope'");
   expect_one_line_error(run("pack --subset garden"), 2, "unknown or empty subset 'garden'");
@@ -365,6 +372,77 @@ TEST_F(Cli, YcbImportMakesTheYcbSubsetAvailable) {
   const auto pack = run("pack --subset ycb --method dbl --seed 1 --sequence-length 30");
   EXPECT_EQ(pack.exit_code, 0) << pack.err;
   EXPECT_NE(pack.out.find("dbl on ycb"), std::string::npos);
+}
+
+// Ids become folder names: a path in an id, an id that differs from another only in case, and
+// an id a built-in object has are refused with the row named, and nothing is written.
+TEST_F(Cli, ImportRefusesIdsThatAreNotPortableOrAlreadyTaken) {
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "m" / "box.obj");
+  const std::string out = (home / "mine.json").string();
+  const auto import_row = [&](const std::string& id) {
+    test::write_file(home / "p.csv", std::string(kHeader) + id + ",box,box,kitchen,box.obj,0,0,0,1,0,0,0,0,0,cardboard,air\n");
+    return run("catalog import --dir '" + (home / "m").string() + "' --properties '" + (home / "p.csv").string() + "' --out '" + out + "'");
+  };
+  expect_one_line_error(import_row("../../x"), 3, "p.csv:2: column 'id': object id '../../x' must start with a letter or a digit");
+  expect_one_line_error(import_row("a/b"), 3, "object id 'a/b' holds '/'");
+  expect_one_line_error(import_row("/tmp/x"), 3, "object id '/tmp/x' must start with a letter or a digit");
+  expect_one_line_error(import_row("./a"), 3, "object id './a' must start");
+  expect_one_line_error(import_row("mug_01"), 3, "object id 'mug_01' is already taken by a built-in object");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(home / "x"));
+  test::write_file(home / "p.csv", std::string(kHeader) + "Tea,box,box,kitchen,box.obj,0,0,0,1,0,0,0,0,0,cardboard,air\n" +
+                                       "tea,box,box,kitchen,box.obj,0,0,0,1,0,0,0,0,0,cardboard,air\n");
+  expect_one_line_error(run("catalog import --dir '" + (home / "m").string() + "' --properties '" + (home / "p.csv").string() + "' --out '" + out + "'"),
+                        3, "object id 'tea' differs only in case from 'Tea'");
+  // Every later command still works: nothing broken was left in the data home.
+  EXPECT_EQ(run("catalog list --subset kitchen").exit_code, 0);
+}
+
+// The data home is no exception: a second import there is refused without --force, and one
+// whose ids another imported catalog already has is refused with --force too.
+TEST_F(Cli, ASecondImportIntoTheDataHomeNeedsForceAndKeepsIdsUnique) {
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "m" / "box.obj");
+  test::write_file(home / "p.csv", std::string(kHeader) + "tea,box of tea,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  const std::string import = "catalog import --dir '" + (home / "m").string() + "' --properties '" + (home / "p.csv").string() + "'";
+  ASSERT_EQ(run(import).exit_code, 0);
+  const auto catalog_file = home / "catalogs" / "imported.json";
+  const std::string before = test::read_file(catalog_file);
+  expect_one_line_error(run(import), 2, "exists; pass --force to replace it");
+  EXPECT_EQ(test::read_file(catalog_file), before);
+  // Replacing it writes the meshes to a folder of their own and removes the old one after.
+  ASSERT_EQ(run(import + " --force").exit_code, 0);
+  const json replaced = json::parse(test::read_file(catalog_file));
+  const std::string mesh = replaced["objects"][0]["mesh"];
+  EXPECT_EQ(mesh.rfind("imported_meshes_2/", 0), 0u) << mesh;
+  EXPECT_FALSE(std::filesystem::exists(home / "catalogs" / "imported_meshes"));
+  EXPECT_TRUE(std::filesystem::exists(home / "catalogs" / mesh));
+  // The same ids under another name in the data home would make every later command fail.
+  expect_one_line_error(run(import + " --out '" + (home / "catalogs" / "again.json").string() + "'"), 3,
+                        "object id 'tea' is already taken by the imported catalog");
+  const auto show = run("catalog show tea --json");
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+}
+
+// Outputs follow symbolic links; counts and seeds are whole numbers; a learned method refuses a
+// container of another grid, and a model of another method, naming both.
+TEST_F(Cli, HostileArgumentsEndWithTheDocumentedBehaviour) {
+  std::filesystem::create_directories(home / "real");
+  test::write_file(home / "real" / "r.json", "{}");
+  std::filesystem::create_symlink(home / "real" / "r.json", home / "link.json");
+  ASSERT_EQ(run("pack --subset kitchen --method hm --sequence-length 10 --out '" + (home / "link.json").string() + "'").exit_code, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(home / "link.json")));
+  EXPECT_EQ(json::parse(test::read_file(home / "real" / "r.json"))["method"], "hm");
+  expect_one_line_error(run("eval --sequences -1"), 2, "--sequences: '-1' is not a whole number");
+  expect_one_line_error(run("pack --seed -1"), 2, "--seed: '-1' is not a whole number");
+  expect_one_line_error(run("pack --seed 18446744073709551616"), 2, "is not a whole number in 0..18446744073709551615");
+  expect_one_line_error(run("pack --method opa --container-cm 20,20,30 --sequence-length 5"), 2,
+                        "was trained on a 32 x 32 cell grid (32.0 x 32.0 cm at 1.0 cm cells); this run's container is 20 x 20 cells");
+  std::filesystem::create_directories(home / "models" / "opa");
+  std::filesystem::copy_file(std::filesystem::path(OPAPACK_SOURCE_DIR) / "models" / "irbpp" / "model.pt", home / "models" / "opa" / "model.pt");
+  expect_one_line_error(run("pack --method opa --sequence-length 5 --models '" + (home / "models").string() + "'"), 3,
+                        "holds a model of method \"irbpp\", not 'opa'");
+  // Under a name of its own, any model loads.
+  EXPECT_EQ(run("pack --method mine=" + (home / "models" / "opa" / "model.pt").string() + " --sequence-length 5").exit_code, 0);
 }
 
 }  // namespace

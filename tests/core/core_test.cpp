@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <limits>
 #include <set>
+#include <thread>
 
 #include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
@@ -31,8 +35,30 @@ TEST(Rng, KnownFirstDrawsArePortable) {
   std::mt19937_64 reference;
   reference.discard(9999);
   EXPECT_EQ(reference(), 9981545732273789042ULL);
+  // opapack's own distributions on top of it, pinned: any change to them changes every sequence.
   Rng rng(5489);
-  EXPECT_EQ(rng.uniform_index(1000), Rng(5489).uniform_index(1000));
+  EXPECT_EQ(rng.uniform_index(1000), 30u);
+  EXPECT_EQ(rng.uniform_index(1000), 908u);
+  EXPECT_DOUBLE_EQ(rng.uniform01(), 0.71067122897865542);
+  EXPECT_EQ(rng.uniform_int(-5, 5), -2);
+  EXPECT_EQ(Rng::derive_seed(7, 3), 10753165928301472203ULL);
+}
+
+TEST(Rng, UniformIntCoversRangesWiderThanInt64) {
+  // hi - lo overflows int64 here; the draws must still be in range (and, under UBSan, defined).
+  constexpr auto lo = std::numeric_limits<std::int64_t>::min(), hi = std::numeric_limits<std::int64_t>::max();
+  Rng rng(5489);
+  for (int skip = 0; skip < 2; ++skip) rng.uniform_index(1000);  // the draws pinned above, in the same order
+  rng.uniform01();
+  rng.uniform_int(-5, 5);
+  EXPECT_EQ(rng.uniform_int(lo, hi), -8867883758287036212LL);
+  EXPECT_EQ(rng.uniform_int(lo, 0), -1754245796534848810LL);
+  Rng wide(1);
+  for (int i = 0; i < 1000; ++i) {
+    const auto v = wide.uniform_int(lo, 1);
+    EXPECT_LE(v, 1);
+    EXPECT_EQ(wide.uniform_int(3, 3), 3);
+  }
 }
 
 RC_GTEST_PROP(Rng, UniformIndexInRange, (std::uint64_t seed, std::uint16_t n)) {
@@ -87,18 +113,88 @@ TEST(Csv, ErrorsNameFileLineColumnAndValue) {
   expect_error([] { CsvTable::parse("a,a\n", "d.csv"); }, ErrorKind::kInput, "header column 'a' appears twice");
 }
 
-TEST(Io, AtomicWriteKeepsOldFileWhenTargetIsUnwritable) {
+// No temporary file may stay behind in `folder` after a write, failed or not.
+void expect_no_temporary_files(const std::filesystem::path& folder) {
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << "temporary file left behind: " << entry.path();
+  }
+}
+
+TEST(Io, AFailedWriteKeepsTheOldFileWhole) {
   test::TempDir dir;
   const auto file = dir / "report.json";
   write_json_file(file, {{"a", 1}});
-  EXPECT_EQ(read_json_file(file)["a"], 1);
-  // Writing into a folder that cannot be created fails cleanly and names the path.
+  // A writer that fails half-way, one that writes nothing, and a folder that cannot be created.
+  expect_error(
+      [&] {
+        write_file_atomic(file, [&](const std::filesystem::path& temporary) {
+          test::write_file(temporary, "{\"a\": 2, \"trunc");
+          throw_output(file.string(), "disk full");
+        });
+      },
+      ErrorKind::kOutput, "disk full");
+  expect_error([&] { write_file_atomic(file, [](const std::filesystem::path&) {}); }, ErrorKind::kOutput, "report.json");
   test::write_file(dir / "blocker", "x");
   expect_error([&] { write_text_file_atomic(dir / "blocker" / "out.json", "y"); }, ErrorKind::kOutput, "blocker");
   EXPECT_EQ(read_json_file(file)["a"], 1);
-  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
-    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << "temporary file left behind";
+  expect_no_temporary_files(dir.path());
+  expect_error([&] { write_text_file_atomic(dir.path(), "y"); }, ErrorKind::kOutput, "is a folder");
+}
+
+TEST(Io, AWriteKeepsTheFilesPermissions) {
+  test::TempDir dir;
+  const auto file = dir / "labels.csv";
+  test::write_file(file, "old");
+  std::filesystem::permissions(file, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  write_text_file_atomic(file, "new");
+  EXPECT_EQ(test::read_file(file), "new");
+  EXPECT_EQ(std::filesystem::status(file).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+}
+
+TEST(Io, ASymbolicLinkIsWrittenThroughAndStays) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "real");
+  test::write_file(dir / "real" / "out.json", "{}");
+  std::filesystem::create_symlink("real/out.json", dir / "link.json");
+  write_json_file(dir / "link.json", {{"b", 2}});
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(dir / "link.json")));
+  EXPECT_EQ(read_json_file(dir / "real" / "out.json")["b"], 2);
+  // A link to a file that does not exist yet creates that file.
+  std::filesystem::create_symlink(dir / "real" / "new.json", dir / "dangling.json");
+  write_json_file(dir / "dangling.json", {{"c", 3}});
+  EXPECT_EQ(read_json_file(dir / "real" / "new.json")["c"], 3);
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(dir / "dangling.json")));
+  expect_no_temporary_files(dir.path());
+  expect_no_temporary_files(dir / "real");
+}
+
+TEST(Io, SpecialFilesAreWrittenIntoNotReplaced) {
+  // /dev/null stays a device (as root, renaming over it would have replaced it).
+  write_text_file_atomic("/dev/null", "nothing");
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+  // A FIFO is written into: its reader gets the bytes, and it stays a FIFO.
+  test::TempDir dir;
+  const auto fifo = dir / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = test::read_file(fifo); });
+  write_text_file_atomic(fifo, "streamed");
+  reader.join();
+  EXPECT_EQ(received, "streamed");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  // A device that refuses the bytes is an output error naming it, and stays a device.
+  if (std::filesystem::exists("/dev/full")) {
+    expect_error([] { write_text_file_atomic("/dev/full", std::string(1 << 16, 'x')); }, ErrorKind::kOutput, "/dev/full");
+    EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
   }
+}
+
+TEST(Csv, AByteOrderMarkIsNotPartOfTheFirstColumnsName) {
+  const auto table = CsvTable::parse("\xEF\xBB\xBFname,length_cm\nmug,12\n", "bom.csv");
+  ASSERT_TRUE(table.has_column("name"));
+  EXPECT_EQ(table.rows()[0].text("name"), "mug");
+  EXPECT_EQ(table.rows()[0].line(), 2u);
 }
 
 TEST(Io, BadJsonNamesTheFile) {

@@ -817,6 +817,50 @@ TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {
   EXPECT_FALSE(std::filesystem::exists(back_dir / "run"));  // a refused start leaves no folder
 }
 
+// A resume must train the same network on the same grid: another container or cell size is bad
+// input naming both, and a checkpoint whose metadata has the wrong JSON types is bad input too.
+TEST(Training, AResumeInAnotherContainerIsRefused) {
+  test::TempDir dir;
+  TinyProblem tiny(dir.path());
+  tiny.config.max_env_steps = 70;
+  train(tiny.catalog, tiny.config);
+  tiny.config.resume = true;
+  tiny.config.max_env_steps = 80;
+  tiny.config.container.cell_m = 0.005;
+  try {
+    train(tiny.catalog, tiny.config);
+    ADD_FAILURE() << "a resume at another cell size was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("at 1.0 cm cells; this run's is 6.0 x 6.0 x 6.0 cm at 0.5 cm"), std::string::npos) << e.what();
+  }
+  tiny.config.container.cell_m = 0.01;
+  EXPECT_GE(train(tiny.catalog, tiny.config).env_steps, 80u);  // the same container resumes
+}
+
+TEST(ModelFile, MetadataOfTheWrongTypesIsBadInput) {
+  test::TempDir dir;
+  OpaNet net(NetConfig{}, 8, 8);
+  for (const nlohmann::json& meta : {nlohmann::json{{"format", 3}},
+                                     nlohmann::json{{"format", kModelFormat}, {"format_version", kModelFormatVersion}, {"net", 5}},
+                                     nlohmann::json{{"format", kModelFormat}, {"format_version", kModelFormatVersion},
+                                                    {"net", to_json(NetConfig{})}, {"grid", {{"nx", "eight"}, {"ny", 8}}}},
+                                     nlohmann::json{{"format", kModelFormat}, {"format_version", kModelFormatVersion},
+                                                    {"net", to_json(NetConfig{})}, {"grid", {{"nx", 0}, {"ny", 8}}}}}) {
+    torch::serialize::OutputArchive archive;
+    net->save(archive);
+    archive.write("opapack_metadata", c10::IValue(meta.dump()));
+    save_archive(archive, dir / "m.pt");
+    try {
+      load_model(dir / "m.pt");
+      ADD_FAILURE() << meta.dump();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput) << meta.dump() << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("m.pt"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Inference, RankingStartsWithTheDecisionAndFollowsObjectThenPlacementValues) {
   // An untrained opa net: any weights must give a ranking consistent with its decisions.
   test::TempDir dir;

@@ -54,6 +54,10 @@ TEST(TrainingLog, AResumeKeepsOnlyTheRowsItsCheckpointCovers) {
   EXPECT_EQ(rows.back().env_steps, 200u);
   keep_training_log_until(csv, 0.0);
   EXPECT_EQ(test::read_file(csv), training_log_header());
+  // Blank lines (a hand edit, a file cut short) are skipped, as the CSV reader skips them.
+  test::write_file(csv, training_log_header() + "\n" + format_training_log_row(sample_row(60, 100)) + "\n\n");
+  keep_training_log_until(csv, 100.0);
+  EXPECT_EQ(read_training_log(csv).size(), 1u);
 }
 
 TEST(TrainingLog, MissingColumnsAndBadNumbersNameTheFile) {

@@ -119,17 +119,21 @@ TEST(Gltf, OneMeshRoundTripsInItsOwnFrame) {
   ASSERT_EQ(model.nodes.size(), 1u);
   EXPECT_EQ(model.nodes[0].name, "can");
   EXPECT_EQ(model.meshes.at(0).name, "can");
-  EXPECT_THROW(write_mesh_glb(cylinder, dir / "missing" / "x" / "can.glb", "can"), Error);
+  write_mesh_glb(cylinder, dir / "new" / "folder" / "can.glb", "can");  // folders are created, as for every output
+  EXPECT_EQ(geometry::load_mesh(dir / "new" / "folder" / "can.glb").faces.size(), cylinder.faces.size());
 }
 
 TEST(Gltf, UnwritablePathIsAnOutputErrorNamingIt) {
   KnifeAndTowel s;
+  test::TempDir dir;
+  test::write_file(dir / "file", "x");  // a folder cannot be created under a file, even as root
+  const auto path = dir / "file" / "scene.glb";
   try {
-    write_glb(packed_scene(*s.model, s.episode(), {}), "hm", {}, "/nonexistent/dir/scene.glb");
+    write_glb(packed_scene(*s.model, s.episode(), {}), "hm", {}, path);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kOutput);
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scene.glb"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
   }
 }
 

@@ -22,7 +22,10 @@ struct KnifeAndTowel {
   const packing::EpisodeResult& episode() const { return *episode_; }
   KnifeAndTowel() {
     catalog.add(test::box_object("knife", {0.04, 0.04, 0.02}, with(properties::Flag::kSharp)));
-    catalog.add(test::box_object("towel </script> cloth", {0.04, 0.04, 0.01}, with(properties::Flag::kSoft)));
+    // Its name tries to end the viewer page's script element (ids may not hold such characters).
+    auto towel = test::box_object("towel", {0.04, 0.04, 0.01}, with(properties::Flag::kSoft));
+    towel.name = "towel </script> cloth";
+    catalog.add(std::move(towel));
     packing::ContainerConfig c;
     c.width_m = c.length_m = c.height_m = 0.10;
     model = std::make_unique<packing::PackingModel>(catalog, c, std::vector<std::size_t>{}, 1);

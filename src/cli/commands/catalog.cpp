@@ -109,11 +109,7 @@ int run_import(ImportOptions options) {
   auto& out = options.out;
   if (out.empty()) out = (catalog::data_home() / "catalogs" / (options.ycb.empty() ? "imported.json" : "ycb.json")).string();
   if (!options.properties_csv.empty()) check_output(out, {options.properties_csv});
-  if (fs::exists(out) && !options.force) {
-    // Re-importing into the data home replaces opapack's own earlier import; elsewhere, ask.
-    const bool own = fs::path(out).parent_path() == catalog::data_home() / "catalogs";
-    if (!own) throw_usage("output " + out + " exists; pass --force to replace it");
-  }
+  if (fs::exists(out) && !options.force) throw_usage("output " + out + " exists; pass --force to replace it");
   catalog::Catalog imported;
   if (!options.ycb.empty()) {
     if (options.properties_csv.empty()) options.properties_csv = catalog::default_ycb_properties().string();
@@ -125,6 +121,7 @@ int run_import(ImportOptions options) {
     }
     imported = catalog::import_folder(options.dir, options.properties_csv);
   }
+  catalog::check_import_ids(imported, out);
   catalog::save_catalog_json(imported, out);
   std::size_t warnings = 0;
   for (const auto& o : imported.objects()) warnings += o.warnings.size();

@@ -39,8 +39,8 @@ Command add_eval_command(CLI::App& app, CommonOptions& common) {
   auto* evaluate = app.add_subcommand("eval", "Evaluate methods on the same seeded sequences");
   add_run_options(*evaluate, common, config.run);
   evaluate->add_option("--methods", config.methods, "Comma-separated methods")->delimiter(',')->capture_default_str();
-  evaluate->add_option("--sequences", config.sequences, "Number of sequences")->capture_default_str();
-  evaluate->add_option("--workers", config.workers, "Threads (0: one per core)")->capture_default_str();
+  evaluate->add_option("--sequences", config.sequences, "Number of sequences")->check(whole_number())->capture_default_str();
+  evaluate->add_option("--workers", config.workers, "Threads (0: one per core)")->check(whole_number())->capture_default_str();
   evaluate->add_option("--out", options->out, "Report JSON file");
   evaluate->add_flag("--audit-avoidance", config.audit_avoidance,
                      "Class each placement that breaks an avoidance pair as avoidable or forced (no safe candidate)");

@@ -29,10 +29,10 @@ Command add_experiment_command(CLI::App& app, CommonOptions& common) {
   auto* experiment = app.add_subcommand("experiment", "Run one of the paper's experiments (resumable) and write its table and plots");
   experiment->add_option("name", config->name, "Experiment: " + names)->required();
   add_catalog_option(*experiment, common);
-  experiment->add_option("--sequences", config->sequences, "Sequences per subset")->capture_default_str();
-  experiment->add_option("--seed", config->seed, "Seed of the sequence generator")->capture_default_str();
+  experiment->add_option("--sequences", config->sequences, "Sequences per subset")->check(whole_number())->capture_default_str();
+  experiment->add_option("--seed", config->seed, "Seed of the sequence generator")->check(whole_number())->capture_default_str();
   experiment->add_option("--out", config->out, "Folder for records, tables and plots (a killed run resumes from it)")->required();
-  experiment->add_option("--workers", config->workers, "Threads (0: one per core)")->capture_default_str();
+  experiment->add_option("--workers", config->workers, "Threads (0: one per core)")->check(whole_number())->capture_default_str();
   experiment->add_option("--methods", config->methods, "Methods instead of the experiment's own (comma-separated)")->delimiter(',');
   experiment->add_option("--physics", config->physics,
                          "none or bullet instead of the experiment's own (table2, table5, physics and timing: bullet)");

@@ -11,6 +11,7 @@
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/core/named.hpp"
+#include "opapack/core/progress.hpp"
 #include "opapack/core/version.hpp"
 #include "opapack/properties/properties.hpp"
 #include "opapack/recognition/labelling.hpp"
@@ -65,23 +66,21 @@ int run_recognize(RecognizeOptions options) {
   std::vector<recognition::Recognition> answers;
   std::string csv = recognition::labels_csv_header(options.explain);
   std::size_t done = 0;
-  try {
-    for (const auto& row : table.rows()) {
-      if (!options.split.empty() && row.required("split") != options.split) continue;
-      const auto input = recognition::read_input_row(row, std::filesystem::path(options.in).parent_path(), scoring);
-      const auto answer = recognizer->recognize(input.object);
-      if (scoring) {
-        truth.push_back({input.object.name, *input.labels});
-        answers.push_back(answer);
-      }
-      csv += recognition::labels_csv_row(input.object.name, answer, options.explain);
-      ++done;
+  // Nothing is written unless every row is labelled: a bad row leaves an earlier output whole.
+  ProgressBar progress(table.rows().size(), "recognize", ProgressBar::stderr_is_terminal());
+  for (const auto& row : table.rows()) {
+    progress.tick();
+    if (!options.split.empty() && row.required("split") != options.split) continue;
+    const auto input = recognition::read_input_row(row, std::filesystem::path(options.in).parent_path(), scoring);
+    const auto answer = recognizer->recognize(input.object);
+    if (scoring) {
+      truth.push_back({input.object.name, *input.labels});
+      answers.push_back(answer);
     }
-  } catch (const Error&) {
-    // Keep what was labelled before the bad row, then report it.
-    write_text_file_atomic(options.out, csv);
-    throw;
+    csv += recognition::labels_csv_row(input.object.name, answer, options.explain);
+    ++done;
   }
+  progress.finish();
   write_text_file_atomic(options.out, csv);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf("labelled %zu objects into %s in %.2f s (%.1f ms per object, start-up included)\n", done, options.out.c_str(), seconds,
@@ -116,7 +115,7 @@ Command add_recognize_command(CLI::App& app) {
   recognize->add_option("--model", vlm.model, "vlm: model name");
   recognize->add_option("--api-key-env", vlm.api_key_env, "vlm: environment variable with the API key")->capture_default_str();
   recognize->add_option("--timeout-s", vlm.timeout_s, "vlm: seconds per request")->capture_default_str();
-  recognize->add_option("--retries", vlm.retries, "vlm: extra attempts on timeouts and HTTP 5xx")->capture_default_str();
+  recognize->add_option("--retries", vlm.retries, "vlm: extra attempts on timeouts and HTTP 5xx")->check(whole_number())->capture_default_str();
   recognize->add_flag("--explain", options->explain, "Add each answer's rationale");
   recognize->add_flag("--no-retrieval", options->no_retrieval, "Ablation: ignore the labelled examples");
   recognize->add_flag("--no-materials-first", options->no_materials_first, "Ablation: no fragility and density from the materials");

@@ -77,11 +77,11 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   trainer->add_option("--method", options->method, learned_names)->capture_default_str();
   trainer->add_option("--subset", config.subset, "Catalog subset the sequences are drawn from")->capture_default_str();
   trainer->add_option("--hours", config.hours, "Total training time, resumed runs included")->capture_default_str();
-  trainer->add_option("--max-steps", config.max_env_steps, "Stop after this many environment steps (0: no limit)")->capture_default_str();
+  trainer->add_option("--max-steps", config.max_env_steps, "Stop after this many environment steps (0: no limit)")->check(whole_number())->capture_default_str();
   trainer->add_option("--out", config.out, "Output folder (model.pt, checkpoint.pt, metrics.csv, train.json)")->required();
   trainer->add_flag("--resume", config.resume, "Continue the run in --out from its last checkpoint");
   trainer->add_option("--init-from", config.init_from, "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
-  trainer->add_option("--seed", config.seed, "Seed of sequences, exploration and initial weights")->capture_default_str();
+  trainer->add_option("--seed", config.seed, "Seed of sequences, exploration and initial weights")->check(whole_number())->capture_default_str();
   trainer->add_option("--physics", config.physics, "none (default, fast) or bullet")->capture_default_str();
   auto& dr = config.randomization;
   const auto range_option = [trainer](const char* name, double& lo, double& hi, const char* what) {
@@ -91,19 +91,20 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   range_option("--dr-friction", dr.friction_min, dr.friction_max, "Physics randomisation: friction range LO,HI per episode");
   range_option("--dr-restitution", dr.restitution_min, dr.restitution_max, "Physics randomisation: restitution range LO,HI per episode");
   range_option("--dr-mass", dr.mass_scale_min, dr.mass_scale_max, "Physics randomisation: mass scale range LO,HI per object");
-  trainer->add_option("--envs", config.envs, "Environments stepped in parallel")->capture_default_str();
-  trainer->add_option("--workers", config.workers, "Threads (0: one per core)")->capture_default_str();
+  trainer->add_option("--envs", config.envs, "Environments stepped in parallel")->check(whole_number())->capture_default_str();
+  trainer->add_option("--workers", config.workers, "Threads (0: one per core)")->check(whole_number())->capture_default_str();
   trainer->add_option("--lr", config.learning_rate, "Adam learning rate")->capture_default_str();
-  trainer->add_option("--batch", config.batch_size, "Batch size")->capture_default_str();
+  trainer->add_option("--batch", config.batch_size, "Batch size")->check(whole_number())->capture_default_str();
   trainer->add_option("--gamma", config.gamma, "Discount")->capture_default_str();
-  trainer->add_option("--n-step", config.n_step, "Steps of the n-step return")->capture_default_str();
-  trainer->add_option("--replay", config.replay_capacity, "Replay memory capacity (transitions)")->capture_default_str();
-  trainer->add_option("--warmup", config.warmup, "Transitions collected before learning")->capture_default_str();
-  trainer->add_option("--epsilon-decay", config.epsilon_decay_steps, "Environment steps of the epsilon decay")->capture_default_str();
+  trainer->add_option("--n-step", config.n_step, "Steps of the n-step return")->check(whole_number())->capture_default_str();
+  trainer->add_option("--replay", config.replay_capacity, "Replay memory capacity (transitions)")->check(whole_number())->capture_default_str();
+  trainer->add_option("--warmup", config.warmup, "Transitions collected before learning")->check(whole_number())->capture_default_str();
+  trainer->add_option("--epsilon-decay", config.epsilon_decay_steps, "Environment steps of the epsilon decay")->check(whole_number())->capture_default_str();
   trainer->add_option("--epsilon-start", config.epsilon_start, "Initial epsilon")->capture_default_str();
   trainer->add_option("--epsilon-end", config.epsilon_end, "Final epsilon")->capture_default_str();
-  trainer->add_option("--target-update", config.target_update, "Learning steps between target copies")->capture_default_str();
+  trainer->add_option("--target-update", config.target_update, "Learning steps between target copies")->check(whole_number())->capture_default_str();
   trainer->add_option("--learn-steps", config.learn_steps_per_iteration, "Learning steps per parallel environment step")
+      ->check(whole_number())
       ->capture_default_str();
   trainer->add_option("--checkpoint-minutes", config.checkpoint_minutes, "Minutes between checkpoints")->capture_default_str();
   trainer->add_option("--log-seconds", config.log_seconds, "Seconds between metrics rows")->capture_default_str();

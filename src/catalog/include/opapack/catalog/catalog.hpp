@@ -13,7 +13,9 @@ namespace opapack::catalog {
 
 class Catalog {
  public:
-  /// Adds a finished object (see finalize_object). @throws Error(kInput) when its id is taken.
+  /// Adds a finished object (see finalize_object).
+  /// @throws Error(kInput) when its id breaks check_object_id, is taken, or differs from a
+  ///         taken one only in case.
   void add(CatalogObject object);
   /// Appends every object of another catalog. @throws Error(kInput) on a repeated id.
   void merge(Catalog other);
@@ -34,6 +36,7 @@ class Catalog {
  private:
   std::vector<CatalogObject> objects_;
   std::map<std::string, std::size_t> by_id_;
+  std::map<std::string, std::size_t> by_folded_id_;  ///< ids in lower case
 };
 
 /// The built-in generated catalog (see generator.hpp): over 1,000 objects, exact convex parts.
@@ -42,6 +45,12 @@ Catalog builtin_catalog();
 /// Where imported catalogs live: $OPAPACK_HOME, else $XDG_DATA_HOME/opapack, else
 /// ~/.local/share/opapack. Imports default to <home>/catalogs/<subset>.json.
 std::filesystem::path data_home();
+
+/// Refuses an import whose ids are already taken where the import will be loaded beside them:
+/// by the built-in set, and, when `destination` is in <data_home>/catalogs, by the other
+/// catalog files there (`destination` itself is what the import replaces).
+/// @throws Error(kInput) naming the id and the catalog that has it.
+void check_import_ids(const Catalog& imported, const std::filesystem::path& destination);
 
 /// The built-in set plus every catalog file in <data_home>/catalogs, plus `extra` files.
 /// @throws Error(kInput) naming the file for any unreadable catalog.

@@ -31,7 +31,10 @@ Catalog load_catalog_json(const std::filesystem::path& path);
 Catalog load_catalog_csv(const std::filesystem::path& path);
 
 /// Writes a catalog as JSON. Each object's mesh and convex parts are written as OBJ files in
-/// `<folder of path>/<stem>_meshes/<id>/`, so the decomposition is computed once.
+/// `<folder of path>/<stem>_meshes/<id>/`, so the decomposition is computed once. Replacing a
+/// catalog never mixes old and new files, even when killed: the meshes go to a folder of their
+/// own (`<stem>_meshes_2/`, ... while the old one is in use), the JSON is switched last, and only
+/// then is the folder the old JSON used removed.
 /// @throws Error(kOutput).
 void save_catalog_json(const Catalog& catalog, const std::filesystem::path& path);
 

@@ -35,6 +35,13 @@ std::vector<std::string> paper_subsets();
 /// Whether `subset` is one of the paper's (a member of "all").
 bool is_paper_subset(const std::string& subset);
 
+/// Object ids name files and folders (a catalog's mesh folders), so they are restricted to a
+/// portable set: 1 to 128 characters from A-Z, a-z, 0-9, '_', '-' and '.', starting with a
+/// letter or digit. No separators, no "..", nothing a shell or a file system reads specially.
+inline constexpr std::size_t kMaxIdLength = 128;
+/// @throws Error(kInput) "<where>: object id '<id>' ..." naming the rule it breaks.
+void check_object_id(const std::string& id, const std::string& where);
+
 /// Resting poses kept per object; orientations use the 4 most probable distinct ones.
 inline constexpr int kCandidatePoses = 12;
 

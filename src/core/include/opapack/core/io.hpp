@@ -1,12 +1,22 @@
 #pragma once
 /// @file
-/// File helpers. Writes are atomic (a temporary file beside the target, then a rename), so a
-/// failed run never leaves a half-written file in place of one the user already had.
+/// File helpers. Every output of opapack is written by write_file_atomic, so that a failed run
+/// never leaves a half-written file in place of one the user already had, and the same rules
+/// hold for every output (docs/cli.md, "Outputs"):
+///  - a new path or a regular file is written to a temporary file beside it, which then replaces
+///    it (the old file keeps its permissions); parent folders are created;
+///  - a symbolic link is followed, so its target is written and the link stays;
+///  - a special file (a FIFO, a device such as /dev/stdout or /dev/null) is written into directly,
+///    never replaced;
+///  - a folder is refused.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "opapack/core/error.hpp"
 
 namespace opapack {
 
@@ -14,11 +24,30 @@ namespace opapack {
 std::string read_text_file(const std::filesystem::path& path);
 /// Parses a JSON file. @throws Error(kInput) naming the path and the parser's position.
 nlohmann::json read_json_file(const std::filesystem::path& path);
-/// Writes `content` to `path` atomically, creating parent folders.
+/// Writes an output by the rules above: `write` is handed a temporary path (unique to the call,
+/// with the target's extension, for writers that pick a format by it) and must create the file
+/// there; Error exceptions from it pass through, with the temporary file removed.
+/// @throws Error(kOutput) naming `path` when it is a folder, its folder cannot be created,
+///         `write` left no file, or the result cannot be put in place.
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(const std::filesystem::path& temporary)>& write);
+/// Writes `content` to `path` by write_file_atomic.
 /// @throws Error(kOutput) naming the path when it cannot be written.
 void write_text_file_atomic(const std::filesystem::path& path, const std::string& content);
 /// Writes JSON with 2-space indentation, atomically.
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& value);
+
+/// Runs `parse` and turns a nlohmann::json exception it lets out (a value of the wrong type, a
+/// missing key, an index out of range) into Error(kInput) naming `source`: the last line of
+/// defence of a parser that checks its fields itself, so that no JSON input ever ends as an
+/// internal error.
+template <class Parse>
+auto json_input_errors(const std::string& source, Parse&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const nlohmann::json::exception& e) {
+    throw_input(source, std::string("malformed JSON content: ") + e.what());
+  }
+}
 
 /// A JSON value's member, with errors that name the file and the JSON path ("objects[3].name").
 /// @throws Error(kInput) when the member is missing or of the wrong type.

@@ -35,9 +35,13 @@ double feature_close_distance(const nlohmann::json& metadata, double run_close_d
 /// feature_close_distance(metadata, close_distance_m)" (metres; `close_distance_m` is the
 /// d_close of the run's metrics): a model trained to keep wider gaps than the metric counts
 /// keeps seeing that wider band.
-/// @throws Error(kInput) naming the file when it is missing or not an opapack model;
-/// Error(kUsage) when close_distance_m is not positive and finite.
+/// With `trained_as` given, the model's recorded method must be it (a method name loads only a
+/// model of that method; `name=path` loads any). The policy's reset() refuses a container whose
+/// grid differs from the model's: the network's maps are of the grid it was trained on.
+/// @throws Error(kInput) naming the file when it is missing, not an opapack model, or of another
+/// method than `trained_as`; Error(kUsage) when close_distance_m is not positive and finite, and
+/// from reset(), naming both grids, for a container of another grid.
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,
-                                             double close_distance_m = 0.01);
+                                             double close_distance_m = 0.01, const std::string& trained_as = "");
 
 }  // namespace opapack::learning

@@ -33,7 +33,10 @@ const std::vector<std::string>& input_columns();
 /// property columns.
 std::vector<std::string> label_columns();
 
-/// Reads one input row: name and sizes (cm); optionally `mesh`, a file relative to `mesh_folder`
+/// The largest size an input row may give (cm): anything larger is a typo, not a packed object.
+inline constexpr double kMaxSizeCm = 500.0;
+
+/// Reads one input row: name and sizes (cm, each in (0, kMaxSizeCm]); optionally `mesh`, a file relative to `mesh_folder`
 /// whose shape evidence is taken, and `mass_kg` (> 0). With `with_labels`, the row's labels too.
 /// @throws Error(kInput) naming the file, line, column and value at fault, or a mesh that
 ///         cannot be read.
