@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "opapack/core/csv.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/parallel.hpp"
 #include "opapack/core/paths.hpp"
+#include "opapack/core/progress.hpp"
 #include "opapack/geometry/hull.hpp"
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/properties/properties_io.hpp"
@@ -57,13 +60,40 @@ std::string text_field(const json& j, const char* key, const std::string& source
   return value.get<std::string>();
 }
 
-void check_subset(const std::string& subset, const std::string& where) {
-  std::string names;
-  for (const char* known : kSubsets) {
-    if (subset == known) return;
-    names += (names.empty() ? "" : ", ") + std::string(known);
+// Finishes the objects (decomposition, mass, poses) on every core, with a progress bar when it
+// takes a while, and adds them in their file order. The first failing object in that order is
+// the one reported, whichever thread met it first.
+Catalog finalize_all(std::vector<CatalogObject> objects, const std::string& source) {
+  std::vector<std::exception_ptr> errors(objects.size());
+  ProgressBar progress(objects.size(), "import " + fs::path(source).filename().string(), objects.size() >= 8 && ProgressBar::stderr_is_terminal());
+  std::mutex progress_mutex;
+  parallel_for(objects.size(), 0, [&](std::size_t i, std::size_t) {
+    try {
+      finalize_object(objects[i]);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.tick();
+  });
+  progress.finish();
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
   }
-  throw_input(where, "unknown subset '" + subset + "' (known: " + names + ")");
+  Catalog catalog;
+  for (auto& object : objects) catalog.add(std::move(object));
+  return catalog;
+}
+
+// Imported objects may form subsets of their own ("garage"), named like ids; "all" is the
+// paper's union and cannot be one.
+void check_subset(const std::string& subset, const std::string& where) {
+  if (subset == "all") throw_input(where, "subset 'all' is the union of the paper's subsets; give imported objects another name");
+  try {
+    check_object_id(subset, where);
+  } catch (const Error&) {
+    throw_input(where, "subset '" + subset + "' must be 1 to 128 of A-Z a-z 0-9 _ - ., starting with a letter or a digit");
+  }
 }
 
 }  // namespace
@@ -139,9 +169,9 @@ Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_cs
   std::vector<std::string> required = {"id", "name", "category", "subset", "mesh"};
   for (const auto& c : properties::csv_columns()) required.push_back(c);
   table.require_columns(required);
-  Catalog catalog;
+  std::vector<CatalogObject> objects;
   for (const CsvRow& row : table.rows()) {
-    CatalogObject object;
+    CatalogObject& object = objects.emplace_back();
     object.id = row.required("id");
     check_object_id(object.id, row.where() + ": column 'id'");
     object.name = row.required("name");
@@ -164,10 +194,8 @@ Catalog import_folder(const fs::path& mesh_folder, const fs::path& properties_cs
       if (mass <= 0) throw_input(row.where(), "column 'mass_kg' value '" + row.text("mass_kg") + "' is not positive");
       object.measured_mass_kg = mass;
     }
-    finalize_object(object);
-    catalog.add(std::move(object));
   }
-  return catalog;
+  return finalize_all(std::move(objects), properties_csv.string());
 }
 
 namespace {
@@ -239,14 +267,14 @@ Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
     std::map<std::string, const CsvRow*> labels;
     for (const auto& row : table.rows()) labels[row.required("id")] = &row;
 
-    Catalog catalog;
+    std::vector<CatalogObject> objects;
     for (std::size_t i = 0; i < index.size(); ++i) {
       const std::string where = "[" + std::to_string(i) + "]";
       const std::string id = text_field(index[i], "name", index_file.string(), where);
       const auto label = labels.find(id);
       if (label == labels.end()) throw_input(properties_csv.string(), "no row for YCB object '" + id + "'");
       const CsvRow& row = *label->second;
-      CatalogObject object;
+      CatalogObject& object = objects.emplace_back();
       object.id = "ycb_" + id;
       check_object_id(object.id, index_file.string() + " (" + where + ".name)");
       object.name = row.required("name");
@@ -260,10 +288,8 @@ Catalog import_ycb(const fs::path& folder, const fs::path& properties_csv) {
       for (int k = 0; k < hulls; ++k) object.convex_parts.push_back(load_convex_part(folder / id / ("hull_" + std::to_string(k) + ".obj")));
       object.decomposition = object.convex_parts.empty() ? Decomposition::kSingleHull : Decomposition::kProvided;
       if (index[i].contains("mass_kg") && index[i]["mass_kg"].is_number()) object.measured_mass_kg = index[i]["mass_kg"].get<double>();
-      finalize_object(object);
-      catalog.add(std::move(object));
     }
-    return catalog;
+    return finalize_all(std::move(objects), index_file.string());
   });
 }
 

@@ -2,6 +2,8 @@
 
 #include <hacdHACD.h>
 
+#include <mutex>
+
 #include <algorithm>
 
 #include "opapack/core/error.hpp"
@@ -12,8 +14,14 @@ namespace {
 constexpr double kScale = 1000.0;
 }  // namespace
 
-DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::string& source, int max_parts) {
+DecompositionResult decompose(const geometry::TriangleMesh& full_mesh, const std::string& source, int max_parts) {
   DecompositionResult result;
+  // HACD's cost grows faster than the triangle count: a scan is simplified to the budget first.
+  const geometry::TriangleMesh mesh = geometry::simplified(full_mesh, kDecompositionFaceBudget);
+  if (mesh.faces.size() < full_mesh.faces.size()) {
+    result.notes.push_back("decomposed a copy simplified from " + std::to_string(full_mesh.faces.size()) + " to " +
+                           std::to_string(mesh.faces.size()) + " faces");
+  }
   std::vector<HACD::Vec3<HACD::Real>> points;
   std::vector<HACD::Vec3<long>> triangles;
   points.reserve(mesh.vertices.size());
@@ -38,7 +46,14 @@ DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::str
     hacd.SetAddNeighboursDistPoints(false);
     hacd.SetAddFacesPoints(true);
     std::vector<geometry::TriangleMesh> parts;
-    if (!hacd.Compute()) return parts;
+    bool computed = false;
+    {
+      // HACD keeps a process-wide cancel flag that Compute() writes: one decomposition at a time.
+      static std::mutex hacd_mutex;
+      const std::lock_guard<std::mutex> lock(hacd_mutex);
+      computed = hacd.Compute();
+    }
+    if (!computed) return parts;
     for (std::size_t c = 0; c < hacd.GetNClusters(); ++c) {
       std::vector<HACD::Vec3<HACD::Real>> ch_points(hacd.GetNPointsCH(c));
       std::vector<HACD::Vec3<long>> ch_triangles(hacd.GetNTrianglesCH(c));
@@ -61,9 +76,9 @@ DecompositionResult decompose(const geometry::TriangleMesh& mesh, const std::str
     result.method = Decomposition::kHacd;
     return result;
   }
-  result.note = "HACD produced no usable parts";
+  result.notes.push_back("HACD produced no usable parts; using the single convex hull");
   result.parts.clear();
-  result.parts.push_back(geometry::convex_hull(mesh.vertices, source).mesh);
+  result.parts.push_back(geometry::convex_hull(full_mesh.vertices, source).mesh);
   result.method = Decomposition::kSingleHull;
   return result;
 }

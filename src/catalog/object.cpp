@@ -69,7 +69,7 @@ void finalize_object(CatalogObject& object) {
     DecompositionResult parts = decompose(object.mesh, source);
     object.convex_parts = std::move(parts.parts);
     object.decomposition = parts.method;
-    if (!parts.note.empty()) object.warnings.push_back(source + ": " + parts.note + "; using the single convex hull");
+    for (const auto& note : parts.notes) object.warnings.push_back(source + ": " + note);
   }
   object.hull = geometry::convex_hull(object.mesh.vertices, source);
   if (object.watertight) {

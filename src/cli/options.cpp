@@ -117,7 +117,7 @@ void add_safety_options(CLI::App& app, eval::RunConfig& run) {
 void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run) {
   add_catalog_option(app, common);
   add_safety_options(app, run);
-  app.add_option("--subset", run.subset, "kitchen, hardware_stationery, daily_necessities, all, or ycb once imported")
+  app.add_option("--subset", run.subset, "kitchen, hardware_stationery, daily_necessities, all, or an imported subset (ycb, or one a catalog names)")
       ->capture_default_str();
   app.add_option("--seed", run.seed, "Seed of the sequence generator")->check(whole_number())->capture_default_str();
   add_sequence_options(app, run.sequence_length, &run.episode.buffer_size);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace opapack::geometry {
@@ -65,6 +66,42 @@ void TriangleMesh::weld(double tolerance_m) {
   }
   vertices = std::move(kept);
   faces = std::move(kept_faces);
+}
+
+TriangleMesh simplified(const TriangleMesh& mesh, std::size_t max_faces) {
+  if (mesh.faces.size() <= max_faces) return mesh;
+  const Aabb box = mesh.bounds();
+  const double longest = box.extents().maxCoeff();
+  if (!(longest > 0)) return mesh;
+  for (double cell = longest / 200.0;; cell *= 1.25) {
+    std::map<std::tuple<long long, long long, long long>, int> group_of;
+    std::vector<int> remap(mesh.vertices.size());
+    std::vector<Eigen::Vector3d> sums;
+    std::vector<int> counts;
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+      const Eigen::Vector3d q = (mesh.vertices[i] - box.min) / cell;
+      const auto key = std::make_tuple(std::llround(std::floor(q.x())), std::llround(std::floor(q.y())), std::llround(std::floor(q.z())));
+      const auto [it, inserted] = group_of.emplace(key, static_cast<int>(sums.size()));
+      if (inserted) {
+        sums.push_back(Eigen::Vector3d::Zero());
+        counts.push_back(0);
+      }
+      sums[static_cast<std::size_t>(it->second)] += mesh.vertices[i];
+      ++counts[static_cast<std::size_t>(it->second)];
+      remap[i] = it->second;
+    }
+    TriangleMesh out;
+    for (std::size_t g = 0; g < sums.size(); ++g) out.vertices.push_back(sums[g] / counts[g]);
+    std::set<std::array<int, 3>> seen;
+    for (const auto& f : mesh.faces) {
+      const std::array<int, 3> g{remap[static_cast<std::size_t>(f[0])], remap[static_cast<std::size_t>(f[1])], remap[static_cast<std::size_t>(f[2])]};
+      if (g[0] == g[1] || g[1] == g[2] || g[0] == g[2]) continue;
+      std::array<int, 3> key = g;
+      std::sort(key.begin(), key.end());
+      if (seen.insert(key).second) out.faces.push_back(g);
+    }
+    if (out.faces.size() <= max_faces || out.faces.size() < 4) return out;
+  }
 }
 
 }  // namespace opapack::geometry

@@ -7,6 +7,7 @@
 #include "opapack/catalog/decomposition.hpp"
 #include "opapack/catalog/generator.hpp"
 #include "opapack/catalog/orientation_cache.hpp"
+#include "opapack/catalog/shapes.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/geometry/mesh_io.hpp"
@@ -224,6 +225,23 @@ TEST(Decomposition, HacdSplitsAnLShape) {
   EXPECT_LT(voxel.volume_m3, 1.3 * 10e-6);
 }
 
+// A dense scan is decomposed as a simplified copy within the face budget: the parts still cover
+// the object and stay close to it, and the catalog records what was done.
+TEST(Decomposition, ADenseMeshIsDecomposedWithinTheFaceBudget) {
+  const TriangleMesh dense = catalog::shapes::ellipsoid(0.04, 0.03, 0.05, Eigen::Vector3d::Zero(), 60, 80);
+  ASSERT_GT(dense.faces.size(), 3 * kDecompositionFaceBudget);
+  const DecompositionResult result = decompose(dense, "dense.obj", 8);
+  EXPECT_EQ(result.method, Decomposition::kHacd);
+  ASSERT_EQ(result.notes.size(), 1u);
+  EXPECT_NE(result.notes[0].find("simplified from " + std::to_string(dense.faces.size())), std::string::npos) << result.notes[0];
+  const double volume = geometry::surface_mass_properties(dense).volume_m3;
+  // Clustering pulls a curved surface inward by up to a cell (a few mm here), and voxel centres at
+  // 64 cells undercount thin rims: 10% below the mesh's volume is the measured gap.
+  const auto covered = geometry::voxelised_mass_properties(result.parts, 64);
+  EXPECT_GT(covered.volume_m3, 0.88 * volume);
+  EXPECT_LT(covered.volume_m3, 1.15 * volume);
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -268,9 +286,14 @@ TEST(CatalogFiles, BadRowsGetErrorsNamingLineFieldAndValue) {
   test::write_file(dir / "level.csv", std::string(kHeader) + good + "b2,box,box,kitchen,box.obj,0,0,0,8,0,1,0,0,0,cardboard,paper\n");
   EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "level.csv"); }).find("level.csv:3: column 'density_level' value '8' is outside [0, 5]"),
             std::string::npos);
+  // Imported objects may name subsets of their own, but not "all" or a name that is not id-like.
   test::write_file(dir / "subset.csv", std::string(kHeader) + "b,box,box,garden,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
-  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "subset.csv"); }).find("subset.csv:2: column 'subset': unknown subset 'garden'"),
+  EXPECT_EQ(import_folder(dir.path(), dir / "subset.csv").subset_indices("garden").size(), 1u);
+  test::write_file(dir / "subset.csv", std::string(kHeader) + "b,box,box,all,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "subset.csv"); }).find("subset.csv:2: column 'subset': subset 'all' is the union"),
             std::string::npos);
+  test::write_file(dir / "subset.csv", std::string(kHeader) + "b,box,box,my garden,box.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
+  EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "subset.csv"); }).find("subset 'my garden' must be 1 to 128 of"), std::string::npos);
   test::write_file(dir / "mesh.csv", std::string(kHeader) + "b,box,box,kitchen,nothere.obj,0,0,0,1,0,1,0,0,0,cardboard,paper\n");
   EXPECT_NE(error_of([&] { import_folder(dir.path(), dir / "mesh.csv"); }).find("nothere.obj: mesh file does not exist"), std::string::npos);
   test::write_file(dir / "material.csv", std::string(kHeader) + "b,box,box,kitchen,box.obj,0,0,0,1,0,1,0,0,0,\"tab\there\",paper\n");

@@ -398,6 +398,18 @@ TEST_F(Cli, ImportRefusesIdsThatAreNotPortableOrAlreadyTaken) {
   EXPECT_EQ(run("catalog list --subset kitchen").exit_code, 0);
 }
 
+// Imported objects may form a subset of their own, which every command then takes by name.
+TEST_F(Cli, AnImportedSubsetOfItsOwnIsPackedByName) {
+  geometry::save_obj(test::box_mesh({0.05, 0.04, 0.03}), home / "m" / "box.obj");
+  test::write_file(home / "p.csv", std::string(kHeader) + "tin,tin of paint,tin,garage,box.obj,0,0,0,4,0,0,1,0,0,steel,paint\n" +
+                                       "rag,oily rag,rag,garage,box.obj,1,0,0,1,0,0,0,0,1,cotton,air\n");
+  ASSERT_EQ(run("catalog import --dir '" + (home / "m").string() + "' --properties '" + (home / "p.csv").string() + "'").exit_code, 0);
+  const auto pack = run("pack --subset garage --method hm --sequence-length 8 --seed 2");
+  ASSERT_EQ(pack.exit_code, 0) << pack.err;
+  EXPECT_NE(pack.out.find("hm on garage"), std::string::npos) << pack.out;
+  expect_one_line_error(run("pack --subset attic"), 2, "unknown or empty subset 'attic'");
+}
+
 // The data home is no exception: a second import there is refused without --force, and one
 // whose ids another imported catalog already has is refused with --force too.
 TEST_F(Cli, ASecondImportIntoTheDataHomeNeedsForceAndKeepsIdsUnique) {

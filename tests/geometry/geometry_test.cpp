@@ -185,6 +185,31 @@ TEST(MeshIo, ReadsObjStlPlyGltfAndGlb) {
   EXPECT_EQ(load_mesh(dir / "back.obj").faces.size(), 4u);
 }
 
+// Vertex clustering: the budget holds for any budget, the result stays inside the mesh's bounds
+// (each vertex is a mean of original ones), and it stays a closed outward surface of about the
+// same volume.
+RC_GTEST_PROP(Simplify, FitsTheBudgetAndStaysCloseToTheMesh, (std::uint16_t budget_seed)) {
+  const std::size_t budget = 200 + budget_seed % 1500;
+  const TriangleMesh dense = shapes::ellipsoid(0.05, 0.02, 0.03, Eigen::Vector3d::Zero(), 40, 60);
+  const TriangleMesh s = simplified(dense, budget);
+  RC_ASSERT(s.faces.size() <= budget);
+  RC_ASSERT(s.faces.size() >= 4u);
+  const Aabb box = dense.bounds(), out = s.bounds();
+  RC_ASSERT((out.min.array() >= box.min.array() - 1e-12).all());
+  RC_ASSERT((out.max.array() <= box.max.array() + 1e-12).all());
+  // Still closed and outward: a volume near the original's.
+  const double volume = surface_mass_properties(dense).volume_m3, kept = surface_mass_properties(s).volume_m3;
+  RC_ASSERT(kept > 0.8 * volume);
+  RC_ASSERT(kept < 1.05 * volume);
+}
+
+TEST(Simplify, AMeshWithinTheBudgetIsReturnedAsItIs) {
+  const TriangleMesh box = shapes::box(0.1, 0.1, 0.1);
+  const TriangleMesh s = simplified(box, 12);
+  EXPECT_EQ(s.vertices, box.vertices);
+  EXPECT_EQ(s.faces, box.faces);
+}
+
 TEST(MeshIo, BadFilesGetOneLineErrors) {
   test::TempDir dir;
   EXPECT_EQ(error_of([&] { load_mesh(dir / "missing.obj"); }), (dir / "missing.obj").string() + ": mesh file does not exist");

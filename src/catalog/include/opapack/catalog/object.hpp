@@ -26,8 +26,9 @@ enum class Decomposition {
 const char* to_string(Decomposition d);
 std::optional<Decomposition> decomposition_from_string(const std::string& s);
 
-/// Every subset name, kept here only: the three the paper names (the first kPaperSubsetCount;
-/// "all" is their union), then `ycb` for imported real scans.
+/// The subsets opapack knows, kept here only: the three the paper names (the first
+/// kPaperSubsetCount; "all" is their union), then `ycb` for imported real scans. Imported
+/// objects may also form subsets of their own, named like ids.
 inline constexpr const char* kSubsets[] = {"kitchen", "hardware_stationery", "daily_necessities", "ycb"};
 inline constexpr std::size_t kPaperSubsetCount = 3;
 /// The paper's subsets, in kSubsets order.
@@ -49,7 +50,7 @@ struct CatalogObject {
   std::string id;        ///< unique, stable: used on the command line and in reports
   std::string name;      ///< human-readable ("ceramic mug")
   std::string category;  ///< "mug", "hammer", ...
-  std::string subset;    ///< one of kSubsets
+  std::string subset;    ///< one of kSubsets, or an imported subset's own name
   std::string source;    ///< the mesh file it came from, or "builtin"
   properties::Properties properties;
 

@@ -43,6 +43,12 @@ struct TriangleMesh {
   void weld(double tolerance_m = 1e-9);
 };
 
+/// The mesh with at most `max_faces` faces, by vertex clustering: vertices are grouped on a grid
+/// (cells from 1/200 of the longest extent up, 25% larger each try, until the faces fit), each
+/// group becomes its mean, and faces that collapse or repeat are dropped. Orientation is kept;
+/// the result is within one cell diagonal of the mesh. A mesh that fits is returned as it is.
+TriangleMesh simplified(const TriangleMesh& mesh, std::size_t max_faces);
+
 /// A triangle's area-weighted normal (length = 2 x area).
 Eigen::Vector3d face_cross(const TriangleMesh& mesh, std::size_t face);
 
