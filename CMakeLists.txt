@@ -12,6 +12,7 @@ option(OPAPACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OPAPACK_
 option(OPAPACK_BUILD_CLI "Build the opapack command" ON)
 option(OPAPACK_BUILD_VIEWER "Bundle the HTML viewer page (three.js from npm at build time; needs npm)" ON)
 option(OPAPACK_WERROR "Treat warnings in opapack's own targets as errors" OFF)
+option(OPAPACK_FUZZ "Build the libFuzzer targets in fuzz/ (clang), with opapack's code instrumented by ASan and UBSan" OFF)
 option(OPAPACK_INSTALL "Generate install rules (libraries, headers, the CLI, models and data, CMake package)" ${OPAPACK_MAIN_PROJECT})
 
 set(CMAKE_CXX_STANDARD 20)
@@ -46,6 +47,14 @@ find_path(HACD_INCLUDE_DIR hacdHACD.h PATH_SUFFIXES bullet/HACD REQUIRED)
 find_path(BULLET_DYNAMICS_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
 find_library(HACD_LIBRARY HACD REQUIRED)
 
+if(OPAPACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OPAPACK_FUZZ needs clang (CXX=clang++), which brings libFuzzer: scripts/fuzz.sh sets it up")
+  endif()
+  # Everything below is instrumented, so that a parser's out-of-bounds read or UB is a finding.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(src/core)
 add_subdirectory(src/geometry)
 add_subdirectory(src/properties)
@@ -58,6 +67,9 @@ add_subdirectory(src/viz)
 add_subdirectory(src/eval)
 if(OPAPACK_BUILD_CLI)
   add_subdirectory(src/cli)
+endif()
+if(OPAPACK_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The build tree's programs find the source tree's data and models through share/opapack,

@@ -20,6 +20,10 @@ packages=(
 if [ "${1:-}" = "--browser" ]; then
   packages+=(chromium)
 fi
+# libFuzzer and the sanitizers' runtimes come with clang (scripts/fuzz.sh).
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 #include "opapack/geometry/mesh_io.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
@@ -19,7 +20,7 @@
 namespace opapack::geometry {
 namespace {
 
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, TriangleMesh& out) {
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, const std::string& name, TriangleMesh& out) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
@@ -28,14 +29,39 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
       const aiVector3D p = transform * mesh->mVertices[v];
       out.vertices.emplace_back(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
     }
+    // Polygons become triangle fans here rather than in assimp's Triangulate step, which aborts
+    // the process on malformed faces (found by fuzzing a truncated PLY). Points and lines are
+    // skipped; a face naming a vertex that does not exist is bad input.
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left after triangulation
-      out.faces.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
-                           base + static_cast<int>(face.mIndices[2])});
+      if (face.mNumIndices < 3) continue;
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          throw_input(name, "face " + std::to_string(f) + " names vertex " + std::to_string(face.mIndices[k]) + " of " +
+                                std::to_string(mesh->mNumVertices));
+        }
+      }
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        out.faces.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[k]),
+                             base + static_cast<int>(face.mIndices[k + 1])});
+      }
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, out);
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, name, out);
+}
+
+// assimp 5.2 reads a PLY whose header never ends in an endless loop (found by fuzzing): a PLY
+// must show its end_header line within the first 64 KiB, as every real one does.
+void check_ply_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("ply", 0) != 0) throw_input(path.string(), "not a PLY file (it does not start with 'ply')");
+  const auto end = head.find("end_header");
+  if (end == std::string::npos || (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r')) {
+    throw_input(path.string(), "PLY header has no end_header line in its first 64 KiB");
+  }
 }
 
 }  // namespace
@@ -54,16 +80,19 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (!is_mesh_file(path)) {
     throw_input(name, "unsupported mesh format '" + path.extension().string() + "' (use .obj, .stl, .ply, .gltf or .glb)");
   }
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".ply") check_ply_header(path);
   Assimp::Importer importer;
   // Keep NaN and degenerate input as it is, so validation can name it instead of assimp hiding it.
-  const aiScene* scene = importer.ReadFile(name, aiProcess_Triangulate | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(name, 0);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string reason = importer.GetErrorString();
     std::replace(reason.begin(), reason.end(), '\n', ' ');
     throw_input(name, "cannot read mesh: " + (reason.empty() ? std::string("unknown assimp error") : reason));
   }
   TriangleMesh mesh;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
+  collect(scene, scene->mRootNode, aiMatrix4x4(), name, mesh);
   if (mesh.faces.empty()) throw_input(name, "mesh has no faces");
   check_finite(mesh, name);  // welding needs finite coordinates
   mesh.weld(1e-9);

@@ -20,7 +20,11 @@ ObjectSelector parse_selector(const json& j, const std::string& source, const st
   if (!j.is_object() || j.size() != 1) {
     throw_input(source, "field '" + path + "': a selector is one of {\"property\": P}, {\"category\": C}, {\"id\": I}, not " + j.dump());
   }
-  const auto& [key, value] = *j.items().begin();
+  // The object's one member. (Binding to *j.items().begin() kept a reference into a temporary
+  // iterator: a use after scope that ASan found under fuzzing.)
+  const auto member = j.begin();
+  const std::string key = member.key();
+  const json& value = member.value();
   if (!value.is_string() || value.get<std::string>().empty()) {
     throw_input(source, "field '" + path + "." + key + "' is not a non-empty string: " + value.dump());
   }

@@ -94,7 +94,7 @@ Recognition parse_vlm_answer(const std::string& content, const std::string& name
   json j;
   try {
     j = json::parse(content);
-  } catch (const json::parse_error&) {
+  } catch (const json::exception&) {  // a syntax error, or a number too large (found by fuzzing)
     // A refusal written as prose ("I'm sorry, I can't ...") rather than the JSON asked for.
     const std::string start = content.substr(0, 80);
     if (start.find("sorry") != std::string::npos || start.find("can't") != std::string::npos ||

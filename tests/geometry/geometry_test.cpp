@@ -212,6 +212,17 @@ TEST(Simplify, AMeshWithinTheBudgetIsReturnedAsItIs) {
 
 TEST(MeshIo, BadFilesGetOneLineErrors) {
   test::TempDir dir;
+  // Found by fuzzing: assimp reads a PLY whose header never ends forever.
+  test::write_file(dir / "open.ply",
+                   "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n0 0 0\n1 0 0\n0 1 0\n");
+  EXPECT_NE(error_of([&] { load_mesh(dir / "open.ply"); }).find("open.ply: PLY header has no end_header line"), std::string::npos);
+  // Also found by fuzzing: faces cut short made assimp's triangulation abort the process.
+  test::write_file(dir / "cut.ply",
+                   "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+                   "property list uchar int vertex_indices\nend_header\n0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.tex 4\nproperty float x\nprope1 2 3\n");
+  EXPECT_NE(error_of([&] { load_mesh(dir / "cut.ply"); }).find("cut.ply: "), std::string::npos);
+  test::write_file(dir / "fake.ply", "solid x\n");
+  EXPECT_NE(error_of([&] { load_mesh(dir / "fake.ply"); }).find("not a PLY file"), std::string::npos);
   EXPECT_EQ(error_of([&] { load_mesh(dir / "missing.obj"); }), (dir / "missing.obj").string() + ": mesh file does not exist");
   test::write_file(dir / "x.fbx", "junk");
   EXPECT_NE(error_of([&] { load_mesh(dir / "x.fbx"); }).find("unsupported mesh format '.fbx'"), std::string::npos);

@@ -121,6 +121,8 @@ TEST(Vlm, MalformedAndPartialAnswersGetClearErrors) {
   ReplayServer wrong_type({{200, completion(std::string(kGood).replace(std::string(kGood).find("\"sharp\": false"), 14, "\"sharp\": \"no\""))}});
   EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(wrong_type), {}).recognize({"mug"}); }),
             "VLM answer for 'mug': field 'sharp' value \"no\" is not true or false");
+  // Found by fuzzing: a number past double's range escaped the parser as an internal error.
+  EXPECT_EQ(error_of([] { parse_vlm_answer(R"({"density_level": 8888e88888844})", "mug"); }), "VLM answer for 'mug': not valid JSON");
   ReplayServer no_choices({{200, "{\"id\": 1}"}});
   EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(no_choices), {}).recognize({"mug"}); }), "VLM answer for 'mug': no choices[0].message.content");
 }
