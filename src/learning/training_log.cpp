@@ -125,8 +125,14 @@ TrainingCurves read_training_curves(const std::filesystem::path& folder) {
   const auto train_json = folder / "train.json";
   if (std::filesystem::exists(train_json)) {
     const auto meta = read_json_file(train_json);
-    const auto reward = meta.find("reward");
-    curves.logs_fragile_loads = reward == meta.end() || !reward->is_object() || reward->value("lambda", 1.0) != 0.0;
+    const auto reward = meta.is_object() ? meta.find("reward") : meta.end();
+    if (reward != meta.end() && reward->is_object()) {
+      const auto lambda = reward->find("lambda");
+      if (lambda != reward->end() && !lambda->is_number()) {
+        throw_input(train_json.string(), "field 'reward.lambda' value " + lambda->dump() + " is not a number");
+      }
+      curves.logs_fragile_loads = lambda == reward->end() || lambda->get<double>() != 0.0;
+    }
   }
   return curves;
 }

@@ -84,6 +84,17 @@ TEST(TrainingLog, ARunWithoutTheFragilityTermLogsNoFragileLoads) {
   EXPECT_FALSE(read_training_curves(dir.path()).logs_fragile_loads);
   test::write_file(dir / "train.json", R"({"method": "opa", "reward": {"theta": 10, "lambda": 2, "beta": 1}})");
   EXPECT_TRUE(read_training_curves(dir.path()).logs_fragile_loads);
+  // A lambda that is not a number is bad input naming the field, not an internal error.
+  test::write_file(dir / "train.json", R"({"reward": {"lambda": "x"}})");
+  try {
+    read_training_curves(dir.path());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("train.json: field 'reward.lambda' value \"x\" is not a number"), std::string::npos) << e.what();
+  }
+  test::write_file(dir / "train.json", "[1, 2]");
+  EXPECT_TRUE(read_training_curves(dir.path()).logs_fragile_loads);
 }
 
 }  // namespace
