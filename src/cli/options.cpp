@@ -150,6 +150,13 @@ std::vector<std::string> inputs_of(const CommonOptions& common, const eval::RunC
   return inputs;
 }
 
+std::FILE* status_stream(std::initializer_list<const std::string*> outputs) {
+  for (const std::string* out : outputs) {
+    if (*out == "-") return stderr;
+  }
+  return stdout;
+}
+
 void check_output(const std::string& out, const std::vector<std::string>& inputs) {
   std::error_code ec;
   for (const auto& in : inputs) {

@@ -3,6 +3,8 @@
 // options once, with one help text and one default, for every command that takes it.
 
 #include <cstddef>
+#include <cstdio>
+#include <initializer_list>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -55,6 +57,10 @@ catalog::Catalog load_catalog(const CommonOptions& common);
 
 /// The files a run reads, which no output may replace.
 std::vector<std::string> inputs_of(const CommonOptions& common, const eval::RunConfig& run);
+
+/// Where status lines go: stderr when one of `outputs` is `-` (standard output carries that
+/// file), else stdout.
+std::FILE* status_stream(std::initializer_list<const std::string*> outputs);
 
 /// Refuses to write over a file that was given as an input.
 /// @throws Error(kUsage) naming the output.

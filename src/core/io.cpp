@@ -1,6 +1,7 @@
 #include "opapack/core/io.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -66,6 +67,25 @@ void copy_into(const fs::path& from, const fs::path& to, const fs::path& named) 
 }  // namespace
 
 void write_file_atomic(const fs::path& path, const std::function<void(const fs::path& temporary)>& write) {
+  if (path == "-") {
+    const fs::path temporary = temporary_beside(fs::temp_directory_path() / "stdout");
+    std::error_code ec;
+    try {
+      write(temporary);
+      std::ifstream in(temporary, std::ios::binary);
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      const std::string content = bytes.str();
+      if (std::fwrite(content.data(), 1, content.size(), stdout) != content.size() || std::fflush(stdout) != 0) {
+        throw_output("-", "cannot write to standard output");
+      }
+    } catch (...) {
+      fs::remove(temporary, ec);
+      throw;
+    }
+    fs::remove(temporary, ec);
+    return;
+  }
   const fs::path target = resolve_links(path);
   std::error_code ec;
   const fs::file_status status = fs::status(target, ec);

@@ -444,6 +444,16 @@ TEST_F(Cli, HostileArgumentsEndWithTheDocumentedBehaviour) {
   ASSERT_EQ(run("pack --subset kitchen --method hm --sequence-length 10 --out '" + (home / "link.json").string() + "'").exit_code, 0);
   EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(home / "link.json")));
   EXPECT_EQ(json::parse(test::read_file(home / "real" / "r.json"))["method"], "hm");
+  // `-` is standard output; the status lines then go to stderr, so the stream stays one file.
+  const auto piped = run("pack --subset kitchen --method hm --sequence-length 6 --out -");
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(json::parse(piped.out)["method"], "hm");
+  EXPECT_NE(piped.err.find("hm on kitchen"), std::string::npos) << piped.err;
+  test::write_file(home / "names.csv", "name,length_cm,width_cm,height_cm\nceramic mug,12,8,10\n");
+  const auto labels = run("recognize --in '" + (home / "names.csv").string() + "' --out -");
+  ASSERT_EQ(labels.exit_code, 0) << labels.err;
+  EXPECT_EQ(labels.out.rfind("name,soft,sharp,fragile", 0), 0u) << labels.out;
+  EXPECT_NE(labels.out.find("\nceramic mug,0,0,1"), std::string::npos) << labels.out;
   expect_one_line_error(run("eval --sequences -1"), 2, "--sequences: '-1' is not a whole number");
   expect_one_line_error(run("pack --seed -1"), 2, "--seed: '-1' is not a whole number");
   expect_one_line_error(run("pack --seed 18446744073709551616"), 2, "is not a whole number in 0..18446744073709551615");

@@ -20,13 +20,14 @@ int run_eval(const CommonOptions& common, EvalOptions options) {
   check_output(options.out, inputs_of(common, config.run));
   const auto cat = load_catalog(common);
   const auto report = eval::run_evaluation(cat, config);
-  std::printf("%zu sequences of %zu objects from '%s', seed %llu, physics %s, %.1f s\n", config.sequences,
+  std::FILE* status = status_stream({&options.out});
+  std::fprintf(status, "%zu sequences of %zu objects from '%s', seed %llu, physics %s, %.1f s\n", config.sequences,
               config.run.sequence_length, config.run.subset.c_str(), static_cast<unsigned long long>(config.run.seed),
               config.run.physics.c_str(), report.wall_s);
-  std::fputs(eval::format_table(report).c_str(), stdout);
+  std::fputs(eval::format_table(report).c_str(), status);
   if (!options.out.empty()) {
     write_json_file(options.out, eval::report_json(report));
-    std::printf("wrote %s\n", options.out.c_str());
+    std::fprintf(status, "wrote %s\n", options.out.c_str());
   }
   return 0;
 }

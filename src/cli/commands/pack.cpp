@@ -43,26 +43,27 @@ int run_pack(const CommonOptions& common, PackOptions options) {
   if (!options.gltf.empty()) viz::write_glb(scene, options.method, eval::metrics_json(result.metrics), options.gltf);
   if (!options.png.empty()) viz::write_png(scene, options.png);
   const auto& m = result.metrics;
-  std::printf("%s on %s (seed %llu): packed %d of %d, compactness %.3f, avoidance %s (%d close pairs), "
+  std::FILE* status = status_stream({&options.json, &options.html, &options.gltf, &options.png});
+  std::fprintf(status, "%s on %s (seed %llu): packed %d of %d, compactness %.3f, avoidance %s (%d close pairs), "
               "pressure on fragile %s kg, %.3f ms per decision\n",
               options.method.c_str(), run.subset.c_str(), static_cast<unsigned long long>(run.seed), m.objects_packed,
               m.sequence_length, m.compactness, m.avoidance_ok ? "ok" : "violated", m.close_avoidance_pairs,
               kg_or_na(m.pressure_fragile_kg).c_str(), m.decision_ms);
   if (run.physics != "none") {
-    std::printf("physics %s: %d fell out, %d moved more than 2 cm, contact pressure on fragile %s kg\n", run.physics.c_str(),
+    std::fprintf(status, "physics %s: %d fell out, %d moved more than 2 cm, contact pressure on fragile %s kg\n", run.physics.c_str(),
                 m.fallen, m.moved, kg_or_na(m.pressure_fragile_contact_kg).c_str());
   }
   if (run.several_boxes()) {
-    std::printf("%d boxes used, compactness of the closed boxes %s\n", m.boxes_used,
+    std::fprintf(status, "%d boxes used, compactness of the closed boxes %s\n", m.boxes_used,
                 std::isnan(m.compactness_closed) ? "n/a (one box)" : fmt::format("{:.3f}", m.compactness_closed).c_str());
   }
   if (run.safety == "hard") {
     std::string ids;
     for (const auto& id : m.set_aside_ids) ids += (ids.empty() ? "" : ", ") + id;
-    std::printf("hard safety: %zu set aside%s\n", m.set_aside_ids.size(), ids.empty() ? "" : (" (" + ids + ")").c_str());
+    std::fprintf(status, "hard safety: %zu set aside%s\n", m.set_aside_ids.size(), ids.empty() ? "" : (" (" + ids + ")").c_str());
   }
   for (const auto* file : {&options.json, &options.html, &options.gltf, &options.png}) {
-    if (!file->empty()) std::printf("wrote %s\n", file->c_str());
+    if (!file->empty()) std::fprintf(status, "wrote %s\n", file->c_str());
   }
   return 0;
 }

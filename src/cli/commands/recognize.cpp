@@ -31,13 +31,13 @@ struct RecognizeOptions {
 };
 
 // Prints the score of a labelled run, one property per column as docs/recognition.md shows it.
-void print_recognition_score(const recognition::RecognitionScore& score) {
-  std::printf("%zu objects:", score.objects);
+void print_recognition_score(std::FILE* status, const recognition::RecognitionScore& score) {
+  std::fprintf(status, "%zu objects:", score.objects);
   for (std::size_t f = 0; f < properties::kAllFlags.size(); ++f) {
-    std::printf(" %s %.1f%%", std::string(properties::flag_name(properties::kAllFlags[f])).c_str(), 100.0 * score.flags[f].accuracy());
+    std::fprintf(status, " %s %.1f%%", std::string(properties::flag_name(properties::kAllFlags[f])).c_str(), 100.0 * score.flags[f].accuracy());
   }
   const double n = static_cast<double>(std::max<std::size_t>(score.objects, 1));
-  std::printf("; density exact %.1f%%, within one %.1f%%; all fields right %.1f%%\n", 100.0 * static_cast<double>(score.density_exact) / n,
+  std::fprintf(status, "; density exact %.1f%%, within one %.1f%%; all fields right %.1f%%\n", 100.0 * static_cast<double>(score.density_exact) / n,
               100.0 * static_cast<double>(score.density_within_one) / n, 100.0 * static_cast<double>(score.all_correct) / n);
 }
 
@@ -83,11 +83,12 @@ int run_recognize(RecognizeOptions options) {
   progress.finish();
   write_text_file_atomic(options.out, csv);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("labelled %zu objects into %s in %.2f s (%.1f ms per object, start-up included)\n", done, options.out.c_str(), seconds,
+  std::FILE* status = status_stream({&options.out, &options.score_json});
+  std::fprintf(status, "labelled %zu objects into %s in %.2f s (%.1f ms per object, start-up included)\n", done, options.out.c_str(), seconds,
               1000.0 * seconds / static_cast<double>(std::max<std::size_t>(done, 1)));
   if (scoring) {
     const auto score = recognition::score_recognitions(truth, answers);
-    print_recognition_score(score);
+    print_recognition_score(status, score);
     nlohmann::json report = recognition::to_json(score);
     report["input"] = options.in;
     report["split"] = options.split.empty() ? "all" : options.split;
@@ -97,7 +98,7 @@ int run_recognize(RecognizeOptions options) {
     report["commit"] = git_commit();
     report["seconds"] = seconds;
     write_json_file(options.score_json, report);
-    std::printf("wrote %s\n", options.score_json.c_str());
+    std::fprintf(status, "wrote %s\n", options.score_json.c_str());
   }
   return 0;
 }

@@ -8,7 +8,8 @@
 ///  - a symbolic link is followed, so its target is written and the link stays;
 ///  - a special file (a FIFO, a device such as /dev/stdout or /dev/null) is written into directly,
 ///    never replaced;
-///  - a folder is refused.
+///  - a folder is refused;
+///  - `-` is standard output (the content is written whole, after it is complete).
 
 #include <filesystem>
 #include <functional>
