@@ -1,11 +1,11 @@
 #include "opapack/catalog/catalog.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cstdlib>
 
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/core/text.hpp"
 
 namespace opapack::catalog {
 
@@ -13,8 +13,7 @@ void Catalog::add(CatalogObject object) {
   check_object_id(object.id, object.source);
   if (by_id_.count(object.id) != 0) throw_input(object.source, "object id '" + object.id + "' appears twice in the catalog");
   // Ids name mesh folders: two that differ only in case would share one on some file systems.
-  std::string folded = object.id;
-  std::transform(folded.begin(), folded.end(), folded.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string folded = ascii_lower(object.id);
   if (const auto it = by_folded_id_.find(folded); it != by_folded_id_.end()) {
     throw_input(object.source, "object id '" + object.id + "' differs only in case from '" + objects_[it->second].id + "'");
   }

@@ -245,7 +245,7 @@ void save_catalog_json(const Catalog& catalog, const fs::path& path) {
   // The old catalog's meshes, now unused; only folders named after this catalog are removed.
   for (const auto& old : replaced) {
     const std::string name = old.string();
-    if (name != mesh_dir && name.rfind(stem, 0) == 0 && name.find('/') == std::string::npos) {
+    if (name != mesh_dir && name.rfind(stem, 0) == 0) {  // a first path component: never a nested path
       std::error_code ec;
       fs::remove_all(folder / old, ec);
     }

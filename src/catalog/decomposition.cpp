@@ -2,9 +2,8 @@
 
 #include <hacdHACD.h>
 
-#include <mutex>
-
 #include <algorithm>
+#include <mutex>
 
 #include "opapack/core/error.hpp"
 

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/text.hpp"
 
 namespace opapack {
 namespace {
@@ -134,9 +135,7 @@ long CsvRow::integer(const std::string& column, long lo, long hi) const {
 }
 
 bool CsvRow::boolean(const std::string& column) const {
-  std::string value = trim(required(column));
-  std::transform(value.begin(), value.end(), value.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string value = ascii_lower(trim(required(column)));
   if (value == "1" || value == "true" || value == "yes") return true;
   if (value == "0" || value == "false" || value == "no") return false;
   fail(column, "value '" + value + "' is not a boolean (0/1, true/false, yes/no)");

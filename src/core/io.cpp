@@ -1,8 +1,8 @@
 #include "opapack/core/io.hpp"
 
 #include <atomic>
-#include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
@@ -55,67 +55,47 @@ fs::path temporary_beside(const fs::path& target) {
          fmt::format(".{}.tmp-{}-{}{}", target.stem().string(), static_cast<long>(getpid()), counter++, target.extension().string());
 }
 
-void copy_into(const fs::path& from, const fs::path& to, const fs::path& named) {
+// Copies a finished temporary file into a stream (a special file, standard output).
+void copy_into(const fs::path& from, std::ostream& out, const std::string& named) {
   std::ifstream in(from, std::ios::binary);
-  std::ofstream out(to, std::ios::binary);
-  if (!in || !out) throw_output(named.string(), "cannot open for writing");
-  out << in.rdbuf();
+  if (!in || !out) throw_output(named, "cannot open for writing");
+  if (in.peek() != std::ifstream::traits_type::eof()) out << in.rdbuf();  // inserting nothing would set failbit
   out.flush();
-  if (!out) throw_output(named.string(), "write failed");
+  if (!out) throw_output(named, "write failed");
 }
 
 }  // namespace
 
 void write_file_atomic(const fs::path& path, const std::function<void(const fs::path& temporary)>& write) {
-  if (path == "-") {
-    const fs::path temporary = temporary_beside(fs::temp_directory_path() / "stdout");
-    std::error_code ec;
-    try {
-      write(temporary);
-      std::ifstream in(temporary, std::ios::binary);
-      std::ostringstream bytes;
-      bytes << in.rdbuf();
-      const std::string content = bytes.str();
-      if (std::fwrite(content.data(), 1, content.size(), stdout) != content.size() || std::fflush(stdout) != 0) {
-        throw_output("-", "cannot write to standard output");
-      }
-    } catch (...) {
-      fs::remove(temporary, ec);
-      throw;
-    }
-    fs::remove(temporary, ec);
-    return;
-  }
-  const fs::path target = resolve_links(path);
+  const bool to_stdout = path == "-";
+  const fs::path target = to_stdout ? fs::path() : resolve_links(path);
   std::error_code ec;
-  const fs::file_status status = fs::status(target, ec);
+  const fs::file_status status = to_stdout ? fs::file_status() : fs::status(target, ec);
   if (fs::is_directory(status)) throw_output(path.string(), "is a folder, not a file");
-  const bool special = fs::exists(status) && !fs::is_regular_file(status);
-  if (!special && target.has_parent_path()) {
+  // Standard output and special files are written into, through a temporary file elsewhere:
+  // replacing a device or a FIFO with a regular file would break whatever reads it.
+  const bool write_into = to_stdout || (fs::exists(status) && !fs::is_regular_file(status));
+  if (!write_into && target.has_parent_path()) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) throw_output(path.string(), "cannot create folder: " + ec.message());
   }
-  // A special file is written into, through a temporary file elsewhere: replacing a device or a
-  // FIFO with a regular file would break whatever reads it.
-  const fs::path temporary = special ? temporary_beside(fs::temp_directory_path() / target.filename()) : temporary_beside(target);
+  const fs::path temporary =
+      write_into ? temporary_beside(fs::temp_directory_path() / (to_stdout ? fs::path("stdout") : target.filename())) : temporary_beside(target);
   const auto discard = [&] { fs::remove(temporary, ec); };
   try {
     write(temporary);
+    if (!fs::is_regular_file(temporary, ec)) throw_output(path.string(), "cannot write the file");
+    if (to_stdout) {
+      copy_into(temporary, std::cout, "standard output");
+    } else if (write_into) {
+      std::ofstream out(target, std::ios::binary);
+      copy_into(temporary, out, path.string());
+    }
   } catch (...) {
     discard();
     throw;
   }
-  if (!fs::is_regular_file(temporary, ec)) {
-    discard();
-    throw_output(path.string(), "cannot write the file");
-  }
-  if (special) {
-    try {
-      copy_into(temporary, target, path);
-    } catch (...) {
-      discard();
-      throw;
-    }
+  if (write_into) {
     discard();
     return;
   }

@@ -243,6 +243,13 @@ json poses_json(const catalog::Catalog& catalog, const packing::PackingState& st
   return out;
 }
 
+// The container as models record it, plus the candidate height step the run planned with.
+json container_json(const packing::ContainerConfig& container) {
+  json j = packing::to_json(container);
+  j["z_step_m"] = container.z_step();
+  return j;
+}
+
 json run_config_json(const RunConfig& c) {
   return {{"subset", c.subset},
           {"sequence_length", c.sequence_length},
@@ -262,9 +269,7 @@ json run_config_json(const RunConfig& c) {
           {"box_assignment", c.box_assignment == packing::BoxAssignment::kFirstBox ? "first" : "hungarian"},
           {"close_distance_m", c.metrics.close_distance_m},
           {"contact_tolerance_m", c.metrics.contact_tolerance_m},
-          {"container", {{"width_m", c.container.width_m}, {"length_m", c.container.length_m},
-                         {"height_m", c.container.height_m}, {"cell_m", c.container.cell_m},
-                         {"z_step_m", c.container.z_step()}}}};
+          {"container", container_json(c.container)}};
 }
 
 }  // namespace

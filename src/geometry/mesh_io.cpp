@@ -2,19 +2,16 @@
 
 #include <algorithm>
 #include <fstream>
-#include <cctype>
-#include <cstdint>
-#include <cstdio>
 #include <sstream>
+#include <string>
 
 #include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <nlohmann/json.hpp>
 #include <fmt/format.h>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/text.hpp"
 #include "opapack/geometry/validation.hpp"
 
 namespace opapack::geometry {
@@ -67,9 +64,7 @@ void check_ply_header(const std::filesystem::path& path) {
 }  // namespace
 
 bool is_mesh_file(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = ascii_lower(path.extension().string());
   static const char* const kFormats[] = {".obj", ".stl", ".ply", ".gltf", ".glb"};
   return std::find(std::begin(kFormats), std::end(kFormats), extension) != std::end(kFormats);
 }
@@ -80,9 +75,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (!is_mesh_file(path)) {
     throw_input(name, "unsupported mesh format '" + path.extension().string() + "' (use .obj, .stl, .ply, .gltf or .glb)");
   }
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".ply") check_ply_header(path);
+  if (ascii_lower(path.extension().string()) == ".ply") check_ply_header(path);
   Assimp::Importer importer;
   // Keep NaN and degenerate input as it is, so validation can name it instead of assimp hiding it.
   const aiScene* scene = importer.ReadFile(name, 0);

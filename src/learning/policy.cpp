@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -14,12 +15,23 @@
 namespace opapack::learning {
 namespace {
 
+// The container a model's metadata records, for messages; none when it is absent or unreadable.
+std::optional<packing::ContainerConfig> recorded_container(const nlohmann::json& metadata) {
+  const auto it = metadata.find("container");
+  if (it == metadata.end()) return std::nullopt;
+  try {
+    return packing::container_from_json(*it);
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
 class LearnedPolicy final : public packing::Policy {
  public:
   LearnedPolicy(LoadedModel model, std::filesystem::path file, std::string name, double close_distance_m)
       : net_(std::move(model.net)),
         file_(std::move(file)),
-        trained_container_(model.metadata.contains("container") ? model.metadata["container"] : nlohmann::json()),
+        trained_container_(recorded_container(model.metadata)),
         name_(std::move(name)),
         close_distance_m_(feature_close_distance(model.metadata, close_distance_m)) {}
   std::string name() const override { return name_; }
@@ -103,13 +115,10 @@ class LearnedPolicy final : public packing::Policy {
   // fix (a model for that container), not an internal error deep in a forward pass.
   void check_grid(const packing::ContainerConfig& c) const {
     if (c.nx() == net_->nx() && c.ny() == net_->ny()) return;
-    const auto metres = [&](const char* key) {
-      const auto it = trained_container_.is_object() ? trained_container_.find(key) : trained_container_.end();
-      return it != trained_container_.end() && it->is_number() ? it->get<double>() : 0.0;
-    };
     std::string trained;
-    if (metres("cell_m") > 0) {
-      trained = fmt::format(" ({:.1f} x {:.1f} cm at {:.1f} cm cells)", 100 * metres("width_m"), 100 * metres("length_m"), 100 * metres("cell_m"));
+    if (trained_container_) {
+      const auto& t = *trained_container_;
+      trained = fmt::format(" ({:.1f} x {:.1f} cm at {:.1f} cm cells)", 100 * t.width_m, 100 * t.length_m, 100 * t.cell_m);
     }
     throw_usage(fmt::format("method '{}': model {} was trained on a {} x {} cell grid{}; this run's container is {} x {} cells "
                             "({:.1f} x {:.1f} cm at {:.1f} cm): train a model for it (opapack train --container-cm ... --cell-cm ...)",
@@ -119,7 +128,7 @@ class LearnedPolicy final : public packing::Policy {
 
   OpaNet net_;
   std::filesystem::path file_;
-  nlohmann::json trained_container_;  ///< the container the model was trained with, when recorded
+  std::optional<packing::ContainerConfig> trained_container_;  ///< the container the model was trained with, when recorded
   std::string name_;
   double close_distance_m_;
   const packing::PackingModel* model_ = nullptr;

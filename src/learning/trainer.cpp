@@ -267,15 +267,15 @@ void resume_from(CheckpointReader& checkpoint, const TrainerSetup& m, TrainerSta
   // The network's maps are of the container's grid: a resume in another container would train a
   // model that no run of either container can use.
   if (meta.contains("container")) {
-    const auto& c = meta["container"];
+    const packing::ContainerConfig trained = packing::container_from_json(meta["container"]);
     const packing::ContainerConfig& now = config.container;
-    const bool same = std::abs(c.at("width_m").get<double>() - now.width_m) < 1e-9 && std::abs(c.at("length_m").get<double>() - now.length_m) < 1e-9 &&
-                      std::abs(c.at("height_m").get<double>() - now.height_m) < 1e-9 && std::abs(c.at("cell_m").get<double>() - now.cell_m) < 1e-9;
-    if (!same) {
+    const auto same = [](double a, double b) { return std::abs(a - b) < 1e-9; };
+    if (!same(trained.width_m, now.width_m) || !same(trained.length_m, now.length_m) || !same(trained.height_m, now.height_m) ||
+        !same(trained.cell_m, now.cell_m)) {
       throw_input(source, fmt::format("was trained in a {:.1f} x {:.1f} x {:.1f} cm container at {:.1f} cm cells; this run's is {:.1f} x {:.1f} x "
                                       "{:.1f} cm at {:.1f} cm (pass the run's own --container-cm and --cell-cm)",
-                                      100 * c.at("width_m").get<double>(), 100 * c.at("length_m").get<double>(), 100 * c.at("height_m").get<double>(),
-                                      100 * c.at("cell_m").get<double>(), 100 * now.width_m, 100 * now.length_m, 100 * now.height_m, 100 * now.cell_m));
+                                      100 * trained.width_m, 100 * trained.length_m, 100 * trained.height_m, 100 * trained.cell_m,
+                                      100 * now.width_m, 100 * now.length_m, 100 * now.height_m, 100 * now.cell_m));
     }
   }
   checkpoint.load(s.online, s.target, s.optimizer);
@@ -590,8 +590,7 @@ nlohmann::json run_metadata(const TrainerSetup& m, const TrainerState& s) {
                         {"commit", git_commit()},
                         {"runs", s.runs},
                         {"init_from", s.started_from},
-                        {"container", {{"width_m", config.container.width_m}, {"length_m", config.container.length_m},
-                                       {"height_m", config.container.height_m}, {"cell_m", config.container.cell_m}}}};
+                        {"container", packing::to_json(config.container)}};
 }
 
 nlohmann::json hyperparameters(const TrainConfig& config) {

@@ -37,6 +37,19 @@ void ContainerConfig::validate() const {
   }
 }
 
+nlohmann::json to_json(const ContainerConfig& c) {
+  return {{"width_m", c.width_m}, {"length_m", c.length_m}, {"height_m", c.height_m}, {"cell_m", c.cell_m}};
+}
+
+ContainerConfig container_from_json(const nlohmann::json& j) {
+  ContainerConfig c;
+  c.width_m = j.at("width_m").get<double>();
+  c.length_m = j.at("length_m").get<double>();
+  c.height_m = j.at("height_m").get<double>();
+  c.cell_m = j.at("cell_m").get<double>();
+  return c;
+}
+
 PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
                            const std::vector<std::size_t>& catalog_indices, std::size_t workers,
                            const std::filesystem::path& cache_dir, PackingRules rules)

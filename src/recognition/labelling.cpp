@@ -14,6 +14,22 @@
 #include "opapack/recognition/name_parser.hpp"
 
 namespace opapack::recognition {
+namespace {
+
+// The answer's columns of both label files: the 9 property columns, the materials and the
+// confidence (two decimals), without a leading comma.
+std::string answer_header() {
+  std::string header;
+  for (const auto& c : properties::csv_columns()) header += (header.empty() ? "" : ",") + c;
+  return header + ",outer_material,inner_material,confidence";
+}
+
+std::string answer_cells(const Recognition& recognition) {
+  const auto& p = recognition.properties;
+  return properties::to_csv_cells(p) + "," + p.outer_material + "," + p.inner_material + "," + fmt::format("{:.2f}", recognition.confidence);
+}
+
+}  // namespace
 
 std::optional<ShapeEvidence> shape_evidence(const geometry::TriangleMesh& mesh, const std::string& source) {
   const geometry::MeshReport report = geometry::validate_mesh(mesh, source);
@@ -63,18 +79,12 @@ InputRow read_input_row(const CsvRow& row, const std::filesystem::path& mesh_fol
   return input;
 }
 
-std::string labels_csv_header(bool explain) {
-  std::string header = "name";
-  for (const auto& c : properties::csv_columns()) header += "," + c;
-  header += ",outer_material,inner_material,confidence";
-  if (explain) header += ",rationale";
-  return header + "\n";
-}
+std::string labels_csv_header(bool explain) { return fmt::format("name,{}{}\n", answer_header(), explain ? ",rationale" : ""); }
 
 std::string labels_csv_row(const std::string& name, const Recognition& recognition, bool explain) {
-  const auto& p = recognition.properties;
-  std::string line = csv_escape(name) + "," + properties::to_csv_cells(p) + "," + p.outer_material + "," + p.inner_material + "," +
-                     fmt::format("{:.2f}", recognition.confidence);
+  std::string line = csv_escape(name);
+  line += ',';
+  line += answer_cells(recognition);
   if (explain) {
     line += ',';
     line += csv_escape(recognition.rationale);
@@ -91,9 +101,7 @@ FolderLabels label_mesh_folder(const std::filesystem::path& folder, const std::s
   std::sort(meshes.begin(), meshes.end());
   if (meshes.empty()) throw_input(folder.string(), "no mesh files (.obj, .stl, .ply, .gltf, .glb) to import");
   FolderLabels labels;
-  labels.csv = "id,name,category,subset,mesh";
-  for (const auto& c : properties::csv_columns()) labels.csv += "," + c;
-  labels.csv += ",outer_material,inner_material,confidence\n";
+  labels.csv = fmt::format("id,name,category,subset,mesh,{}\n", answer_header());
   for (const auto& mesh_file : meshes) {
     std::string name = mesh_file.stem().string();
     std::replace_if(name.begin(), name.end(), [](char c) { return c == '_' || c == '-'; }, ' ');
@@ -106,8 +114,9 @@ FolderLabels label_mesh_folder(const std::filesystem::path& folder, const std::s
     const std::string head = parse_name(name).head;
     labels.csv += csv_escape(mesh_file.stem().string()) + "," + csv_escape(name) + "," + csv_escape(head.empty() ? "object" : head) + "," +
                   subset + "," + csv_escape(mesh_file.filename().string());
-    labels.csv += "," + properties::to_csv_cells(r.properties);
-    labels.csv += "," + r.properties.outer_material + "," + r.properties.inner_material + "," + fmt::format("{:.2f}", r.confidence) + "\n";
+    labels.csv += ',';
+    labels.csv += answer_cells(r);
+    labels.csv += '\n';
   }
   labels.meshes = meshes.size();
   return labels;

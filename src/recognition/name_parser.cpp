@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 
+#include "opapack/core/text.hpp"
+
 namespace opapack::recognition {
 namespace {
 
@@ -49,11 +51,6 @@ const std::set<std::string>& units() {
   static const std::set<std::string> words = {"l", "ml", "cl", "g", "kg", "mg", "m", "cm", "mm", "oz", "lb", "litre", "liter",
                                               "litres", "liters", "gram", "grams", "pcs", "pieces", "count"};
   return words;
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -113,7 +110,7 @@ ParsedName parse_name(const std::string& name) {
   ParsedName out;
   std::string word;
   auto flush = [&] {
-    if (!word.empty()) out.tokens.push_back(lower(word));
+    if (!word.empty()) out.tokens.push_back(ascii_lower(word));
     word.clear();
   };
   for (char c : name) {

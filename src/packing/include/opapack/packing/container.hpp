@@ -5,6 +5,8 @@
 
 #include <cstddef>
 
+#include <nlohmann/json.hpp>
+
 namespace opapack::packing {
 
 struct ContainerConfig {
@@ -25,5 +27,12 @@ struct ContainerConfig {
   /// the cell is larger than the container, or the grid exceeds 1024 x 1024 cells.
   void validate() const;
 };
+
+/// {"width_m", "length_m", "height_m", "cell_m"}: how reports, models and checkpoints record a
+/// container (z_step_m, a planning setting, is not part of it).
+nlohmann::json to_json(const ContainerConfig& container);
+/// The container that to_json wrote. @throws nlohmann::json::exception for a missing field or a
+/// value that is not a number (callers name their file with json_input_errors).
+ContainerConfig container_from_json(const nlohmann::json& j);
 
 }  // namespace opapack::packing
