@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "opapack/core/error.hpp"
+#include "opapack/core/text.hpp"
 #include "opapack/core/units.hpp"
 
 namespace opapack::properties {
@@ -104,8 +105,7 @@ const std::vector<std::pair<std::string_view, std::string_view>>& material_synon
 }
 
 MaterialMatch resolve_material(std::string_view name) {
-  std::string key;
-  for (const char c : name) key += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string key = ascii_lower(name);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   while (!key.empty() && key.front() == ' ') key.erase(key.begin());
   if (key.empty()) return {};

@@ -11,6 +11,7 @@
 
 #include "opapack/core/csv.hpp"
 #include "opapack/core/paths.hpp"
+#include "opapack/core/text.hpp"
 #include "opapack/properties/properties_io.hpp"
 #include "opapack/recognition/name_parser.hpp"
 #include "opapack/recognition/wordnet.hpp"
@@ -447,8 +448,7 @@ properties::MaterialMatch resolve_material_by_meaning(const std::string& name) {
   if (auto match = properties::resolve_material(name); match.material != nullptr) return match;
   if (name.empty() || !WordNet::available()) return {};
   // "titanium" -> metallic element > metal -> steel; "oak" -> wood; "linen" -> fabric -> synthetic.
-  std::string key;
-  for (const char c : name) key += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string key = ascii_lower(name);
   for (const auto& sense : WordNet::instance().senses(key)) {
     for (const auto& h : sense.hypernyms) {
       if (h == "entity" || h == "physical entity" || h == "matter" || h == "substance" || h == "material") break;
