@@ -12,6 +12,7 @@ option(OPAPACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${OPAPACK_
 option(OPAPACK_BUILD_CLI "Build the opapack command" ON)
 option(OPAPACK_BUILD_VIEWER "Bundle the HTML viewer page (three.js from npm at build time; needs npm)" ON)
 option(OPAPACK_WERROR "Treat warnings in opapack's own targets as errors" OFF)
+option(OPAPACK_SANITIZE "Instrument opapack's libraries, programs and tests with ASan and UBSan (scripts/sanitize_tests.sh)" OFF)
 option(OPAPACK_FUZZ "Build the libFuzzer targets in fuzz/ (clang), with opapack's code instrumented by ASan and UBSan" OFF)
 option(OPAPACK_INSTALL "Generate install rules (libraries, headers, the CLI, models and data, CMake package)" ${OPAPACK_MAIN_PROJECT})
 
@@ -52,7 +53,11 @@ if(OPAPACK_FUZZ)
     message(FATAL_ERROR "OPAPACK_FUZZ needs clang (CXX=clang++), which brings libFuzzer: scripts/fuzz.sh sets it up")
   endif()
   # Everything below is instrumented, so that a parser's out-of-bounds read or UB is a finding.
-  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(OPAPACK_FUZZ OR OPAPACK_SANITIZE)
+  # Any UB is an error that stops the program, so that neither a test nor the fuzzer passes over it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_subdirectory(src/core)

@@ -4,6 +4,11 @@ function(opapack_set_warnings target)
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  if(OPAPACK_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside libstdc++ (std::regex,
+    # std::function): false positives that the uninstrumented build does not give.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(OPAPACK_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -8,9 +8,11 @@ cd "$(dirname "$0")/.."
 seconds=${1:-30}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(csv catalog rules mesh vlm_answer)
+[ ${#targets[@]} -eq 0 ] && targets=(csv catalog rules mesh vlm_answer orientation_cache model_metadata)
 command -v clang++ > /dev/null || bash scripts/install_deps.sh --fuzz
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
+# The same objects from any clone: ccache keys on paths below the base folder relatively.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOPAPACK_FUZZ=ON \
   -DOPAPACK_BUILD_TESTS=OFF -DOPAPACK_BUILD_BENCHMARKS=OFF -DOPAPACK_BUILD_CLI=OFF -DOPAPACK_BUILD_VIEWER=OFF > build-fuzz.log
 cmake --build build-fuzz --target "${targets[@]/#/fuzz_}" >> build-fuzz.log

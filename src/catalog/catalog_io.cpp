@@ -33,10 +33,9 @@ properties::Properties properties_from_json(const json& j, const std::string& so
     p.set(flag, value.is_boolean() ? value.get<bool>() : value.get<int>() == 1);
   }
   const json& level = json_member(j, "density_level", source, path);
-  if (!level.is_number_integer() || level.get<int>() < 0 || level.get<int>() > properties::kMaxDensityLevel) {
-    throw_input(source, "field '" + path + ".density_level' value " + level.dump() + " is not an integer in 0..5");
-  }
-  p.density_level = level.get<int>();
+  const auto density_level = json_whole_number(level, 0, properties::kMaxDensityLevel);
+  if (!density_level) throw_input(source, "field '" + path + ".density_level' value " + level.dump() + " is not an integer in 0..5");
+  p.density_level = static_cast<int>(*density_level);
   for (const auto& [key, material] : {std::pair{"outer_material", &p.outer_material}, std::pair{"inner_material", &p.inner_material}}) {
     const auto it = j.find(key);
     if (it == j.end() || it->is_null()) continue;

@@ -1,6 +1,6 @@
 #include "opapack/catalog/orientation_cache.hpp"
 
-
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -112,6 +112,20 @@ bool read_orientation(Reader& r, geometry::Orientation& o) {
   return r.floats(o.maps.bottom, n) && r.floats(o.maps.top, n);
 }
 
+// A damaged file can parse and still hold nonsense: serve a cached entry only when every value
+// is one that the rasteriser could have produced for this object at this cell size.
+bool plausible(const std::vector<geometry::Orientation>& list, const CatalogObject& object, double cell_m) {
+  const auto finite = [](const auto& m) { return m.allFinite(); };
+  return !list.empty() && std::all_of(list.begin(), list.end(), [&](const geometry::Orientation& o) {
+    const auto map_value = [](float v, float none) { return v == none || (std::isfinite(v) && std::abs(v) <= 100.0f); };
+    return finite(o.rotation) && finite(o.translation) && o.pose >= 0 && static_cast<std::size_t>(o.pose) < object.poses.size() &&
+           o.yaw >= 0 && o.yaw < 8 && o.probability >= 0 && o.probability <= 1 + 1e-9 && o.maps.cell_m == cell_m &&
+           std::isfinite(o.maps.height_m) && o.maps.height_m >= 0 &&
+           std::all_of(o.maps.bottom.begin(), o.maps.bottom.end(), [&](float v) { return map_value(v, geometry::kNoBottom); }) &&
+           std::all_of(o.maps.top.begin(), o.maps.top.end(), [&](float v) { return map_value(v, geometry::kNoTop); });
+  });
+}
+
 std::string build_stamp() { return std::string(version()) + " " + git_commit(); }
 
 std::filesystem::path cache_file(const std::filesystem::path& dir, double cell_m) {
@@ -199,7 +213,7 @@ std::vector<std::vector<geometry::Orientation>> orientations_for(const Catalog& 
   for (std::size_t k = 0; k < indices.size(); ++k) {
     fingerprints[k] = orientation_fingerprint(catalog.objects()[indices[k]]);
     const auto it = cached.find(fingerprints[k]);
-    if (it != cached.end()) {
+    if (it != cached.end() && plausible(it->second, catalog.objects()[indices[k]], cell_m)) {
       out[k] = it->second;
     } else {
       missing.push_back(k);

@@ -7,6 +7,7 @@ int exit_code(ErrorKind kind) noexcept {
     case ErrorKind::kUsage: return 2;
     case ErrorKind::kInput: return 3;
     case ErrorKind::kOutput: return 4;
+    case ErrorKind::kUnavailable: return 5;
     case ErrorKind::kInternal: return 1;
   }
   return 1;
@@ -20,6 +21,10 @@ void throw_input(const std::string& source, const std::string& message) {
 
 void throw_output(const std::string& path, const std::string& message) {
   throw Error(ErrorKind::kOutput, path + ": " + message);
+}
+
+void throw_unavailable(const std::string& endpoint, const std::string& message) {
+  throw Error(ErrorKind::kUnavailable, endpoint + ": " + message);
 }
 
 void throw_internal(const std::string& message) {

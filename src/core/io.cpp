@@ -122,6 +122,19 @@ void write_json_file(const std::filesystem::path& path, const nlohmann::json& va
   write_text_file_atomic(path, value.dump(2) + "\n");
 }
 
+std::optional<std::int64_t> json_whole_number(const nlohmann::json& value, std::int64_t min, std::int64_t max) {
+  if (value.is_number_unsigned()) {
+    const auto v = value.get<std::uint64_t>();
+    if (max >= 0 && v <= static_cast<std::uint64_t>(max) && static_cast<std::int64_t>(v) >= min) return static_cast<std::int64_t>(v);
+    return std::nullopt;
+  }
+  if (value.is_number_integer()) {
+    const auto v = value.get<std::int64_t>();
+    if (v >= min && v <= max) return v;
+  }
+  return std::nullopt;
+}
+
 const nlohmann::json& json_member(const nlohmann::json& object, const std::string& key,
                                   const std::string& source, const std::string& path) {
   if (!object.is_object()) throw_input(source, "'" + path + "' is not a JSON object");

@@ -1,5 +1,7 @@
 #include "opapack/core/rng.hpp"
 
+#include <cmath>
+#include <numbers>
 
 #include "opapack/core/error.hpp"
 
@@ -23,6 +25,12 @@ std::int64_t Rng::uniform_int(std::int64_t lo, std::int64_t hi) {
 }
 
 double Rng::uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+double Rng::normal(double mean, double sigma) {
+  const double u1 = 1.0 - uniform01();  // in (0, 1], so the log is finite
+  const double u2 = uniform01();
+  return mean + sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
 
 std::uint64_t Rng::derive_seed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);

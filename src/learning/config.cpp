@@ -1,5 +1,7 @@
 #include "opapack/learning/config.hpp"
 
+#include <fmt/format.h>
+
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/core/named.hpp"
@@ -45,16 +47,21 @@ T member(const nlohmann::json& j, const std::string& key, const std::string& sou
   }
 }
 
+int whole_member(const nlohmann::json& j, const std::string& key, int min, int max, const std::string& source, const std::string& path) {
+  const auto& v = json_member(j, key, source, path);
+  const auto whole = json_whole_number(v, min, max);
+  if (!whole) throw_input(source, fmt::format("field '{}.{}' value {} is not a whole number in {}..{}", path, key, v.dump(), min, max));
+  return static_cast<int>(*whole);
+}
+
 }  // namespace
 
 NetConfig net_config_from_json(const nlohmann::json& j, const std::string& source) {
   NetConfig c;
   c.property_embedding = member<bool>(j, "property_embedding", source, "net");
   c.map_encoders = member<bool>(j, "map_encoders", source, "net");
-  c.points = member<int>(j, "points", source, "net");
-  c.hidden = member<int>(j, "hidden", source, "net");
-  if (c.points < 1 || c.points > 4096) throw_input(source, "net.points " + std::to_string(c.points) + " is outside 1..4096");
-  if (c.hidden < 8 || c.hidden > 4096) throw_input(source, "net.hidden " + std::to_string(c.hidden) + " is outside 8..4096");
+  c.points = whole_member(j, "points", 1, 4096, source, "net");
+  c.hidden = whole_member(j, "hidden", 8, 4096, source, "net");
   return c;
 }
 

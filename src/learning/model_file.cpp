@@ -37,26 +37,8 @@ LoadedModel load_model(const std::filesystem::path& path) {
     throw_input(path.string(), "not an opapack model: " + std::string(e.what_without_backtrace()).substr(0, 200));
   }
   LoadedModel out;
-  try {
-    out.metadata = nlohmann::json::parse(meta.toStringRef());
-  } catch (const nlohmann::json::exception& e) {
-    throw_input(path.string(), std::string("model metadata is not JSON: ") + e.what());
-  }
-  if (!out.metadata.is_object() || out.metadata.value("format", nlohmann::json()) != kModelFormat) {
-    throw_input(path.string(), "not an opapack model (format field)");
-  }
-  if (out.metadata.value("format_version", nlohmann::json()) != kModelFormatVersion) {
-    throw_input(path.string(), "model format_version " + out.metadata.value("format_version", nlohmann::json()).dump() +
-                                   " is not " + std::to_string(kModelFormatVersion));
-  }
-  const auto [config, nx, ny] = json_input_errors(path.string(), [&] {
-    return std::tuple{net_config_from_json(out.metadata.at("net"), path.string()), out.metadata.at("grid").value("nx", 0),
-                      out.metadata.at("grid").value("ny", 0)};
-  });
-  if (nx < 1 || ny < 1 || nx > 1024 || ny > 1024) {
-    throw_input(path.string(), "model grid " + std::to_string(nx) + " x " + std::to_string(ny) + " is outside 1..1024 cells a side");
-  }
-  out.net = OpaNet(config, nx, ny);
+  out.metadata = parse_model_metadata(meta.toStringRef(), path.string());
+  out.net = OpaNet(out.metadata.net, out.metadata.nx, out.metadata.ny);
   // LibTorch's load takes the archive's tensors whatever their shapes, so a model from an older
   // layout would only fail deep inside a forward pass: compare against the net built here.
   std::vector<std::pair<std::string, std::vector<std::int64_t>>> expected;

@@ -5,12 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model_metadata.hpp"
 #include "opa_net.hpp"
 
 namespace opapack::learning {
-
-inline constexpr const char* kModelFormat = "opapack-model";
-inline constexpr int kModelFormatVersion = 1;
 
 /// Writes an archive to `path` through a temporary file and a rename, so a kill never leaves half a file.
 /// @throws Error(kOutput) naming the path when it cannot be written.
@@ -22,9 +20,10 @@ void save_model(OpaNet& net, nlohmann::json metadata, const std::filesystem::pat
 
 struct LoadedModel {
   OpaNet net{nullptr};
-  nlohmann::json metadata;
+  ModelMetadata metadata;
 };
-/// @throws Error(kInput) naming the file when it is missing, unreadable or not an opapack model.
+/// @throws Error(kInput) naming the file when it is missing, unreadable, not an opapack model,
+/// or has metadata that parse_model_metadata refuses.
 LoadedModel load_model(const std::filesystem::path& path);
 
 /// Writes a training checkpoint atomically: the online and target networks, the optimiser's

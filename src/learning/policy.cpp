@@ -15,25 +15,14 @@
 namespace opapack::learning {
 namespace {
 
-// The container a model's metadata records, for messages; none when it is absent or unreadable.
-std::optional<packing::ContainerConfig> recorded_container(const nlohmann::json& metadata) {
-  const auto it = metadata.find("container");
-  if (it == metadata.end()) return std::nullopt;
-  try {
-    return packing::container_from_json(*it);
-  } catch (const nlohmann::json::exception&) {
-    return std::nullopt;
-  }
-}
-
 class LearnedPolicy final : public packing::Policy {
  public:
   LearnedPolicy(LoadedModel model, std::filesystem::path file, std::string name, double close_distance_m)
       : net_(std::move(model.net)),
         file_(std::move(file)),
-        trained_container_(recorded_container(model.metadata)),
+        trained_container_(model.metadata.container),
         name_(std::move(name)),
-        close_distance_m_(feature_close_distance(model.metadata, close_distance_m)) {}
+        close_distance_m_(feature_close_distance(model.metadata.close_distance_m, close_distance_m)) {}
   std::string name() const override { return name_; }
 
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override {
@@ -150,16 +139,14 @@ std::filesystem::path model_path(const std::filesystem::path& models_dir, const 
   return models_dir / method / "model.pt";
 }
 
-double feature_close_distance(const nlohmann::json& metadata, double run_close_distance_m) {
+double feature_close_distance(std::optional<double> trained_close_distance_m, double run_close_distance_m) {
   // A model trained with a d_close above the metric's has learned to keep that wider gap (so
   // that it survives settling); its features must keep showing it that wider band. Models
-  // written before d_close was recorded have no field and take the run's.
-  const auto trained = metadata.find("close_distance_m");
-  if (trained == metadata.end() || !trained->is_number()) return run_close_distance_m;
-  return std::max(run_close_distance_m, trained->get<double>());
+  // written before d_close was recorded have none and take the run's.
+  return std::max(run_close_distance_m, trained_close_distance_m.value_or(run_close_distance_m));
 }
 
-nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata; }
+nlohmann::json read_model_metadata(const std::filesystem::path& model_file) { return load_model(model_file).metadata.json; }
 
 std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_file, const std::string& name,
                                              double close_distance_m, const std::string& trained_as) {
@@ -170,9 +157,8 @@ std::unique_ptr<packing::Policy> load_policy(const std::filesystem::path& model_
   keep_freed_memory();
   LoadedModel model = load_model(model_file);
   if (!trained_as.empty()) {
-    const auto recorded = model.metadata.find("method");
-    if (recorded == model.metadata.end() || !recorded->is_string() || recorded->get<std::string>() != trained_as) {
-      throw_input(model_file.string(), "holds a model of method " + (recorded == model.metadata.end() ? std::string("(none)") : recorded->dump()) +
+    if (model.metadata.method != trained_as) {
+      throw_input(model_file.string(), "holds a model of method " + (model.metadata.method.empty() ? std::string("(none)") : "'" + model.metadata.method + "'") +
                                            ", not '" + trained_as + "'; load it under its own name, or under any name as " + name +
                                            "=" + model_file.string());
     }

@@ -311,9 +311,9 @@ void start_new_run(const TrainerSetup& m, TrainerState& s) {
       if (e.kind() != ErrorKind::kUsage) throw;
       throw_usage("train: --init-from " + config.init_from.string() + ": " + e.what());
     }
-    s.started_from = {{"path", config.init_from.string()}, {"method", start.metadata.value("method", "")},
-                      {"commit", start.metadata.value("commit", "")}, {"env_steps", start.metadata.value("env_steps", 0)},
-                      {"elapsed_s", start.metadata.value("elapsed_s", 0.0)}};
+    s.started_from = {{"path", config.init_from.string()}, {"method", start.metadata.method},
+                      {"commit", start.metadata.json.value("commit", "")}, {"env_steps", start.metadata.json.value("env_steps", 0)},
+                      {"elapsed_s", start.metadata.json.value("elapsed_s", 0.0)}};
   }
   copy_parameters(s.online, s.target);
   std::filesystem::create_directories(config.out);  // only now: a refused start leaves no folder behind

@@ -111,8 +111,10 @@ Recognition parse_vlm_answer(const std::string& content, const std::string& name
     if (!j[key].is_boolean()) throw_input(source, "field '" + key + "' value " + j[key].dump() + " is not true or false");
     r.properties.set(flag, j[key].get<bool>());
   }
-  if (!j.contains("density_level") || !j["density_level"].is_number_integer()) throw_input(source, "field 'density_level' is missing or not an integer");
-  r.properties.density_level = j["density_level"].get<int>();
+  if (!j.contains("density_level")) throw_input(source, "field 'density_level' is missing");
+  const auto density_level = json_whole_number(j["density_level"], 0, properties::kMaxDensityLevel);
+  if (!density_level) throw_input(source, "field 'density_level' value " + j["density_level"].dump() + " is not an integer in 0..5");
+  r.properties.density_level = static_cast<int>(*density_level);
   for (const char* key : {"outer_material", "inner_material"}) {
     if (!j.contains(key) || !j[key].is_string()) throw_input(source, std::string("field '") + key + "' is missing");
   }
@@ -159,7 +161,7 @@ Recognition VlmRecognizer::recognize(const ObjectDescription& object) const {
       failure = "HTTP " + std::to_string(res->status);
       continue;
     }
-    if (res->status != 200) throw_output(config_.endpoint, "HTTP " + std::to_string(res->status) + " for '" + object.name + "'");
+    if (res->status != 200) throw_unavailable(config_.endpoint, "HTTP " + std::to_string(res->status) + " for '" + object.name + "'");
     json reply;
     try {
       reply = json::parse(res->body);
@@ -183,7 +185,7 @@ Recognition VlmRecognizer::recognize(const ObjectDescription& object) const {
     if (!cached.empty()) write_text_file_atomic(cached, content);
     return r;
   }
-  throw_output(config_.endpoint, failure + " after " + std::to_string(config_.retries + 1) + " attempts for '" + object.name + "'");
+  throw_unavailable(config_.endpoint, failure + " after " + std::to_string(config_.retries + 1) + " attempts for '" + object.name + "'");
 }
 
 }  // namespace opapack::recognition

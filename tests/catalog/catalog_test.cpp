@@ -10,6 +10,7 @@
 #include "opapack/catalog/shapes.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/core/version.hpp"
 #include "opapack/geometry/mesh_io.hpp"
 #include "opapack/geometry/validation.hpp"
 #include "test_support.hpp"
@@ -350,6 +351,14 @@ TEST(CatalogFiles, JsonErrorsNameThePath) {
   test::write_file(dir / "f.json", R"({"format": "opapack-catalog", "objects": [{"id": "x", "name": "x", "category": "c", "subset": "kitchen",
       "mesh": "m.obj", "parts": ["m.obj"], "decomposition": 7, )" + props.substr(0, props.find(", \"outer")) + "}}]}");
   EXPECT_EQ(kind_of(dir / "f.json").first, ErrorKind::kInput) << kind_of(dir / "f.json").second;
+  // A density level past 2^32 is refused as itself, not wrapped into 0..5 (2^32 + 3 read as 3).
+  std::string huge_level = R"({"format": "opapack-catalog", "objects": [{"id": "x", "name": "x", "category": "c", "subset": "kitchen",
+      "mesh": "m.obj", )" + props + "}]}";
+  huge_level.replace(huge_level.find("\"density_level\": 2"), 18, "\"density_level\": 4294967299");
+  huge_level.replace(huge_level.find("\"outer_material\": 3"), 19, "\"outer_material\": \"plastic\"");
+  test::write_file(dir / "g.json", huge_level);
+  EXPECT_EQ(kind_of(dir / "g.json"), std::pair(ErrorKind::kInput, (dir / "g.json").string() +
+                                                                     ": field 'objects[0].properties.density_level' value 4294967299 is not an integer in 0..5"));
 }
 
 TEST(CatalogFiles, OpenScanFallsBackToVoxelisedParts) {
@@ -431,6 +440,36 @@ TEST(OrientationCache, ReusesWhatItWroteAndIgnoresDamage) {
   // No cache folder: nothing is written.
   orientations_for(catalog, indices, 0.01, 1, {}, &stats);
   EXPECT_EQ(stats.computed, indices.size());
+}
+
+// A file that parses but holds values the rasteriser never writes (found by fuzz_orientation_cache:
+// a pose index the object does not have, a NaN height) is not served; the maps are computed again.
+TEST(OrientationCache, ParsedButImplausibleEntriesAreComputedAgain) {
+  const Catalog& catalog = builtin();
+  const std::vector<std::size_t> one = {5};
+  const auto fresh = orientations_for(catalog, one, 0.01, 1, {});
+  // The first orientation's fields follow the header (magic, stamp, cell, entry count) and the
+  // entry's fingerprint and count: rotation (9 doubles), translation (3), then the pose index.
+  const std::string stamp = std::string(version()) + " " + git_commit();
+  const std::size_t first = std::string("opapack-orientations-1\n").size() + 4 + stamp.size() + 8 + 8 + 8 + 4;
+  const std::size_t pose_at = first + 12 * sizeof(double);
+  const std::size_t height_at = pose_at + 4 * sizeof(int) + 2 * sizeof(double);  // pose, yaw, probability, nx, ny, cell
+  for (const auto& [offset, bytes] : {std::pair{pose_at, std::string("\xe8\x03\x00\x00", 4)},  // pose 1000
+                                      std::pair{height_at, std::string("\x00\x00\xc0\x7f", 4)}}) {  // a NaN height
+    test::TempDir dir;
+    orientations_for(catalog, one, 0.01, 1, dir.path());
+    const auto file = dir / "orientations-10000um.bin";
+    std::string content = test::read_file(file);
+    ASSERT_GT(content.size(), offset + bytes.size());
+    content.replace(offset, bytes.size(), bytes);
+    test::write_file(file, content);
+    OrientationCacheStats stats;
+    const auto served = orientations_for(catalog, one, 0.01, 1, dir.path(), &stats);
+    EXPECT_EQ(stats.computed, 1u) << "offset " << offset;
+    ASSERT_EQ(served[0].size(), fresh[0].size());
+    EXPECT_EQ(served[0][0].pose, fresh[0][0].pose);
+    EXPECT_EQ(served[0][0].maps, fresh[0][0].maps);
+  }
 }
 
 TEST(OrientationCache, FingerprintFollowsTheGeometry) {

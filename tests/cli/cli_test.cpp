@@ -106,7 +106,7 @@ TEST_F(Cli, RecognizeLabelsACsvAndABadRowLeavesTheEarlierOutputWhole) {
   // Nothing listens on port 9 of loopback: the run fails cleanly, naming the endpoint.
   expect_one_line_error(run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + (home / "v.csv").string() +
                             "' --backend vlm --endpoint http://127.0.0.1:9/v1 --model m --retries 0 --timeout-s 1"),
-                        4, "http://127.0.0.1:9/v1: no answer");
+                        5, "http://127.0.0.1:9/v1: no answer");
   test::write_file(home / "nocols.csv", "name\nmug\n");
   expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
 }
@@ -462,7 +462,7 @@ TEST_F(Cli, HostileArgumentsEndWithTheDocumentedBehaviour) {
   std::filesystem::create_directories(home / "models" / "opa");
   std::filesystem::copy_file(std::filesystem::path(OPAPACK_SOURCE_DIR) / "models" / "irbpp" / "model.pt", home / "models" / "opa" / "model.pt");
   expect_one_line_error(run("pack --method opa --sequence-length 5 --models '" + (home / "models").string() + "'"), 3,
-                        "holds a model of method \"irbpp\", not 'opa'");
+                        "holds a model of method 'irbpp', not 'opa'");
   // Under a name of its own, any model loads.
   EXPECT_EQ(run("pack --method mine=" + (home / "models" / "opa" / "model.pt").string() + " --sequence-length 5").exit_code, 0);
 }

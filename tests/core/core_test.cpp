@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -42,6 +43,23 @@ TEST(Rng, KnownFirstDrawsArePortable) {
   EXPECT_DOUBLE_EQ(rng.uniform01(), 0.71067122897865542);
   EXPECT_EQ(rng.uniform_int(-5, 5), -2);
   EXPECT_EQ(Rng::derive_seed(7, 3), 10753165928301472203ULL);
+}
+
+TEST(Rng, NormalDrawsHaveTheirMeanAndSpreadAndRepeatBySeed) {
+  Rng rng(11), same(11);
+  constexpr int n = 200000;
+  double sum = 0, sum_sq = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.normal(2.0, 0.5);
+    ASSERT_TRUE(std::isfinite(x));
+    ASSERT_EQ(x, same.normal(2.0, 0.5));
+    sum += x;
+    sum_sq += x * x;
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 2.0, 0.005);
+  EXPECT_NEAR(std::sqrt(sum_sq / n - mean * mean), 0.5, 0.005);
+  EXPECT_EQ(Rng(3).normal(0.0, 0.0), 0.0);
 }
 
 TEST(Rng, UniformIntCoversRangesWiderThanInt64) {
@@ -203,6 +221,22 @@ TEST(Io, BadJsonNamesTheFile) {
   expect_error([&] { read_json_file(dir / "bad.json"); }, ErrorKind::kInput, "bad.json: invalid JSON");
 }
 
+TEST(Io, WholeNumbersAreNeverNarrowedIntoRange) {
+  using nlohmann::json;
+  EXPECT_EQ(json_whole_number(json(3), 0, 5), 3);
+  EXPECT_EQ(json_whole_number(json(-2), -5, 5), -2);
+  EXPECT_EQ(json_whole_number(json(0), 0, 0), 0);
+  // 2^32 + 3 would become 3 as an int; 2^64 - 1 would become -1 as an int64.
+  EXPECT_FALSE(json_whole_number(json(4294967299ULL), 0, 5));
+  EXPECT_FALSE(json_whole_number(json(18446744073709551615ULL), -5, 5));
+  EXPECT_FALSE(json_whole_number(json(6), 0, 5));
+  EXPECT_FALSE(json_whole_number(json(-1), 0, 5));
+  EXPECT_FALSE(json_whole_number(json(2.0), 0, 5));  // a fraction's type, whatever its value
+  EXPECT_FALSE(json_whole_number(json(1e300), 0, 5));
+  EXPECT_FALSE(json_whole_number(json("3"), 0, 5));
+  EXPECT_FALSE(json_whole_number(json(nullptr), 0, 5));
+}
+
 TEST(Progress, LineShowsCountRateAndEta) {
   const std::string line = ProgressBar::format_line("eval", 50, 200, 10.0, 10);
   EXPECT_EQ(line, "eval [##........] 50/200 5.0/s elapsed 00:10 ETA 00:30");
@@ -226,6 +260,7 @@ TEST(Errors, ExitCodesFollowOneScheme) {
   EXPECT_EQ(exit_code(ErrorKind::kUsage), 2);
   EXPECT_EQ(exit_code(ErrorKind::kInput), 3);
   EXPECT_EQ(exit_code(ErrorKind::kOutput), 4);
+  EXPECT_EQ(exit_code(ErrorKind::kUnavailable), 5);
 }
 
 }  // namespace

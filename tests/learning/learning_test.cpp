@@ -596,8 +596,8 @@ TEST(ModelFile, RoundTripKeepsOutputsAndMetadata) {
   OpaNet net(config, 8, 8);
   save_model(net, {{"method", "opa-prop"}, {"command", "opapack train ..."}}, dir / "m.pt");
   auto loaded = load_model(dir / "m.pt");
-  EXPECT_EQ(loaded.metadata.at("method"), "opa-prop");
-  EXPECT_EQ(net_config_from_json(loaded.metadata.at("net"), "m.pt"), config);
+  EXPECT_EQ(loaded.metadata.json.at("method"), "opa-prop");
+  EXPECT_EQ(net_config_from_json(loaded.metadata.json.at("net"), "m.pt"), config);
   torch::NoGradGuard guard;
   net->eval();
   const auto in = random_inputs(2, 4, 9, 8, 8, 2);
@@ -606,12 +606,72 @@ TEST(ModelFile, RoundTripKeepsOutputsAndMetadata) {
 
 TEST(LearnedPolicy, FeaturesKeepTheWiderGapAModelWasTrainedFor) {
   // Trained at 1.5 cm, measured at 1 cm: the features keep showing the 1.5 cm band it learned.
-  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", 0.015}}, 0.01), 0.015);
+  EXPECT_DOUBLE_EQ(feature_close_distance(0.015, 0.01), 0.015);
   // A run that counts wider pairs than the model was trained for widens the features with it.
-  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", 0.01}}, 0.02), 0.02);
+  EXPECT_DOUBLE_EQ(feature_close_distance(0.01, 0.02), 0.02);
   // Models from before d_close was recorded take the run's.
-  EXPECT_DOUBLE_EQ(feature_close_distance(nlohmann::json::object(), 0.01), 0.01);
-  EXPECT_DOUBLE_EQ(feature_close_distance({{"close_distance_m", "1 cm"}}, 0.01), 0.01);
+  EXPECT_DOUBLE_EQ(feature_close_distance(std::nullopt, 0.01), 0.01);
+}
+
+TEST(ModelMetadata, ReadsTheFieldsThatLoadingAndPoliciesUse) {
+  NetConfig net;
+  net.hidden = 32;
+  const nlohmann::json meta = {{"format", kModelFormat}, {"format_version", kModelFormatVersion}, {"net", to_json(net)},
+                               {"grid", {{"nx", 32}, {"ny", 30}}}, {"method", "opa"}, {"close_distance_m", 0.015},
+                               {"container", packing::to_json(packing::ContainerConfig{})}};
+  const ModelMetadata m = parse_model_metadata(meta.dump(), "m.pt");
+  EXPECT_EQ(m.net, net);
+  EXPECT_EQ(m.nx, 32);
+  EXPECT_EQ(m.ny, 30);
+  EXPECT_EQ(m.method, "opa");
+  EXPECT_EQ(m.close_distance_m, 0.015);
+  ASSERT_TRUE(m.container.has_value());
+  EXPECT_DOUBLE_EQ(m.container->width_m, packing::ContainerConfig{}.width_m);
+  EXPECT_EQ(m.json, meta);
+
+  nlohmann::json minimal = meta;
+  for (const char* optional : {"method", "close_distance_m", "container"}) minimal.erase(optional);
+  const ModelMetadata old = parse_model_metadata(minimal.dump(), "m.pt");
+  EXPECT_TRUE(old.method.empty());
+  EXPECT_FALSE(old.close_distance_m.has_value());
+  EXPECT_FALSE(old.container.has_value());
+}
+
+TEST(ModelMetadata, BadFieldsAreInputErrorsNamingTheFieldAndValue) {
+  const nlohmann::json good = {{"format", kModelFormat}, {"format_version", kModelFormatVersion}, {"net", to_json(NetConfig{})},
+                               {"grid", {{"nx", 32}, {"ny", 32}}}};
+  const auto refused = [&](const nlohmann::json& patch, const std::string& expected) {
+    nlohmann::json meta = good;
+    meta.merge_patch(patch);
+    try {
+      parse_model_metadata(meta.dump(), "m.pt");
+      ADD_FAILURE() << "accepted " << patch.dump();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput) << patch.dump();
+      EXPECT_NE(std::string(e.what()).find("m.pt"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  // Numbers that a narrowing conversion would have wrapped into range, or cut to a whole number.
+  refused({{"net", {{"points", 4294967328LL}}}}, "4294967328");
+  refused({{"net", {{"hidden", 1e300}}}}, "net.hidden");
+  refused({{"net", {{"points", 3.5}}}}, "net.points");
+  refused({{"grid", {{"nx", 4294967328LL}}}}, "grid.nx");
+  refused({{"grid", {{"ny", 0}}}}, "grid.ny");
+  refused({{"grid", 7}}, "grid");
+  refused({{"net", nullptr}}, "net");
+  refused({{"method", 3}}, "method");
+  refused({{"close_distance_m", -0.01}}, "close_distance_m");
+  refused({{"close_distance_m", "1 cm"}}, "close_distance_m");
+  refused({{"container", {{"width_m", "wide"}}}}, "m.pt");
+  refused({{"format_version", 2}}, "format_version 2");
+  refused({{"format", "other"}}, "format");
+  try {
+    parse_model_metadata("{\"format\": ", "m.pt");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+  }
 }
 
 TEST(ModelFile, BadFilesAreInputErrorsNamingTheFile) {
@@ -796,8 +856,8 @@ TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {
   EXPECT_EQ(summary.learn_steps, 0u);
   auto start = load_model(geometry_dir / "model.pt"), trained = load_model(opa_dir / "model.pt");
   expect_same_q(start.net, trained.net, random_inputs(2, 2, 30, 6, 6, 9));
-  EXPECT_EQ(trained.metadata["init_from"]["path"], (geometry_dir / "model.pt").string());
-  EXPECT_EQ(trained.metadata["init_from"]["method"], "irbpp");
+  EXPECT_EQ(trained.metadata.json["init_from"]["path"], (geometry_dir / "model.pt").string());
+  EXPECT_EQ(trained.metadata.json["init_from"]["method"], "irbpp");
   const auto train_json = nlohmann::json::parse(test::read_file(opa_dir / "train.json"));
   EXPECT_EQ(train_json["init_from"]["method"], "irbpp");
 

@@ -152,7 +152,7 @@ TEST(Vlm, RetriesServerErrorsAndGivesUpAfterTimeouts) {
   ErrorKind kind{};
   EXPECT_NE(error_of([&] { VlmRecognizer(config_for(down), {}).recognize({"mug"}); }, &kind).find("HTTP 500 after 2 attempts for 'mug'"),
             std::string::npos);
-  EXPECT_EQ(kind, ErrorKind::kOutput);
+  EXPECT_EQ(kind, ErrorKind::kUnavailable);
   ReplayServer slow({{200, completion(kGood), 1500}});
   EXPECT_NE(error_of([&] { VlmRecognizer(config_for(slow), {}).recognize({"mug"}); }).find("after 2 attempts"), std::string::npos);
 }

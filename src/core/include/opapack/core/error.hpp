@@ -13,6 +13,7 @@ enum class ErrorKind {
   kUsage,     ///< a bad option, an unknown method or subset: exit 2
   kInput,     ///< a bad input file or value (mesh, CSV, JSON, config): exit 3
   kOutput,    ///< an output could not be written: exit 4
+  kUnavailable,  ///< a remote service opapack was told to use (the VLM endpoint) did not answer or refused: exit 5
   kInternal,  ///< a broken invariant inside opapack: exit 1
 };
 
@@ -27,7 +28,8 @@ class Error : public std::runtime_error {
   ErrorKind kind_;
 };
 
-/// Process exit code for an error kind: usage 2, input 3, output 4, internal 1. Success is 0.
+/// Process exit code for an error kind: usage 2, input 3, output 4, unavailable 5, internal 1.
+/// Success is 0.
 int exit_code(ErrorKind kind) noexcept;
 
 /// Throws Error(kUsage, message).
@@ -36,6 +38,8 @@ int exit_code(ErrorKind kind) noexcept;
 [[noreturn]] void throw_input(const std::string& source, const std::string& message);
 /// Throws Error(kOutput, "<path>: <message>").
 [[noreturn]] void throw_output(const std::string& path, const std::string& message);
+/// Throws Error(kUnavailable, "<endpoint>: <message>").
+[[noreturn]] void throw_unavailable(const std::string& endpoint, const std::string& message);
 /// Throws Error(kInternal, message).
 [[noreturn]] void throw_internal(const std::string& message);
 

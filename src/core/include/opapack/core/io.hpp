@@ -11,8 +11,10 @@
 ///  - a folder is refused;
 ///  - `-` is standard output (the content is written whole, after it is complete).
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +51,11 @@ auto json_input_errors(const std::string& source, Parse&& parse) -> decltype(par
     throw_input(source, std::string("malformed JSON content: ") + e.what());
   }
 }
+
+/// The whole number that a JSON value holds when it is one within [min, max]; nullopt for any
+/// other value (a fraction, a string, a number out of range), so that no huge number is ever
+/// narrowed into range.
+std::optional<std::int64_t> json_whole_number(const nlohmann::json& value, std::int64_t min, std::int64_t max);
 
 /// A JSON value's member, with errors that name the file and the JSON path ("objects[3].name").
 /// @throws Error(kInput) when the member is missing or of the wrong type.

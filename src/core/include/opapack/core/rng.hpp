@@ -24,6 +24,9 @@ class Rng {
   double uniform01();
   /// Uniform double in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
+  /// A normal draw with the given mean and standard deviation, by Box-Muller on two uniform
+  /// draws (libm's log and cos: the same on every platform whose libm rounds them correctly).
+  double normal(double mean, double sigma);
 
   /// A seed for an independent stream, derived from (seed, stream) by SplitMix64 mixing. Used so
   /// that sequence i of an evaluation has the same objects whatever the thread count.

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,8 +26,8 @@ nlohmann::json read_model_metadata(const std::filesystem::path& model_file);
 
 /// The d_close (metres) a learned policy's avoidance features use in a run whose metrics
 /// count pairs within `run_close_distance_m`: the larger of that and the d_close the model was
-/// trained with (`metadata["close_distance_m"]`, when recorded).
-double feature_close_distance(const nlohmann::json& metadata, double run_close_distance_m);
+/// trained with (its metadata's `close_distance_m`, when recorded).
+double feature_close_distance(std::optional<double> trained_close_distance_m, double run_close_distance_m);
 
 /// The policy of a model file, named `name` in reports. It picks the object with the highest
 /// object Q among those that fit, then the candidate placement with the highest placement Q;
