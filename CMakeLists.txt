@@ -43,6 +43,10 @@ find_package(fcl REQUIRED)
 find_package(Threads REQUIRED)
 # Text formatting without fixed buffers (Debian libfmt-dev).
 find_package(fmt REQUIRED)
+# The cell's point-cloud registration. Found here, not in src/cell: its imported target must be
+# visible wherever the (static) cell library is linked.
+find_package(Open3D REQUIRED)
+find_package(OpenMP REQUIRED)
 # Bullet's HACD (libbullet-extras-dev) has no CMake package: locate it directly.
 find_path(HACD_INCLUDE_DIR hacdHACD.h PATH_SUFFIXES bullet/HACD REQUIRED)
 find_path(BULLET_DYNAMICS_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
@@ -70,6 +74,7 @@ add_subdirectory(src/recognition)
 add_subdirectory(src/learning)
 add_subdirectory(src/viz)
 add_subdirectory(src/eval)
+add_subdirectory(src/cell)
 if(OPAPACK_BUILD_CLI)
   add_subdirectory(src/cli)
 endif()

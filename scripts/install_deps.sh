@@ -14,6 +14,7 @@ packages=(
   libcpp-httplib-dev libssl-dev
   libtinygltf-dev libosmesa6-dev librsvg2-dev
   libtorch-dev libopenblas0-pthread
+  libopen3d-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   nodejs
 )
