@@ -442,7 +442,7 @@ TEST(OrientationCache, ReusesWhatItWroteAndIgnoresDamage) {
   EXPECT_EQ(stats.computed, indices.size());
 }
 
-// A file that parses but holds values the rasteriser never writes (found by fuzz_orientation_cache:
+// A file that parses but holds values the rasteriser never writes (what fuzz_orientation_cache checks for:
 // a pose index the object does not have, a NaN height) is not served; the maps are computed again.
 TEST(OrientationCache, ParsedButImplausibleEntriesAreComputedAgain) {
   const Catalog& catalog = builtin();
