@@ -12,8 +12,6 @@
 namespace opapack::cell {
 namespace {
 
-const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
-
 Eigen::Isometry3d at(const Eigen::Vector3d& translation, double yaw_rad = 0, double tilt_rad = 0) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX())).toRotationMatrix();
@@ -26,7 +24,7 @@ TEST(DepthCamera, ABoxSeenFromAboveHasItsTopAtTheAnalyticDepth) {
   const geometry::TriangleMesh box = test::box_mesh({0.10, 0.06, 0.04}, {-0.05, -0.03, 0.0});
   const PinholeIntrinsics k;
   const Eigen::Isometry3d camera = top_down_camera(Eigen::Vector3d::Zero(), 1.0);
-  const DepthImage image = render_depth({{&box, Eigen::Isometry3d::Identity()}}, k, camera);
+  const DepthImage image = render_depth({PosedMesh(box)}, k, camera);
   ASSERT_EQ(image.width, k.width);
   ASSERT_EQ(image.depth_m.size(), static_cast<std::size_t>(k.width * k.height));
   EXPECT_FLOAT_EQ(image.at(320, 240), 0.96f);
@@ -41,7 +39,7 @@ TEST(DepthCamera, ABoxSeenFromAboveHasItsTopAtTheAnalyticDepth) {
     EXPECT_LE(std::abs(p.y()), 0.03 + 1e-3);
   }
   // Image rows run along world -y: a box moved to +y appears higher up the image.
-  const DepthImage moved = render_depth({{&box, at({0, 0.2, 0})}}, k, camera);
+  const DepthImage moved = render_depth({PosedMesh(box, at({0, 0.2, 0}))}, k, camera);
   EXPECT_GT(moved.at(320, 240 - static_cast<int>(600 * 0.2 / 0.96)), 0.0f);
   EXPECT_EQ(moved.at(320, 240), 0.0f);
 }
@@ -51,7 +49,7 @@ TEST(DepthCamera, TheNearerSurfaceWins) {
   const geometry::TriangleMesh high = test::box_mesh({0.04, 0.04, 0.04}, {-0.02, -0.02, 0.02});
   const PinholeIntrinsics k;
   const Eigen::Isometry3d camera = top_down_camera(Eigen::Vector3d::Zero(), 1.0);
-  for (const auto& scene : {std::vector<PosedMesh>{{&low, kIdentity}, {&high, kIdentity}}, std::vector<PosedMesh>{{&high, kIdentity}, {&low, kIdentity}}}) {
+  for (const auto& scene : {std::vector<PosedMesh>{PosedMesh(low), PosedMesh(high)}, std::vector<PosedMesh>{PosedMesh(high), PosedMesh(low)}}) {
     const DepthImage image = render_depth(scene, k, camera);
     EXPECT_FLOAT_EQ(image.at(320, 240), 0.94f);
     EXPECT_FLOAT_EQ(image.at(320 + 50, 240), 0.98f);
@@ -61,7 +59,7 @@ TEST(DepthCamera, TheNearerSurfaceWins) {
 TEST(DepthCamera, NoiseIsSeededDropsPixelsAndBlanksTheOccludedRegion) {
   const geometry::TriangleMesh floor = test::box_mesh({2.0, 2.0, 0.01}, {-1.0, -1.0, -0.01});
   const PinholeIntrinsics k;
-  const DepthImage clean = render_depth({{&floor, kIdentity}}, k, top_down_camera(Eigen::Vector3d::Zero(), 1.0));
+  const DepthImage clean = render_depth({PosedMesh(floor)}, k, top_down_camera(Eigen::Vector3d::Zero(), 1.0));
   ASSERT_EQ(clean.valid_pixels(), clean.depth_m.size());
   DepthNoise noise;
   noise.sigma_m = 0.001;
@@ -111,7 +109,7 @@ TEST(PoseEstimation, RecoversAKnownPoseOfAYcbScan) {
     const Eigen::Isometry3d truth = at({0.03, -0.02, 0.05}, 0.7, std::numbers::pi / 2);
     const PinholeIntrinsics k;
     const Eigen::Isometry3d camera = top_down_camera(Eigen::Vector3d::Zero(), 0.6);
-    const DepthImage image = render_depth({{&mesh, truth}}, k, camera);
+    const DepthImage image = render_depth({PosedMesh(mesh, truth)}, k, camera);
     const auto scan = world_points(image, k, camera);
     ASSERT_GT(scan.size(), 1000u) << name;
     const PoseEstimate estimate = estimate_pose(scan, {&mesh});

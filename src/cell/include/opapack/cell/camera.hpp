@@ -59,10 +59,14 @@ struct DepthNoise {
   void validate() const;
 };
 
-/// A mesh at a pose in the world, as the renderer sees it.
+/// A mesh at a pose in the world, as the renderer sees it. The mesh is referenced, not copied:
+/// it must outlive the PosedMesh. The pose is always given or the identity (Eigen's `{}` would
+/// leave a pose uninitialised).
 struct PosedMesh {
-  const geometry::TriangleMesh* mesh = nullptr;
-  Eigen::Isometry3d world_from_mesh = Eigen::Isometry3d::Identity();
+  explicit PosedMesh(const geometry::TriangleMesh& mesh_in, const Eigen::Isometry3d& world_from_mesh_in = Eigen::Isometry3d::Identity())
+      : mesh(&mesh_in), world_from_mesh(world_from_mesh_in) {}
+  const geometry::TriangleMesh* mesh;
+  Eigen::Isometry3d world_from_mesh;
 };
 
 /// The exact depth image of `scene` seen by a camera at `world_from_camera`: a z-buffer over every
