@@ -115,10 +115,9 @@ bool read_orientation(Reader& r, geometry::Orientation& o) {
 // A damaged file can parse and still hold nonsense: serve a cached entry only when every value
 // is one that the rasteriser could have produced for this object at this cell size.
 bool plausible(const std::vector<geometry::Orientation>& list, const CatalogObject& object, double cell_m) {
-  const auto finite = [](const auto& m) { return m.allFinite(); };
   return !list.empty() && std::all_of(list.begin(), list.end(), [&](const geometry::Orientation& o) {
     const auto map_value = [](float v, float none) { return v == none || (std::isfinite(v) && std::abs(v) <= 100.0f); };
-    return finite(o.rotation) && finite(o.translation) && o.pose >= 0 && static_cast<std::size_t>(o.pose) < object.poses.size() &&
+    return o.rotation.allFinite() && o.translation.allFinite() && o.pose >= 0 && static_cast<std::size_t>(o.pose) < object.poses.size() &&
            o.yaw >= 0 && o.yaw < 8 && o.probability >= 0 && o.probability <= 1 + 1e-9 && o.maps.cell_m == cell_m &&
            std::isfinite(o.maps.height_m) && o.maps.height_m >= 0 &&
            std::all_of(o.maps.bottom.begin(), o.maps.bottom.end(), [&](float v) { return map_value(v, geometry::kNoBottom); }) &&

@@ -165,7 +165,7 @@ Recognition VlmRecognizer::recognize(const ObjectDescription& object) const {
     json reply;
     try {
       reply = json::parse(res->body);
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {  // as for the answer itself: a number too large is not a parse_error
       throw_input("VLM answer for '" + object.name + "'", "response body is not JSON");
     }
     if (!reply.contains("choices") || !reply["choices"].is_array() || reply["choices"].empty() ||

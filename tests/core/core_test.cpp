@@ -219,6 +219,10 @@ TEST(Io, BadJsonNamesTheFile) {
   test::TempDir dir;
   test::write_file(dir / "bad.json", "{\"a\": ");
   expect_error([&] { read_json_file(dir / "bad.json"); }, ErrorKind::kInput, "bad.json: invalid JSON");
+  // A number past double's range is nlohmann's out_of_range, not a parse_error: `plot-training`
+  // on a train.json holding one ended as an internal error.
+  test::write_file(dir / "huge.json", "{\"lambda\": 1e999}");
+  expect_error([&] { read_json_file(dir / "huge.json"); }, ErrorKind::kInput, "huge.json: invalid JSON");
 }
 
 TEST(Io, WholeNumbersAreNeverNarrowedIntoRange) {

@@ -123,6 +123,10 @@ TEST(Vlm, MalformedAndPartialAnswersGetClearErrors) {
             "VLM answer for 'mug': field 'sharp' value \"no\" is not true or false");
   // Found by fuzzing: a number past double's range escaped the parser as an internal error.
   EXPECT_EQ(error_of([] { parse_vlm_answer(R"({"density_level": 8888e88888844})", "mug"); }), "VLM answer for 'mug': not valid JSON");
+  ReplayServer huge_body({{200, "{\"id\": 1e999}"}});
+  ErrorKind kind{};
+  EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(huge_body), {}).recognize({"mug"}); }, &kind), "VLM answer for 'mug': response body is not JSON");
+  EXPECT_EQ(kind, ErrorKind::kInput);
   ReplayServer no_choices({{200, "{\"id\": 1}"}});
   EXPECT_EQ(error_of([&] { VlmRecognizer(config_for(no_choices), {}).recognize({"mug"}); }), "VLM answer for 'mug': no choices[0].message.content");
 }
