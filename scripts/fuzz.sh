@@ -3,6 +3,8 @@
 # for SECONDS seconds (default 30) from its seed corpus in fuzz/corpus/<target>/. New inputs go
 # to build-fuzz/corpus/<target>/, findings to build-fuzz/findings/<target>/; the script fails on
 # the first finding. Usage: scripts/fuzz.sh [SECONDS] [target ...]
+# FUZZ_SEED (default 1) fixes libFuzzer's generator, so that CI explores the same inputs from run
+# to run and a finding there is reproducible; give FUZZ_SEED=0 (a random seed) for longer hunts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
@@ -21,7 +23,7 @@ for target in "${targets[@]}"; do
   echo "fuzz_$target: ${seconds} s"
   # UBSan reports abort, so that libFuzzer keeps the input that caused them.
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=fuzz/lsan.supp \
-    "build-fuzz/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+    "build-fuzz/fuzz/fuzz_$target" -max_total_time="$seconds" -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=4096 \
     -artifact_prefix="build-fuzz/findings/$target/" "build-fuzz/corpus/$target" "fuzz/corpus/$target" 2> "build-fuzz/fuzz_$target.log" ||
     { tail -40 "build-fuzz/fuzz_$target.log"; echo "fuzz_$target: finding in build-fuzz/findings/$target/" >&2; exit 1; }
   grep -E "^#[0-9]+.*(DONE|pulse)" "build-fuzz/fuzz_$target.log" | tail -1

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
@@ -47,17 +49,68 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], transform, name, out);
 }
 
-// assimp 5.2 reads a PLY whose header never ends in an endless loop (found by fuzzing): a PLY
-// must show its end_header line within the first 64 KiB, as every real one does.
+// assimp 5.2 loops forever on some malformed PLY headers (found by fuzzing: a header that never
+// ends, and an end_header followed by a control byte instead of a line break). So the header is
+// checked against the PLY grammar first, line by line, within the first 64 KiB as every real one is.
+bool is_ply_scalar_type(const std::string& type) {
+  static const char* const kTypes[] = {"char",  "uchar", "short", "ushort",  "int",     "uint",   "float",  "double", "int8",
+                                       "uint8", "int16", "uint16", "int32",  "uint32",  "float32", "float64"};
+  return std::find(std::begin(kTypes), std::end(kTypes), type) != std::end(kTypes);
+}
+
 void check_ply_header(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.rfind("ply", 0) != 0) throw_input(path.string(), "not a PLY file (it does not start with 'ply')");
-  const auto end = head.find("end_header");
-  if (end == std::string::npos || (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r')) {
-    throw_input(path.string(), "PLY header has no end_header line in its first 64 KiB");
+  const std::string name = path.string();
+  if (head.rfind("ply", 0) != 0) throw_input(name, "not a PLY file (it does not start with 'ply')");
+  bool seen_format = false, seen_element = false;
+  std::size_t begin = 0;
+  for (int line_number = 1;; ++line_number) {
+    const auto newline = head.find('\n', begin);
+    if (newline == std::string::npos) throw_input(name, "PLY header has no end_header line in its first 64 KiB");
+    std::string line = head.substr(begin, newline - begin);
+    begin = newline + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto bad_line = [&](const std::string& why) {
+      throw_input(name, fmt::format("PLY header line {} {}", line_number, why));
+    };
+    for (const char c : line) {
+      if ((c < ' ' && c != '\t') || c > '~') bad_line(fmt::format("holds the control or non-ASCII byte 0x{:02x}", static_cast<unsigned char>(c)));
+    }
+    std::istringstream words(line);
+    std::vector<std::string> word{std::istream_iterator<std::string>(words), std::istream_iterator<std::string>()};
+    if (line_number == 1) {
+      if (word.size() != 1 || word[0] != "ply") bad_line("is '" + line + "', not 'ply'");
+      continue;
+    }
+    if (word.empty()) bad_line("is empty");
+    const std::string& keyword = word[0];
+    if (keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword == "end_header") {
+      if (word.size() != 1) bad_line("has words after end_header");
+      if (!seen_format) throw_input(name, "PLY header has no format line");
+      return;
+    }
+    if (keyword == "format") {
+      if (word.size() != 3 || (word[1] != "ascii" && word[1] != "binary_little_endian" && word[1] != "binary_big_endian")) {
+        bad_line("'" + line + "' is not 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+      }
+      seen_format = true;
+    } else if (keyword == "element") {
+      if (word.size() != 3 || word[2].find_first_not_of("0123456789") != std::string::npos || word[2].size() > 12) {
+        bad_line("'" + line + "' is not 'element <name> <count>'");
+      }
+      seen_element = true;
+    } else if (keyword == "property") {
+      if (!seen_element) bad_line("has a property before any element");
+      const bool scalar = word.size() == 3 && is_ply_scalar_type(word[1]);
+      const bool list = word.size() == 5 && word[1] == "list" && is_ply_scalar_type(word[2]) && is_ply_scalar_type(word[3]);
+      if (!scalar && !list) bad_line("'" + line + "' is not 'property <type> <name>' or 'property list <type> <type> <name>'");
+    } else {
+      bad_line("starts with the unknown keyword '" + keyword + "'");
+    }
   }
 }
 

@@ -215,12 +215,21 @@ TEST(MeshIo, BadFilesGetOneLineErrors) {
   // Found by fuzzing: assimp reads a PLY whose header never ends forever.
   test::write_file(dir / "open.ply",
                    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n0 0 0\n1 0 0\n0 1 0\n");
-  EXPECT_NE(error_of([&] { load_mesh(dir / "open.ply"); }).find("open.ply: PLY header has no end_header line"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_mesh(dir / "open.ply"); }).find("open.ply: PLY header line 7 starts with the unknown keyword '0'"), std::string::npos);
   // Also found by fuzzing: faces cut short made assimp's triangulation abort the process.
   test::write_file(dir / "cut.ply",
                    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
                    "property list uchar int vertex_indices\nend_header\n0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.tex 4\nproperty float x\nprope1 2 3\n");
   EXPECT_NE(error_of([&] { load_mesh(dir / "cut.ply"); }).find("cut.ply: "), std::string::npos);
+  // Also found by fuzzing: an end_header followed by a control byte made assimp loop forever.
+  const std::string header_tail = "element face 4\nproperty list uchar int vertex_indices\nend_header";
+  test::write_file(dir / "glued.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                      "property float z\n" + header_tail + "\x02" + "0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n3 0 2 1\n");
+  EXPECT_NE(error_of([&] { load_mesh(dir / "glued.ply"); }).find("glued.ply: PLY header line 9 holds the control or non-ASCII byte 0x02"),
+            std::string::npos);
+  test::write_file(dir / "typo.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproprety float x\nend_header\n");
+  EXPECT_NE(error_of([&] { load_mesh(dir / "typo.ply"); }).find("typo.ply: PLY header line 4 starts with the unknown keyword 'proprety'"),
+            std::string::npos);
   test::write_file(dir / "fake.ply", "solid x\n");
   EXPECT_NE(error_of([&] { load_mesh(dir / "fake.ply"); }).find("not a PLY file"), std::string::npos);
   EXPECT_EQ(error_of([&] { load_mesh(dir / "missing.obj"); }), (dir / "missing.obj").string() + ": mesh file does not exist");
