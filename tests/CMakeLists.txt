@@ -53,7 +53,7 @@ if(TARGET opapack)
   opapack_test(cli LIBS opapack::eval)
   add_dependencies(test_cli opapack)
 endif()
-opapack_test(cell LIBS opapack::cell opapack::geometry)
+opapack_test(cell LIBS opapack::cell opapack::catalog opapack::geometry)
 # The learning tests reach OPA-Net through the module's internal headers.
 opapack_test(learning LIBS opapack::learning opapack::sim opapack::catalog)
 find_package(Torch REQUIRED)

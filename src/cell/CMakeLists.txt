@@ -1,5 +1,6 @@
-# The robot cell's perception: the depth camera model and rendering, and pose estimation (Open3D).
+# The robot cell: the depth camera and rendering, perception (regions, identification, pose
+# estimation with Open3D, pick points), the simulated world (Bullet), the pipeline and cell runs.
 opapack_module(cell
-  SOURCES camera.cpp pose_estimation.cpp
-  PUBLIC_DEPS opapack::geometry
+  SOURCES camera.cpp layout.cpp perception.cpp identification.cpp pose_estimation.cpp world.cpp pipeline.cpp cell_run.cpp
+  PUBLIC_DEPS opapack::sim opapack::packing opapack::catalog opapack::geometry
   PRIVATE_DEPS Open3D::Open3D OpenMP::OpenMP_CXX fmt::fmt)

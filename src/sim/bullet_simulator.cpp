@@ -407,10 +407,15 @@ BulletSimulator::Body& BulletSimulator::add_body(const packing::PackingModel& mo
 
 packing::StepOutcome BulletSimulator::place(const packing::PackingModel& model, packing::PackingState& state,
                                             const packing::Placement& placement) {
-  if (!world_) throw_internal("BulletSimulator::place before reset");
   Eigen::Isometry3d release = packing::placement_pose(model, placement);
   release.translation().z() += config_.release_height_m;
-  add_body(model, placement, release);
+  return place_released(model, state, placement, release);
+}
+
+packing::StepOutcome BulletSimulator::place_released(const packing::PackingModel& model, packing::PackingState& state,
+                                                     const packing::Placement& placement, const Eigen::Isometry3d& released_pose) {
+  if (!world_) throw_internal("BulletSimulator::place before reset");
+  add_body(model, placement, released_pose);
   world_->last_steps = settle();
   state.apply(model, placement);
   return read_back(model, state);

@@ -27,5 +27,7 @@ Command add_plot_training_command(CLI::App& app);
 /// catalog list, show, stats, import and export.
 std::vector<Command> add_catalog_commands(CLI::App& app, CommonOptions& common);
 Command add_recognize_command(CLI::App& app);
+/// cell run.
+Command add_cell_command(CLI::App& app, CommonOptions& common);
 
 }  // namespace opapack::cli

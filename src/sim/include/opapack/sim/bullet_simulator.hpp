@@ -17,6 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "opapack/packing/simulator.hpp"
 
 namespace opapack::sim {
@@ -96,6 +98,12 @@ class BulletSimulator final : public packing::Simulator {
   void reset(const packing::PackingModel& model, const packing::PackingState& state) override;
   packing::StepOutcome place(const packing::PackingModel& model, packing::PackingState& state,
                              const packing::Placement& placement) override;
+  /// Executes `placement` with its object released at `released_pose` (object frame -> container
+  /// frame) instead of just above its planned pose: a robot's placement, where the object sits in
+  /// the gripper a little off from where perception believed. The state records the placement as
+  /// the plan (`moved` is measured from it) and the settled poses as place() does.
+  packing::StepOutcome place_released(const packing::PackingModel& model, packing::PackingState& state,
+                                      const packing::Placement& placement, const Eigen::Isometry3d& released_pose);
   /// Wakes every object and steps rest_steps more steps to measure the contact impulses: call it
   /// after the last placement. @throws Error(kInternal) when `state` is not this scene's.
   std::optional<std::vector<double>> contact_loads(const packing::PackingModel& model, const packing::PackingState& state) override;
