@@ -45,7 +45,8 @@ struct SequenceOutcome {
   int squeezed_fragile = 0;
   int steps = 0;
   bool completed = false;
-  int fallen = 0, faults_injected = 0, faults_unrecovered = 0, rescans = 0, repicks = 0, seal_failures = 0;
+  std::string ended_by = "all_placed";  ///< the status of the step that ended it
+  int fallen = 0, faults_injected = 0, faults_unrecovered = 0, rescans = 0, repicks = 0, seal_failures = 0, slips = 0, unpickable = 0;
   int picks = 0, picks_identified = 0;
   std::vector<double> translation_mm, rotation_deg;
   std::vector<std::pair<std::size_t, std::size_t>> confusions;  // (truth, identified)
@@ -74,7 +75,13 @@ class Worker {
       for (std::size_t r = 0; r < truth.size(); ++r) {
         if (const auto object = world.region_object(static_cast<int>(r))) truth[r] = std::pair{*object, world.region_pose(static_cast<int>(r))};
       }
+      const WorldLog before = world.log();
       const StepLog log = pipeline.step();
+      // A fault is recovered when its step still got a complete scan, or still placed its object.
+      const int occlusions = world.log().occlusions_injected - before.occlusions_injected;
+      const int leaks = world.log().suction_faults_injected - before.suction_faults_injected;
+      if (!log.scan_complete) out.faults_unrecovered += std::max(occlusions, 1);
+      if (log.status != StepLog::Status::kPlaced) out.faults_unrecovered += leaks;
       if (config_.on_step) {
         const std::optional<std::size_t> true_object = log.region >= 0 && truth[static_cast<std::size_t>(log.region)]
                                                            ? std::optional<std::size_t>(truth[static_cast<std::size_t>(log.region)]->first)
@@ -86,7 +93,6 @@ class Worker {
       out.identify_s += log.identify_s, out.pose_s += log.pose_s, out.plan_s += log.plan_s, out.grasp_s += log.grasp_s;
       out.rescans += log.rescans;
       out.repicks += std::max(0, log.pick_attempts - 1);
-      if (!log.scan_complete) ++out.faults_unrecovered;
       if (log.status == StepLog::Status::kPlaced) {
         failures_in_a_row = 0;
         const auto& [true_object, true_pose] = *truth[static_cast<std::size_t>(log.region)];
@@ -102,13 +108,15 @@ class Worker {
         continue;
       }
       if (log.status == StepLog::Status::kPickFailed && ++failures_in_a_row < 3) continue;
-      if (log.status == StepLog::Status::kPickFailed) ++out.faults_unrecovered;
+      out.ended_by = to_string(log.status);
       break;
     }
     const WorldLog& w = world.log();
+    out.unpickable = static_cast<int>(pipeline.unpickable());
     out.fallen = w.fallen;
     out.faults_injected = w.occlusions_injected + w.suction_faults_injected;
     out.seal_failures = w.seal_failures;
+    out.slips = w.slips;
     packing::EpisodeResult episode{world.box_state(), {}, {}, {}, 0, 0, std::nullopt, false};
     episode.contact_load_kg = world.contact_loads();
     out.metrics = packing::compute_metrics(model_, episode, config_.metrics);
@@ -117,7 +125,9 @@ class Worker {
     for (std::size_t i = 0; i < placed.size(); ++i) {
       if (placed[i].inside && model_.object(placed[i].placement.object).object->properties.fragile && graph.load_kg[i] > 1e-9) ++out.squeezed_fragile;
     }
-    out.completed = out.fallen == 0 && out.faults_unrecovered == 0;
+    // Complete: no object lost, every fault recovered, and the packing ended by plan (all
+    // placed, or nothing left fits), not by objects the gripper could not hold.
+    out.completed = out.fallen == 0 && out.faults_unrecovered == 0 && out.ended_by != "pick_failed";
     return out;
   }
 
@@ -192,6 +202,9 @@ CellReport run_cell(const packing::PackingModel& model, const std::vector<std::s
       report.rescans += o.rescans;
       report.repicks += o.repicks;
       report.seal_failures += o.seal_failures;
+      report.slips += o.slips;
+      report.objects_unpickable += o.unpickable;
+      ++report.ended_by[o.ended_by];
       report.identify_s += o.identify_s, report.pose_s += o.pose_s, report.plan_s += o.plan_s, report.grasp_s += o.grasp_s;
       translation_mm.insert(translation_mm.end(), o.translation_mm.begin(), o.translation_mm.end());
       rotation_deg.insert(rotation_deg.end(), o.rotation_deg.begin(), o.rotation_deg.end());
@@ -268,6 +281,9 @@ nlohmann::json CellReport::to_json() const {
   j["rescans"] = rescans;
   j["repicks"] = repicks;
   j["seal_failures"] = seal_failures;
+  j["slips"] = slips;
+  j["objects_unpickable"] = objects_unpickable;
+  j["sequences_ended_by"] = ended_by;
   j["stage_s"] = {{"identify", identify_s}, {"pose", pose_s}, {"plan", plan_s}, {"grasp", grasp_s}};
   j["wall_s"] = wall_s;
   for (const auto& m : methods) {
@@ -291,8 +307,13 @@ std::string cell_table(const CellReport& report) {
   }
   out += fmt::format("identification {:.1f}% of picks, pose error median {:.2f} mm / {:.2f} deg\n", 100 * report.identification_accuracy,
                      report.pose_error_translation_mm_median, report.pose_error_rotation_deg_median);
-  out += fmt::format("faults {} injected, {} recovered; {} re-scans, {} re-picks, {} seal failures; objects lost {}\n", report.faults_injected,
-                     report.faults_recovered, report.rescans, report.repicks, report.seal_failures, report.objects_lost);
+  out += fmt::format("faults {} injected, {} recovered; {} re-scans, {} re-picks, {} seal failures, {} slips; objects lost {}, "
+                     "left unpickable {}\n",
+                     report.faults_injected, report.faults_recovered, report.rescans, report.repicks, report.seal_failures, report.slips,
+                     report.objects_lost, report.objects_unpickable);
+  std::string ends;
+  for (const auto& [why, count] : report.ended_by) ends += fmt::format("{}{} {}", ends.empty() ? "" : ", ", count, why);
+  out += "sequences ended by: " + ends + "\n";
   out += fmt::format("per step: identify {:.3f} s, pose {:.3f} s, plan {:.3f} s, grasp {:.3f} s\n", report.identify_s, report.pose_s,
                      report.plan_s, report.grasp_s);
   return out;

@@ -18,6 +18,7 @@ void PipelineConfig::validate() const {
   if (max_pick_attempts < 1 || max_pick_attempts > 100) {
     throw_usage(fmt::format("pipeline max_pick_attempts {} is outside 1..100", max_pick_attempts));
   }
+  if (max_failed_steps < 1 || max_failed_steps > 100) throw_usage(fmt::format("pipeline max_failed_steps {} is outside 1..100", max_failed_steps));
   if (!(reachable_tilt_deg > 0 && reachable_tilt_deg < 90)) {
     throw_usage(fmt::format("pipeline reachable_tilt_deg {} is outside (0, 90)", reachable_tilt_deg));
   }
@@ -161,7 +162,11 @@ StepLog CellPipeline::step() {
   }
   // Stage 4 follows the plan's best choice; when no pick holds its object, the object is left
   // out and the planner asked again.
-  std::vector<char> left_out(buffer.size(), 0);
+  // Objects that no pick held before come last: first without them, then with those that
+  // failed once; never those that failed max_failed_steps times.
+  const auto failed_steps = [&](std::size_t slot) { return regions_[static_cast<std::size_t>(slot_region[slot])]->failed_steps; };
+  std::vector<char> left_out(buffer.size(), 0), tried_now(buffer.size(), 0);
+  for (std::size_t slot = 0; slot < buffer.size(); ++slot) left_out[slot] = failed_steps(slot) > 0 ? 1 : 0;
   const packing::ChoiceFilter admissible = [&](std::size_t slot, const packing::Placement& p) {
     return left_out[slot] == 0 && reachable[slot][static_cast<std::size_t>(p.orientation)] != 0;
   };
@@ -170,6 +175,14 @@ StepLog CellPipeline::step() {
     planner_->rank(*model_, belief_, 1, admissible, choices_);
     log.plan_s += seconds_since(start);
     if (choices_.empty()) {
+      bool second_chance = false;
+      for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
+        if (left_out[slot] != 0 && tried_now[slot] == 0 && failed_steps(slot) < config_.max_failed_steps) {
+          left_out[slot] = 0;
+          second_chance = true;
+        }
+      }
+      if (second_chance) continue;
       log.status = log.pick_attempts > 0 ? StepLog::Status::kPickFailed : StepLog::Status::kNoPlacement;
       return log;
     }
@@ -183,26 +196,36 @@ StepLog CellPipeline::step() {
     log.placement = choice.placement;
     const auto& catalog_object = *model_->object(object.identification.catalog_index).object;
     const Eigen::Vector3d centre = object.pose.world_from_model * catalog_object.mass.center_of_mass_m;
-    std::vector<Eigen::Vector3d> tried;
+    // Cups that can lift the object (by its catalog weight), widest first; per cup the patches
+    // tried so far.
+    const auto& cups = gripper_->cups();
+    std::vector<std::vector<Eigen::Vector3d>> tried(cups.size());
     std::vector<Eigen::Vector3d> points = object.object_points;
+    const double weight = catalog_object.measured_mass_kg.value_or(catalog_object.weight_kg);
     for (int attempt = 0; attempt < config_.max_pick_attempts; ++attempt) {
       start = Clock::now();
-      // The flattest point not tried yet: after a failure, a different patch.
+      // The flattest patch not tried yet for the widest cup that fits one: after a failure, a
+      // different patch, or a narrower cup.
       std::optional<PickPoint> pick;
-      for (const PickPoint& p : pick_points(points, centre, 4 + tried.size())) {
-        const bool fresh = std::all_of(tried.begin(), tried.end(), [&](const Eigen::Vector3d& t) { return (t - p.point).norm() >= 0.012; });
-        if (fresh) {
-          pick = p;
-          break;
+      std::size_t cup = 0;
+      for (; cup < cups.size() && !pick; ++cup) {
+        if (weight > cups[cup].max_payload_kg) continue;
+        for (const PickPoint& p : pick_points(points, centre, 4 + tried[cup].size(), 0.06, cups[cup].lip_radius_m + 0.001)) {
+          const bool fresh = std::all_of(tried[cup].begin(), tried[cup].end(), [&](const Eigen::Vector3d& t) { return (t - p.point).norm() >= 0.012; });
+          if (fresh) {
+            pick = p;
+            break;
+          }
         }
       }
       log.grasp_s += seconds_since(start);
       if (!pick) break;
-      tried.push_back(pick->point);
+      --cup;
+      tried[cup].push_back(pick->point);
       ++log.pick_attempts;
-      const Eigen::Isometry3d cup = cup_pose_at(*pick);
-      if (gripper_->pick(cup).vacuum_kpa >= kSealedVacuumKpa) {
-        gripper_->place(cup_target(object, choice.placement, cup));
+      const Eigen::Isometry3d cup_pose = cup_pose_at(*pick);
+      if (gripper_->pick(cup_pose, cup).vacuum_kpa >= kSealedVacuumKpa) {
+        gripper_->place(cup_target(object, choice.placement, cup_pose));
         regions_[static_cast<std::size_t>(region)].reset();
         belief_.apply(*model_, choice.placement);
         belief_.set_heightmap(box_heightmap(box_camera_->capture(), *layout_, belief_.heightmap()));
@@ -217,7 +240,15 @@ StepLog CellPipeline::step() {
       if (fresh.occupied() && !fresh.incomplete(config_.nominal_fill)) points = fresh.object_points;
     }
     left_out[choice.buffer_slot] = 1;
+    tried_now[choice.buffer_slot] = 1;
+    ++object.failed_steps;
   }
+}
+
+std::size_t CellPipeline::unpickable() const {
+  return static_cast<std::size_t>(std::count_if(regions_.begin(), regions_.end(), [&](const std::optional<RegionBelief>& r) {
+    return r && r->failed_steps >= config_.max_failed_steps;
+  }));
 }
 
 Eigen::Isometry3d CellPipeline::cup_target(const RegionBelief& region, const packing::Placement& placement, const Eigen::Isometry3d& cup_at_pick) const {

@@ -25,7 +25,11 @@ void SimulatedCellConfig::validate() const {
   noise.validate();
   faults.validate();
   physics.validate();
-  if (!(cup_radius_m > 0 && cup_radius_m < 0.05)) throw_usage(fmt::format("cup radius {} m is outside (0, 0.05)", cup_radius_m));
+  if (cups.empty()) throw_usage("the gripper has no suction cup");
+  for (const auto& cup : cups) {
+    if (!(cup.lip_radius_m > 0 && cup.lip_radius_m < 0.05)) throw_usage(fmt::format("cup lip radius {} m is outside (0, 0.05)", cup.lip_radius_m));
+    if (!(cup.max_payload_kg > 0 && std::isfinite(cup.max_payload_kg))) throw_usage(fmt::format("cup payload {} kg must be positive", cup.max_payload_kg));
+  }
   if (!(seal_tolerance_m > 0 && seal_tolerance_m < 0.02)) throw_usage(fmt::format("seal tolerance {} m is outside (0, 0.02)", seal_tolerance_m));
 }
 
@@ -123,9 +127,12 @@ class SimulatedCell::SuctionGripper final : public Gripper {
  public:
   explicit SuctionGripper(SimulatedCell& world) : world_(world) {}
 
-  SuctionReading pick(const Eigen::Isometry3d& world_from_cup) override {
+  const std::vector<SuctionCup>& cups() const override { return world_.config_.cups; }
+
+  SuctionReading pick(const Eigen::Isometry3d& world_from_cup, std::size_t cup) override {
     auto& w = world_;
     if (w.held_) throw_internal("gripper: pick while holding an object");
+    if (cup >= cups().size()) throw_internal(fmt::format("gripper: no cup {}", cup));
     ++w.log_.picks;
     const Eigen::Vector3d approach = world_from_cup.linear().col(2);
     // The cup comes down its axis: the first surface it meets is what it touches.
@@ -138,8 +145,8 @@ class SimulatedCell::SuctionGripper final : public Gripper {
       const double d = ray_distance(w.model_->object(w.regions_[r]->object).object->mesh, w.regions_[r]->pose, start, approach);
       if (d < distance) distance = d, touched = static_cast<int>(r);
     }
-    const bool sealed = touched >= 0 && std::abs(distance - kStandoff) < 0.01 && lip_seals(*w.regions_[static_cast<std::size_t>(touched)], world_from_cup,
-                                                                                              start + distance * approach);
+    const bool sealed = touched >= 0 && std::abs(distance - kStandoff) < 0.01 &&
+                        lip_seals(*w.regions_[static_cast<std::size_t>(touched)], world_from_cup, start + distance * approach, cups()[cup].lip_radius_m);
     // Drawn on every pick, sealed or not, so that the draws do not depend on the geometry.
     const bool leak = w.rng_.uniform01() < w.config_.faults.suction;
     if (!sealed) {
@@ -149,6 +156,11 @@ class SimulatedCell::SuctionGripper final : public Gripper {
     if (leak) {
       ++w.log_.suction_faults_injected;
       return {12.0};
+    }
+    const auto& object = *w.model_->object(w.regions_[static_cast<std::size_t>(touched)]->object).object;
+    if (object.measured_mass_kg.value_or(object.weight_kg) > cups()[cup].max_payload_kg) {
+      ++w.log_.slips;  // it drops back where it lay as the arm lifts
+      return {15.0};
     }
     Eigen::Isometry3d contact = world_from_cup;
     contact.translation() = start + distance * approach;
@@ -222,7 +234,7 @@ class SimulatedCell::SuctionGripper final : public Gripper {
  private:
   // Whether the cup's lip, a circle about `contact` square to the approach, lies on the object's
   // surface within the seal tolerance all round.
-  bool lip_seals(const Buffered& object, const Eigen::Isometry3d& world_from_cup, const Eigen::Vector3d& contact) const {
+  bool lip_seals(const Buffered& object, const Eigen::Isometry3d& world_from_cup, const Eigen::Vector3d& contact, double lip_radius_m) const {
     const auto& config = world_.config_;
     const Eigen::Matrix3d axes = world_from_cup.linear();
     const Eigen::Vector3d approach = axes.col(2);
@@ -231,7 +243,7 @@ class SimulatedCell::SuctionGripper final : public Gripper {
     constexpr double kReach = 0.02;
     for (int k = 0; k < kLipSamples; ++k) {
       const double angle = 2 * std::numbers::pi * k / kLipSamples;
-      const Eigen::Vector3d lip = contact + config.cup_radius_m * (std::cos(angle) * axes.col(0) + std::sin(angle) * axes.col(1));
+      const Eigen::Vector3d lip = contact + lip_radius_m * (std::cos(angle) * axes.col(0) + std::sin(angle) * axes.col(1));
       const double d = ray_distance(mesh, object.pose, lip - kReach * approach, approach);
       if (!(std::abs(d - kReach) <= config.seal_tolerance_m)) return false;
     }

@@ -157,13 +157,13 @@ TEST(CellWorld, TheCupSealsOnAFlatTopAndNotOverItsEdge) {
   }
   centre /= on_top;
   const PickPoint edge{Eigen::Vector3d(far_side.x() - 0.003, far_side.y(), top_z), Eigen::Vector3d::UnitZ(), 0};
-  EXPECT_LT(world.gripper().pick(cup_pose_at(edge)).vacuum_kpa, kSealedVacuumKpa);
+  EXPECT_LT(world.gripper().pick(cup_pose_at(edge), 0).vacuum_kpa, kSealedVacuumKpa);
   const PickPoint air{Eigen::Vector3d(centre.x(), centre.y(), top_z + 0.05), Eigen::Vector3d::UnitZ(), 0};
-  EXPECT_LT(world.gripper().pick(cup_pose_at(air)).vacuum_kpa, kSealedVacuumKpa);
+  EXPECT_LT(world.gripper().pick(cup_pose_at(air), 0).vacuum_kpa, kSealedVacuumKpa);
   EXPECT_EQ(world.log().seal_failures, 2);
   ASSERT_TRUE(world.region_object(region));
   const PickPoint flat{Eigen::Vector3d(centre.x(), centre.y(), top_z), Eigen::Vector3d::UnitZ(), 0};
-  EXPECT_GE(world.gripper().pick(cup_pose_at(flat)).vacuum_kpa, kSealedVacuumKpa);
+  EXPECT_GE(world.gripper().pick(cup_pose_at(flat), 0).vacuum_kpa, kSealedVacuumKpa);
   EXPECT_FALSE(world.region_object(region));  // lifted out of its region
 }
 

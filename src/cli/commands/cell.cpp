@@ -16,6 +16,7 @@ struct CellOptions {
   std::string subset = "ycb";
   bool no_noise = false;
   std::string out;
+  std::string log;  ///< one JSON line per step
 };
 
 int run_cell(const CommonOptions& common, CellOptions options) {
@@ -29,6 +30,9 @@ int run_cell(const CommonOptions& common, CellOptions options) {
   config.world.sensor_noise = !options.no_noise;
   config.metrics = run.metrics;
   check_output(options.out, inputs_of(common, run));
+  check_output(options.log, inputs_of(common, run));
+  std::string steps;
+  if (!options.log.empty()) config.on_step = [&steps](const nlohmann::json& step) { steps += step.dump() + "\n"; };
   const auto cat = load_catalog(common);
   const auto pool = cat.subset_indices(options.subset);
   const packing::PackingModel model(cat, run.container, pool, config.workers, run.cache_dir, run.rules);
@@ -42,6 +46,10 @@ int run_cell(const CommonOptions& common, CellOptions options) {
   if (!options.out.empty()) {
     write_json_file(options.out, report.to_json());
     std::fprintf(status, "wrote %s\n", options.out.c_str());
+  }
+  if (!options.log.empty()) {
+    write_text_file_atomic(options.log, steps);
+    std::fprintf(status, "wrote %s\n", options.log.c_str());
   }
   return 0;
 }
@@ -73,6 +81,7 @@ Command add_cell_command(CLI::App& app, CommonOptions& common) {
       ->default_str("1");
   run->add_option("--workers", config.workers, "Sequences run in parallel (0: one per core)")->check(whole_number())->capture_default_str();
   run->add_option("--out", options->out, "Report JSON file");
+  run->add_option("--log", options->log, "Step log: one JSON object per line and step");
   return {run, [&common, options] { return run_cell(common, *options); }};
 }
 

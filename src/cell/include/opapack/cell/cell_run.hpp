@@ -60,8 +60,12 @@ struct CellReport {
   double pose_error_rotation_deg_median = 0;
   std::size_t sequences_total = 0, sequences_completed = 0;
   int objects_lost = 0;  ///< objects that fell out of the box
+  int objects_unpickable = 0;  ///< objects left in the buffer because no pick held them (CellPipeline::unpickable)
   int faults_injected = 0, faults_recovered = 0;
-  int rescans = 0, repicks = 0, seal_failures = 0;
+  int rescans = 0, repicks = 0, seal_failures = 0, slips = 0;
+  /// How the sequences ended: "all_placed", "no_placement" (nothing left fits), "buffer_empty",
+  /// or "pick_failed" (three steps in a row without a pick that held).
+  std::map<std::string, int> ended_by;
   double identify_s = 0, pose_s = 0, plan_s = 0, grasp_s = 0;  ///< mean per step
   double wall_s = 0;
   nlohmann::json to_json() const;

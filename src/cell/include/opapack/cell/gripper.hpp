@@ -5,6 +5,9 @@
 ///
 /// The cup frame: its origin at the centre of the cup's lip, z along the approach (into the
 /// surface it picks), world frame poses in metres.
+#include <cstddef>
+#include <vector>
+
 #include <Eigen/Geometry>
 
 namespace opapack::cell {
@@ -16,12 +19,21 @@ struct SuctionReading {
 /// A cup holds an object when its vacuum reaches this (kPa).
 inline constexpr double kSealedVacuumKpa = 40.0;
 
+/// A suction cup the gripper can pick with: a wide one for heavy objects, a narrow one for the
+/// thin parts (a spoon's handle, a clamp's jaw) where a wide lip does not fit.
+struct SuctionCup {
+  double lip_radius_m = 0.010;
+  double max_payload_kg = 1.5;  ///< heavier objects slip off while lifting
+};
+
 class Gripper {
  public:
   virtual ~Gripper() = default;
-  /// Moves the cup along its z axis onto `world_from_cup`, switches the vacuum on, lifts and
-  /// reports the vacuum. Below kSealedVacuumKpa nothing is held.
-  virtual SuctionReading pick(const Eigen::Isometry3d& world_from_cup) = 0;
+  /// The cups it has, widest first.
+  virtual const std::vector<SuctionCup>& cups() const = 0;
+  /// Moves cup `cup` (an index into cups()) along its z axis onto `world_from_cup`, switches the
+  /// vacuum on, lifts and reports the vacuum. Below kSealedVacuumKpa nothing is held.
+  virtual SuctionReading pick(const Eigen::Isometry3d& world_from_cup, std::size_t cup) = 0;
   /// Carries what the cup holds so that the cup ends at `world_from_cup`, coming down vertically
   /// and stopping early on contact, and releases it.
   virtual void place(const Eigen::Isometry3d& world_from_cup) = 0;

@@ -32,6 +32,9 @@ struct PipelineConfig {
   double nominal_fill = 0.97;
   int max_rescans = 4;         ///< re-scans per step before going on with the complete regions
   int max_pick_attempts = 4;   ///< pick points tried on one object before planning another
+  /// An object no pick held in this many steps is left in the buffer (unpickable()); after one
+  /// such step it is tried only when nothing else can be placed.
+  int max_failed_steps = 2;
   /// An orientation is reachable when the object's up direction in it is within this of its up
   /// direction as it lies (degrees).
   double reachable_tilt_deg = 15.0;
@@ -69,6 +72,9 @@ class CellPipeline {
   StepLog step();
   /// The planner's view of the box.
   const packing::PackingState& belief() const { return belief_; }
+  /// Buffered objects no pick held in two steps: the planner no longer tries them (a chain, a
+  /// fork: nothing a suction cup seals on). They stay in the buffer for a person to take.
+  std::size_t unpickable() const;
 
  private:
   struct RegionBelief {
@@ -78,6 +84,7 @@ class CellPipeline {
     PoseEstimate pose;
     std::vector<Eigen::Vector3d> object_points;
     std::uint64_t serial = 0;
+    int failed_steps = 0;  ///< steps in which no pick held it
   };
   std::vector<RegionScan> scan_buffer(StepLog& log);
   Eigen::Isometry3d cup_target(const RegionBelief& region, const packing::Placement& placement, const Eigen::Isometry3d& cup_at_pick) const;

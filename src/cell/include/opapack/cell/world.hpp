@@ -38,7 +38,8 @@ struct SimulatedCellConfig {
   DepthNoise noise;
   FaultRates faults;
   sim::BulletConfig physics;
-  double cup_radius_m = 0.01;       ///< the suction cup's lip radius
+  /// A 20 mm and a 12 mm cup; payloads for 70 kPa of vacuum with a safety factor of 1.5.
+  std::vector<SuctionCup> cups{{0.010, 1.5}, {0.006, 0.5}};
   double seal_tolerance_m = 0.002;  ///< the lip seals where the surface under it stays within this of its plane
   std::uint64_t seed = 0;           ///< poses in the buffer, sensor noise and faults
   /// @throws Error(kUsage) naming the field when a value is out of range.
@@ -50,6 +51,7 @@ struct WorldLog {
   int occlusions_injected = 0;
   int suction_faults_injected = 0;  ///< random vacuum losses
   int seal_failures = 0;            ///< picks whose lip did not seal (a curved or edged patch, or a miss)
+  int slips = 0;                    ///< sealed picks of an object too heavy for the cup
   int picks = 0;
   int placements = 0;
   int fallen = 0;  ///< released objects that left the box
