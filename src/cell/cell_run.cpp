@@ -9,6 +9,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/parallel.hpp"
+#include "opapack/cell/frames.hpp"
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
 
@@ -77,6 +78,9 @@ class Worker {
       }
       const WorldLog before = world.log();
       const StepLog log = pipeline.step();
+      if (log.frames) {
+        write_step_frames(config_.frames_dir, fmt::format("{}_{:03d}_{:02d}", method, sequence_index, step), *log.frames, world.layout());
+      }
       // A fault is recovered when its step still got a complete scan, or still placed its object.
       const int occlusions = world.log().occlusions_injected - before.occlusions_injected;
       const int leaks = world.log().suction_faults_injected - before.suction_faults_injected;
@@ -163,9 +167,16 @@ CellReport run_cell(const packing::PackingModel& model, const std::vector<std::s
     sequences.push_back(packing::make_sequence(pool, config.objects, rng));
   }
   const TemplateIdentifier identifier(model.catalog(), pool, config.world.layout, config.templates);
+  CellRunConfig run_config = config;
+  if (!config.frames_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(config.frames_dir, ec);
+    if (ec) throw_output(config.frames_dir.string(), "cannot create the frames folder: " + ec.message());
+    run_config.pipeline.keep_frames = true;
+  }
   const std::size_t workers = resolve_workers(config.workers);
   std::vector<std::unique_ptr<Worker>> pool_workers;
-  for (std::size_t w = 0; w < workers; ++w) pool_workers.push_back(std::make_unique<Worker>(model, identifier, make_policy, config));
+  for (std::size_t w = 0; w < workers; ++w) pool_workers.push_back(std::make_unique<Worker>(model, identifier, make_policy, run_config));
 
   const std::size_t jobs = config.methods.size() * config.sequences;
   std::vector<SequenceOutcome> outcomes(jobs);

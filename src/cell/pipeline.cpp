@@ -94,14 +94,16 @@ void CellPipeline::reset() {
   belief_.set_buffer({});
 }
 
-std::vector<RegionScan> CellPipeline::scan_buffer(StepLog& log) {
-  std::vector<RegionScan> scans = scan_regions(buffer_camera_->capture(), *layout_);
+std::vector<RegionScan> CellPipeline::scan_buffer(StepLog& log, DepthImage& image) {
+  image = buffer_camera_->capture();
+  std::vector<RegionScan> scans = scan_regions(image, *layout_);
   const auto incomplete = [&](const std::vector<RegionScan>& s) {
     return std::any_of(s.begin(), s.end(), [&](const RegionScan& r) { return r.incomplete(config_.nominal_fill); });
   };
   while (incomplete(scans) && log.rescans < config_.max_rescans) {
     ++log.rescans;
-    scans = scan_regions(buffer_camera_->capture(), *layout_);
+    image = buffer_camera_->capture();
+    scans = scan_regions(image, *layout_);
   }
   log.scan_complete = !incomplete(scans);
   return scans;
@@ -109,7 +111,14 @@ std::vector<RegionScan> CellPipeline::scan_buffer(StepLog& log) {
 
 StepLog CellPipeline::step() {
   StepLog log;
-  const std::vector<RegionScan> scans = scan_buffer(log);
+  DepthImage buffer_image;
+  const std::vector<RegionScan> scans = scan_buffer(log, buffer_image);
+  if (config_.keep_frames) {
+    log.frames = std::make_shared<StepFrames>();
+    log.frames->buffer = buffer_image;
+    for (const RegionScan& scan : scans) log.frames->region_state.push_back(scan.incomplete(config_.nominal_fill) ? 2 : scan.occupied() ? 1 : 0);
+    log.frames->region_label.resize(scans.size());
+  }
 
   // Stages 1 and 2, for the regions whose scan changed: a buffered object stays where it is
   // until it is picked, so its identity and pose are kept while its cloud stays the same.
@@ -139,6 +148,7 @@ StepLog CellPipeline::step() {
       belief.serial = next_serial_++;
       known = std::move(belief);
     }
+    if (log.frames) log.frames->region_label[static_cast<std::size_t>(scan.region)] = model_->catalog().objects()[known->identification.catalog_index].id;
     if (!known->pose.found || !model_->has(known->identification.catalog_index)) continue;
     slot_region.push_back(scan.region);
     buffer.push_back({known->identification.catalog_index, known->serial});
@@ -228,8 +238,19 @@ StepLog CellPipeline::step() {
         gripper_->place(cup_target(object, choice.placement, cup_pose));
         regions_[static_cast<std::size_t>(region)].reset();
         belief_.apply(*model_, choice.placement);
-        belief_.set_heightmap(box_heightmap(box_camera_->capture(), *layout_, belief_.heightmap()));
+        const DepthImage box_image = box_camera_->capture();
+        belief_.set_heightmap(box_heightmap(box_image, *layout_, belief_.heightmap()));
         log.status = StepLog::Status::kPlaced;
+        if (log.frames) {
+          log.frames->box = box_image;
+          log.frames->pick_point = pick->point;
+          log.frames->lip_radius_m = cups[cup].lip_radius_m;
+          const Eigen::Isometry3d planned = layout_->world_from_box() * packing::placement_pose(*model_, choice.placement);
+          for (const auto& v : catalog_object.mesh.vertices) {
+            log.frames->estimated_model.push_back(log.pose.world_from_model * v);
+            log.frames->planned_model.push_back(planned * v);
+          }
+        }
         return log;
       }
       // Low vacuum: retract, look again, and try another patch of the fresh scan.

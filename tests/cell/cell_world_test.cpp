@@ -1,6 +1,7 @@
 // The simulated cell and its pipeline: perception rules, picking, recovery, and a whole sequence.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -197,6 +198,122 @@ TEST(CellPipeline, PacksASequenceAndRecoversFromEveryFault) {
   EXPECT_LT(report.pose_error_rotation_deg_median, 5.0);
   EXPECT_GE(report.methods[0].objects_packed, 5.0);
   if (std::getenv("OPAPACK_CELL_TRACE") != nullptr) std::fprintf(stderr, "%s%s", cell_table(report).c_str(), steps.c_str());
+}
+
+// No stage reads the world's truth: identification built from a catalog whose objects carry other
+// ids, in another order, still names the mesh that lies in each region, from the clouds alone.
+TEST(CellPipeline, IdentificationWorksFromTheCloudsAlone) {
+  const auto* ycb = ycb_few();
+  if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
+  const packing::PackingModel model(*ycb, CellLayout{}.box);
+  catalog::Catalog relabelled;
+  for (std::size_t k = ycb->size(); k-- > 0;) {
+    catalog::CatalogObject o = ycb->objects()[k];
+    o.id = "object_" + std::to_string(ycb->size() - k);
+    o.name = o.category = "unknown";
+    relabelled.add(std::move(o));
+  }
+  const CellLayout layout;
+  const TemplateIdentifier identifier(relabelled, all_of(relabelled), layout);
+  SimulatedCellConfig config;
+  config.faults = {0.0, 0.0};
+  config.seed = 9;
+  SimulatedCell world(model, {0, 1, 2, 3, 4}, config);
+  const auto scans = scan_regions(world.buffer_camera().capture(), layout);
+  int identified = 0;
+  for (const auto& scan : scans) {
+    const auto truth = world.region_object(scan.region);
+    ASSERT_EQ(scan.occupied(), truth.has_value()) << scan.region;
+    if (!truth) continue;
+    const Identification id = identifier.identify(scan.object_points);
+    EXPECT_EQ(relabelled.objects()[id.catalog_index].mesh.vertices, ycb->objects()[*truth].mesh.vertices)
+        << ycb->objects()[*truth].id << " taken for " << relabelled.objects()[id.catalog_index].id;
+    ++identified;
+  }
+  EXPECT_EQ(identified, 5);
+}
+
+// The same seed gives the same run: poses in the buffer, noise, faults, picks and settling.
+TEST(CellPipeline, TheSameSeedGivesTheSameRun) {
+  const auto* ycb = ycb_few();
+  if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
+  const packing::PackingModel model(*ycb, CellLayout{}.box);
+  CellRunConfig config;
+  config.methods = {"minz"};
+  config.sequences = 1;
+  config.objects = 4;
+  config.seed = 21;
+  config.workers = 1;
+  config.progress = false;
+  const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
+  const auto without_times = [](nlohmann::json j) {
+    j.erase("stage_s");
+    j.erase("wall_s");
+    for (auto& [name, m] : j["methods"].items()) m.erase("step_s");
+    return j;
+  };
+  const auto a = without_times(run_cell(model, all_of(*ycb), make, config).to_json());
+  const auto b = without_times(run_cell(model, all_of(*ycb), make, config).to_json());
+  EXPECT_EQ(a.dump(), b.dump());
+  config.seed = 22;
+  EXPECT_NE(without_times(run_cell(model, all_of(*ycb), make, config).to_json()).dump(), a.dump());
+}
+
+// A PNG's width, height and bit depth, from its IHDR chunk.
+std::array<unsigned, 3> png_header(const std::filesystem::path& path) {
+  const std::string bytes = test::read_file(path);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG") << path;
+  if (bytes.size() < 25) return {0, 0, 0};
+  const auto u32 = [&](std::size_t at) {
+    unsigned v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  return {u32(16), u32(20), static_cast<unsigned char>(bytes[24])};
+}
+
+TEST(CellRun, FramesHoldEachStepsDepthImagesAndItsFigure) {
+  const auto* ycb = ycb_few();
+  if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
+  const packing::PackingModel model(*ycb, CellLayout{}.box);
+  test::TempDir dir;
+  CellRunConfig config;
+  config.methods = {"hm"};
+  config.sequences = 1;
+  config.objects = 2;
+  config.seed = 4;
+  config.workers = 1;
+  config.progress = false;
+  config.world.faults = {0.0, 0.0};
+  config.frames_dir = dir / "frames";
+  const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
+  const CellReport report = run_cell(model, all_of(*ycb), make, config);
+  ASSERT_EQ(report.methods[0].objects_packed, 2.0);
+  const CellLayout layout;
+  for (const std::string step : {"00", "01"}) {
+    const auto stem = dir / "frames" / ("hm_000_" + step);
+    EXPECT_EQ(png_header(stem.string() + "_buffer_depth.png"), (std::array<unsigned, 3>{1280, 960, 16}));
+    EXPECT_EQ(png_header(stem.string() + "_box_depth.png"), (std::array<unsigned, 3>{640, 480, 16}));
+    EXPECT_EQ(png_header(stem.string() + ".png"), (std::array<unsigned, 3>{1280 + 1280, 960, 8}));
+  }
+}
+
+TEST(CellRun, BadSettingsAreUsageErrorsNamingTheValue) {
+  CellRunConfig config;
+  config.world.faults.suction = 1.5;
+  try {
+    config.validate();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("suction fault rate 1.5 is outside [0, 1)"), std::string::npos) << e.what();
+  }
+  config = {};
+  config.methods.clear();
+  EXPECT_THROW(config.validate(), Error);
+  config = {};
+  config.world.cups.clear();
+  EXPECT_THROW(config.validate(), Error);
 }
 
 }  // namespace

@@ -250,6 +250,11 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   expect_one_line_error(run("pack --physics warp"), 2, "unknown physics mode 'warp'");
   expect_one_line_error(run("pack --physics bullet --restitution 3"), 2, "physics restitution 3.000000 must be in 0..1");
   expect_one_line_error(run("catalog show no_such_thing"), 2, "unknown object id 'no_such_thing'");
+  expect_one_line_error(run("cell run --methods dbl,teleport"), 2, "unknown method 'teleport'");
+  expect_one_line_error(run("cell run --occlusion-rate 1"), 2, "occlusion fault rate 1 is outside [0, 1)");
+  expect_one_line_error(run("cell run --sequences 0"), 2, "cell run sequences 0 is outside 1..100000");
+  expect_one_line_error(run("cell run --methods dbl"), 2, "unknown or empty subset 'ycb'");  // not imported in this home
+  expect_one_line_error(run("cell"), 2, "subcommand");
 }
 
 TEST_F(Cli, BadInputFilesExitThreeAndNameTheProblem) {

@@ -33,10 +33,11 @@ int run_cell(const CommonOptions& common, CellOptions options) {
   check_output(options.log, inputs_of(common, run));
   std::string steps;
   if (!options.log.empty()) config.on_step = [&steps](const nlohmann::json& step) { steps += step.dump() + "\n"; };
+  config.validate();
+  for (const auto& method : config.methods) (void)eval::make_run_policy(method, run);  // an unknown method fails before any work
   const auto cat = load_catalog(common);
   const auto pool = cat.subset_indices(options.subset);
   const packing::PackingModel model(cat, run.container, pool, config.workers, run.cache_dir, run.rules);
-  for (const auto& method : config.methods) (void)eval::make_run_policy(method, run);  // an unknown method fails before any work
   auto report = cell::run_cell(model, pool, [&](const std::string& method) { return eval::make_run_policy(method, run); }, config);
   report.subset = options.subset;
   std::FILE* status = status_stream({&options.out});
@@ -82,6 +83,7 @@ Command add_cell_command(CLI::App& app, CommonOptions& common) {
   run->add_option("--workers", config.workers, "Sequences run in parallel (0: one per core)")->check(whole_number())->capture_default_str();
   run->add_option("--out", options->out, "Report JSON file");
   run->add_option("--log", options->log, "Step log: one JSON object per line and step");
+  run->add_option("--frames", config.frames_dir, "Folder for each step's depth images (16-bit PNG, mm) and annotated PNG");
   return {run, [&common, options] { return run_cell(common, *options); }};
 }
 

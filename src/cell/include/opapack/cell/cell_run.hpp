@@ -30,6 +30,9 @@ struct CellRunConfig {
   packing::MetricsConfig metrics;
   std::size_t workers = 0;  ///< sequences run in parallel (0: one per core); each step's stages run on one core
   bool progress = true;
+  /// When set, each step's pictures go here (write_step_frames), named
+  /// `<method>_<sequence>_<step>` (the folder is created).
+  std::filesystem::path frames_dir;
   /// Called with each step's record (step_json), from the worker that ran it, one call at a time.
   std::function<void(const nlohmann::json&)> on_step;
   /// @throws Error(kUsage) naming the field when out of range.

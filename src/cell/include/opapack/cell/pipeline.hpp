@@ -12,11 +12,13 @@
 /// It sees the world through its stages only: two depth cameras and a gripper in, and its own
 /// belief of the box (the placements it planned, the heights it scanned) out.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "opapack/cell/camera.hpp"
+#include "opapack/cell/frames.hpp"
 #include "opapack/cell/gripper.hpp"
 #include "opapack/cell/identification.hpp"
 #include "opapack/cell/layout.hpp"
@@ -38,6 +40,8 @@ struct PipelineConfig {
   /// An orientation is reachable when the object's up direction in it is within this of its up
   /// direction as it lies (degrees).
   double reachable_tilt_deg = 15.0;
+  /// Keep each step's images and what the figure of a step shows (StepLog::frames).
+  bool keep_frames = false;
   /// @throws Error(kUsage) naming the field when out of range.
   void validate() const;
 };
@@ -56,6 +60,7 @@ struct StepLog {
   int pick_attempts = 0;           ///< picks tried, the successful one included
   double identify_s = 0, pose_s = 0, plan_s = 0, grasp_s = 0;  ///< perception and planning wall time
   double step_s() const { return identify_s + pose_s + plan_s + grasp_s; }
+  std::shared_ptr<StepFrames> frames;  ///< with PipelineConfig::keep_frames
 };
 const char* to_string(StepLog::Status status);
 
@@ -86,7 +91,7 @@ class CellPipeline {
     std::uint64_t serial = 0;
     int failed_steps = 0;  ///< steps in which no pick held it
   };
-  std::vector<RegionScan> scan_buffer(StepLog& log);
+  std::vector<RegionScan> scan_buffer(StepLog& log, DepthImage& image);
   Eigen::Isometry3d cup_target(const RegionBelief& region, const packing::Placement& placement, const Eigen::Isometry3d& cup_at_pick) const;
 
   const packing::PackingModel* model_;
