@@ -299,24 +299,34 @@ void SimulatedCell::deliver(std::size_t region) {
   if (next_ >= sequence_.size()) return;
   const std::size_t object = sequence_[next_++];
   const catalog::CatalogObject& o = *model_->object(object).object;
-  // A stable pose by its probability among the four most probable, at any yaw, anywhere in the
-  // region where its footprint stays 1 cm inside.
+  // A stable pose by its probability among the four most probable, anywhere in the region where
+  // its footprint stays 1 cm inside.
   const std::size_t poses = std::min<std::size_t>(4, o.poses.size());
   double total = 0;
   for (std::size_t p = 0; p < poses; ++p) total += o.poses[p].probability;
   double draw = rng_.uniform01() * total;
   std::size_t pose = 0;
   while (pose + 1 < poses && draw >= o.poses[pose].probability) draw -= o.poses[pose++].probability;
-  const double yaw = rng_.uniform(0.0, 2 * std::numbers::pi);
+  // A random yaw, drawn again (up to 12 times) while the footprint does not fit the region; a
+  // long object may fit only across the diagonal. Failing that, the yaw of a half turn's 24 that
+  // overhangs least.
   const TableRect& rect = config_.layout.regions[region];
-  Eigen::Isometry3d at_origin = resting_pose(o, pose, yaw, Eigen::Vector2d::Zero());
-  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), high = -low;
-  for (const auto& v : o.mesh.vertices) {
-    const Eigen::Vector3d p = at_origin * v;
-    low = low.cwiseMin(p.head<2>());
-    high = high.cwiseMax(p.head<2>());
+  const Eigen::Vector2d size(rect.x1 - rect.x0, rect.y1 - rect.y0);
+  double yaw = 0;
+  Eigen::Vector2d free = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  for (int attempt = 0; attempt < 36 && free.minCoeff() < 0; ++attempt) {
+    // Random draws first, then every 15 degrees of a half turn.
+    const double candidate = attempt < 12 ? rng_.uniform(0.0, 2 * std::numbers::pi) : (attempt - 12) * std::numbers::pi / 24;
+    const Eigen::Isometry3d at_origin = resting_pose(o, pose, candidate, Eigen::Vector2d::Zero());
+    Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), high = -low;
+    for (const auto& v : o.mesh.vertices) {
+      const Eigen::Vector3d p = at_origin * v;
+      low = low.cwiseMin(p.head<2>());
+      high = high.cwiseMax(p.head<2>());
+    }
+    const Eigen::Vector2d room = size - (high - low) - Eigen::Vector2d::Constant(0.02);
+    if (room.minCoeff() > free.minCoeff()) free = room, yaw = candidate;
   }
-  const Eigen::Vector2d free = Eigen::Vector2d(rect.x1 - rect.x0, rect.y1 - rect.y0) - (high - low) - Eigen::Vector2d::Constant(0.02);
   Eigen::Vector2d centre = rect.centre();
   const double dx = rng_.uniform(-0.5, 0.5), dy = rng_.uniform(-0.5, 0.5);
   if (free.x() > 0) centre.x() += dx * free.x();

@@ -53,7 +53,7 @@ TEST(CellPerception, ARegionHoldsAnObjectFrom150Points) {
   EXPECT_FALSE(scan.occupied());
   scan.object_points.emplace_back(Eigen::Vector3d::Zero());
   EXPECT_TRUE(scan.occupied());
-  // Rendered: a 12 mm cube seen from 80 cm covers about 16 x 16 pixels, a 6 mm one about 8 x 8.
+  // Rendered: a 12 mm cube seen from 90 cm covers about 15 x 15 pixels, a 6 mm one about 7 x 7.
   const CellLayout layout;
   const Eigen::Vector2d c = layout.regions[2].centre();
   for (const auto& [side, occupied] : {std::pair{0.012, true}, std::pair{0.006, false}}) {

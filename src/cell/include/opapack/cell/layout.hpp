@@ -27,17 +27,18 @@ struct CellLayout {
   /// The box's inside, and the heightmap grid the planner sees. 30 / 32 cm cells give the same
   /// 32 x 32 grid as the 32 cm containers the shipped models were trained on.
   packing::ContainerConfig box{0.30, 0.30, 0.20, 0.30 / 32};
-  Eigen::Vector3d box_origin{0.55, 0.0, 0.0};  ///< world position of the container frame's origin (m)
+  Eigen::Vector3d box_origin{0.60, 0.0, 0.0};  ///< world position of the container frame's origin (m)
   double wall_m = 0.01;                        ///< wall thickness of the box (m)
-  /// The buffer: 5 regions of 28 x 28 cm in two rows, one object each.
-  std::vector<TableRect> regions{{-0.45, 0.00, -0.17, 0.28}, {-0.15, 0.00, 0.13, 0.28}, {0.15, 0.00, 0.43, 0.28},
-                                 {-0.45, 0.30, -0.17, 0.58}, {-0.15, 0.30, 0.13, 0.58}};
-  /// The buffer camera: 1280 x 960 pixels, 80 cm above the table, about 0.7 mm per pixel there.
+  /// The buffer: 5 regions of 32 x 32 cm in two rows, one object each (the longest YCB scans
+  /// fit across a region's diagonal).
+  std::vector<TableRect> regions{{-0.50, 0.00, -0.18, 0.32}, {-0.16, 0.00, 0.16, 0.32}, {0.18, 0.00, 0.50, 0.32},
+                                 {-0.50, 0.34, -0.18, 0.66}, {-0.16, 0.34, 0.16, 0.66}};
+  /// The buffer camera: 1280 x 960 pixels, 90 cm above the table, about 0.8 mm per pixel there.
   PinholeIntrinsics buffer_intrinsics{1280, 960, 1100.0, 1100.0, 640.0, 480.0};
-  Eigen::Isometry3d buffer_camera = top_down_camera({-0.01, 0.29, 0.0}, 0.80);
+  Eigen::Isometry3d buffer_camera = top_down_camera({0.0, 0.33, 0.0}, 0.90);
   /// The box camera: 640 x 480 pixels, 65 cm above the box floor.
   PinholeIntrinsics box_intrinsics{};
-  Eigen::Isometry3d box_camera = top_down_camera({0.70, 0.15, 0.0}, 0.65);
+  Eigen::Isometry3d box_camera = top_down_camera({0.75, 0.15, 0.0}, 0.65);
   /// @throws Error(kUsage) naming the field when the box is invalid, there are no regions, a
   /// region is empty or regions overlap, or a camera's intrinsics are invalid.
   void validate() const;
