@@ -81,17 +81,22 @@ class Worker {
       if (log.frames) {
         write_step_frames(config_.frames_dir, fmt::format("{}_{:03d}_{:02d}", method, sequence_index, step), *log.frames, world.layout());
       }
-      // A fault is recovered when its step still got a complete scan, or still placed its object.
+      // A fault is recovered when its step still got a complete scan, or when picks that lost
+      // their vacuum were followed by one that held. A step whose picks all failed on patches
+      // that do not seal (an unpickable object) failed for that, not for the faults in it.
       const int occlusions = world.log().occlusions_injected - before.occlusions_injected;
       const int leaks = world.log().suction_faults_injected - before.suction_faults_injected;
+      const int seal_failures = world.log().seal_failures - before.seal_failures;
       if (!log.scan_complete) out.faults_unrecovered += std::max(occlusions, 1);
-      if (log.status != StepLog::Status::kPlaced) out.faults_unrecovered += leaks;
+      if (log.status != StepLog::Status::kPlaced && seal_failures == 0) out.faults_unrecovered += leaks;
       if (config_.on_step) {
         const std::optional<std::size_t> true_object = log.region >= 0 && truth[static_cast<std::size_t>(log.region)]
                                                            ? std::optional<std::size_t>(truth[static_cast<std::size_t>(log.region)]->first)
                                                            : std::nullopt;
+        nlohmann::json record = step_json(method, sequence_index, step, log, model_.catalog(), true_object);
+        record["world"] = {{"occlusions", occlusions}, {"vacuum_losses", leaks}, {"seal_failures", seal_failures}};
         const std::lock_guard<std::mutex> lock(log_mutex());
-        config_.on_step(step_json(method, sequence_index, step, log, model_.catalog(), true_object));
+        config_.on_step(record);
       }
       ++out.steps;
       out.identify_s += log.identify_s, out.pose_s += log.pose_s, out.plan_s += log.plan_s, out.grasp_s += log.grasp_s;
