@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <numbers>
 
 #include <Eigen/Eigenvalues>
@@ -99,8 +100,22 @@ class PreparedModel {
   double voxel_m = 0;
 };
 
+namespace {
+
+// Open3D draws from one process-wide generator. Seeding it and drawing (surface sampling,
+// RANSAC) under this lock makes each call's draws its own when several threads estimate poses
+// at once; without it, two cell-run workers interleave their draws and a run with the same seed
+// differs from the last.
+std::mutex& open3d_random_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+}  // namespace
+
 std::shared_ptr<const PreparedModel> prepare_model(const std::vector<const geometry::TriangleMesh*>& model, const PoseEstimationConfig& config) {
   config.validate();
+  const std::lock_guard<std::mutex> draws(open3d_random_mutex());
   o3d::utility::random::Seed(static_cast<int>(config.seed % 2147483647u));
   const OpenMpThreads one_thread(1);
   auto prepared = std::make_shared<PreparedModel>();
@@ -120,9 +135,6 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector3d>& scan, const Prepa
                            const std::function<bool(const Eigen::Isometry3d&)>& plausible, const std::vector<Eigen::Isometry3d>& starts) {
   config.validate();
   if (model.voxel_m != config.voxel_m) throw_usage(fmt::format("pose estimation voxel_m {} is not the prepared model's {}", config.voxel_m, model.voxel_m));
-  // Open3D's sampling and RANSAC draw from its process-wide generator: seed it per call, so that
-  // an estimate depends on its inputs and config alone.
-  o3d::utility::random::Seed(static_cast<int>(config.seed % 2147483647u));
   // RANSAC's threads draw in an order that differs from run to run: one thread, as the cell's
   // time budget assumes, makes the estimate repeatable. The caller's setting is restored.
   const OpenMpThreads one_thread(1);
@@ -146,10 +158,16 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector3d>& scan, const Prepa
   const double ransac_distance = config.ransac_distance_voxels * config.voxel_m;
   const reg::CorrespondenceCheckerBasedOnEdgeLength edges(0.9);
   const reg::CorrespondenceCheckerBasedOnDistance distance(ransac_distance);
-  const auto coarse = reg::RegistrationRANSACBasedOnFeatureMatching(
-      *source, *target, *source_features, *target_features, false, ransac_distance, reg::TransformationEstimationPointToPoint(false), 3,
-      {std::cref<reg::CorrespondenceChecker>(edges), std::cref<reg::CorrespondenceChecker>(distance)},
-      reg::RANSACConvergenceCriteria(config.ransac_iterations, config.ransac_confidence));
+  // RANSAC draws from Open3D's process-wide generator: seeded per call, under the lock, so that
+  // an estimate depends on its inputs and config alone.
+  const reg::RegistrationResult coarse = [&] {
+    const std::lock_guard<std::mutex> draws(open3d_random_mutex());
+    o3d::utility::random::Seed(static_cast<int>(config.seed % 2147483647u));
+    return reg::RegistrationRANSACBasedOnFeatureMatching(
+        *source, *target, *source_features, *target_features, false, ransac_distance, reg::TransformationEstimationPointToPoint(false), 3,
+        {std::cref<reg::CorrespondenceChecker>(edges), std::cref<reg::CorrespondenceChecker>(distance)},
+        reg::RANSACConvergenceCriteria(config.ransac_iterations, config.ransac_confidence));
+  }();
   // ICP from a wide correspondence distance down to the fine one, so that a RANSAC pose a few
   // voxels off is pulled in before the fine distance would see too few correspondences.
   const auto refine = [&](const Eigen::Matrix4d& model_from_world) {

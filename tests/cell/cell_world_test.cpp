@@ -233,17 +233,18 @@ TEST(CellPipeline, IdentificationWorksFromTheCloudsAlone) {
   EXPECT_EQ(identified, 5);
 }
 
-// The same seed gives the same run: poses in the buffer, noise, faults, picks and settling.
+// The same seed gives the same run: poses in the buffer, noise, faults, picks and settling, also
+// with two workers estimating poses at once (Open3D's generator is shared by the process).
 TEST(CellPipeline, TheSameSeedGivesTheSameRun) {
   const auto* ycb = ycb_few();
   if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
   const packing::PackingModel model(*ycb, CellLayout{}.box);
   CellRunConfig config;
   config.methods = {"minz"};
-  config.sequences = 1;
+  config.sequences = 2;
   config.objects = 4;
   config.seed = 21;
-  config.workers = 1;
+  config.workers = 2;
   config.progress = false;
   const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
   const auto without_times = [](nlohmann::json j) {
