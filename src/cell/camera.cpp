@@ -124,6 +124,11 @@ std::vector<Eigen::Vector3d> world_points(const DepthImage& image, const Pinhole
   return points;
 }
 
+Eigen::Vector2d pixel_of(const Eigen::Vector3d& world, const PinholeIntrinsics& k, const Eigen::Isometry3d& world_from_camera) {
+  const Eigen::Vector3d p = world_from_camera.inverse() * world;
+  return {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy};
+}
+
 Eigen::Isometry3d top_down_camera(const Eigen::Vector3d& target, double height_m) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   // Camera x along world x, camera y (down the image) along world -y, optical axis along world -z.

@@ -164,7 +164,6 @@ CellReport run_cell(const packing::PackingModel& model, const std::vector<std::s
   const auto start = std::chrono::steady_clock::now();
   CellReport report;
   report.config = config;
-  report.sequences_total = config.sequences;
   std::vector<std::vector<std::size_t>> sequences;
   for (std::size_t s = 0; s < config.sequences; ++s) {
     report.sequence_seeds.push_back(Rng::derive_seed(config.seed, s));

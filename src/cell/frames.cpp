@@ -43,8 +43,8 @@ cv::Mat coloured(const DepthImage& image) {
 }
 
 cv::Point2d project(const Eigen::Vector3d& world, const PinholeIntrinsics& k, const Eigen::Isometry3d& world_from_camera) {
-  const Eigen::Vector3d p = world_from_camera.inverse() * world;
-  return {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy};
+  const Eigen::Vector2d p = pixel_of(world, k, world_from_camera);
+  return {p.x(), p.y()};
 }
 
 void write_png(const std::filesystem::path& path, const cv::Mat& image) {

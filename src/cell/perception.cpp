@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -131,14 +132,14 @@ std::vector<PickPoint> pick_points(const std::vector<Eigen::Vector3d>& points, c
   };
   std::vector<Scored> scored;
   // Patch centres on a grid of a third of the lip radius: enough to find the flattest spot.
-  std::unordered_map<std::int64_t, bool> tried;
+  std::unordered_set<std::int64_t> tried;
   const double step = lip_radius_m / 3;
   constexpr int kLipSamples = 12;
   constexpr double kLipGap = 0.0015, kLipOffPlane = 0.002;
   const double kMinNormalZ = std::cos(std::numbers::pi / 6);
   for (const auto& p : points) {
     if (std::hypot(p.x() - centre.x(), p.y() - centre.y()) > search_radius_m) continue;
-    if (!tried.emplace(key(static_cast<std::int64_t>(std::floor(p.x() / step)), static_cast<std::int64_t>(std::floor(p.y() / step))), true).second) continue;
+    if (!tried.insert(key(static_cast<std::int64_t>(std::floor(p.x() / step)), static_cast<std::int64_t>(std::floor(p.y() / step)))).second) continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     std::vector<Eigen::Vector3d> patch;
     near(p, lip_radius_m, [&](const Eigen::Vector3d& q) { patch.push_back(q); });

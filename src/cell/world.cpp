@@ -64,13 +64,11 @@ double ray_distance(const geometry::TriangleMesh& mesh, const Eigen::Isometry3d&
 PixelRect pixels_over(const TableRect& rect, double share, const PinholeIntrinsics& k, const Eigen::Isometry3d& world_from_camera) {
   const Eigen::Vector2d c = rect.centre();
   const double hx = (rect.x1 - rect.x0) * share / 2, hy = (rect.y1 - rect.y0) * share / 2;
-  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
   double u0 = k.width, v0 = k.height, u1 = 0, v1 = 0;
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
-      const Eigen::Vector3d p = camera_from_world * Eigen::Vector3d(c.x() + sx * hx, c.y() + sy * hy, 0.0);
-      const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
-      u0 = std::min(u0, u), v0 = std::min(v0, v), u1 = std::max(u1, u), v1 = std::max(v1, v);
+      const Eigen::Vector2d p = pixel_of(Eigen::Vector3d(c.x() + sx * hx, c.y() + sy * hy, 0.0), k, world_from_camera);
+      u0 = std::min(u0, p.x()), v0 = std::min(v0, p.y()), u1 = std::max(u1, p.x()), v1 = std::max(v1, p.y());
     }
   }
   const auto clamp = [](double x, int hi) { return std::clamp(static_cast<int>(std::lround(x)), 0, hi); };
@@ -79,48 +77,41 @@ PixelRect pixels_over(const TableRect& rect, double share, const PinholeIntrinsi
 
 }  // namespace
 
-class SimulatedCell::BufferCamera final : public DepthCamera {
+// Both cameras render the true scene with the sensor's noise; the buffer camera, which the arm
+// passes under, also sees its reflection (the occlusion fault).
+class SimulatedCell::Camera final : public DepthCamera {
  public:
-  explicit BufferCamera(SimulatedCell& world) : world_(world) {}
-  const PinholeIntrinsics& intrinsics() const override { return world_.config_.layout.buffer_intrinsics; }
-  const Eigen::Isometry3d& world_from_camera() const override { return world_.config_.layout.buffer_camera; }
+  Camera(SimulatedCell& world, const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& world_from_camera, bool reflections)
+      : world_(world), intrinsics_(intrinsics), world_from_camera_(world_from_camera), reflections_(reflections) {}
+  const PinholeIntrinsics& intrinsics() const override { return intrinsics_; }
+  const Eigen::Isometry3d& world_from_camera() const override { return world_from_camera_; }
   DepthImage capture() override {
     const auto& config = world_.config_;
-    DepthImage image = render_depth(world_.scene(), intrinsics(), world_from_camera());
+    DepthImage image = render_depth(world_.scene(), intrinsics_, world_from_camera_);
     DepthNoise noise = config.sensor_noise ? config.noise : DepthNoise{0.0, 0.0, std::nullopt};
-    std::vector<std::size_t> occupied;
-    for (std::size_t r = 0; r < world_.regions_.size(); ++r) {
-      if (world_.regions_[r]) occupied.push_back(r);
+    if (reflections_) {
+      std::vector<std::size_t> occupied;
+      for (std::size_t r = 0; r < world_.regions_.size(); ++r) {
+        if (world_.regions_[r]) occupied.push_back(r);
+      }
+      // The draws come in a fixed order whatever happens, so that a run is repeatable.
+      const bool occlude = world_.rng_.uniform01() < config.faults.occlusion;
+      const std::uint64_t pick = world_.rng_.next_u64();
+      if (occlude && !occupied.empty()) {
+        noise.occluded = pixels_over(config.layout.regions[occupied[pick % occupied.size()]], 0.8, intrinsics_, world_from_camera_);
+        ++world_.log_.occlusions_injected;
+      }
     }
-    // The draws come in a fixed order whatever happens, so that a run is repeatable.
-    const bool occlude = world_.rng_.uniform01() < config.faults.occlusion;
-    const std::uint64_t pick = world_.rng_.next_u64();
     const std::uint64_t seed = world_.rng_.next_u64();
-    if (occlude && !occupied.empty()) {
-      noise.occluded = pixels_over(config.layout.regions[occupied[pick % occupied.size()]], 0.8, intrinsics(), world_from_camera());
-      ++world_.log_.occlusions_injected;
-    }
     if (noise.sigma_m > 0 || noise.dropout > 0 || noise.occluded) image = with_noise(image, noise, seed);
     return image;
   }
 
  private:
   SimulatedCell& world_;
-};
-
-class SimulatedCell::BoxCamera final : public DepthCamera {
- public:
-  explicit BoxCamera(SimulatedCell& world) : world_(world) {}
-  const PinholeIntrinsics& intrinsics() const override { return world_.config_.layout.box_intrinsics; }
-  const Eigen::Isometry3d& world_from_camera() const override { return world_.config_.layout.box_camera; }
-  DepthImage capture() override {
-    DepthImage image = render_depth(world_.scene(), intrinsics(), world_from_camera());
-    const std::uint64_t seed = world_.rng_.next_u64();
-    return world_.config_.sensor_noise ? with_noise(image, world_.config_.noise, seed) : image;
-  }
-
- private:
-  SimulatedCell& world_;
+  const PinholeIntrinsics& intrinsics_;
+  const Eigen::Isometry3d& world_from_camera_;
+  bool reflections_;
 };
 
 class SimulatedCell::SuctionGripper final : public Gripper {
@@ -272,8 +263,8 @@ SimulatedCell::SimulatedCell(const packing::PackingModel& model, std::vector<std
   physics_.reset(model, box_);
   regions_.resize(config_.layout.regions.size());
   for (std::size_t r = 0; r < regions_.size(); ++r) deliver(r);
-  buffer_camera_ = std::make_unique<BufferCamera>(*this);
-  box_camera_ = std::make_unique<BoxCamera>(*this);
+  buffer_camera_ = std::make_unique<Camera>(*this, config_.layout.buffer_intrinsics, config_.layout.buffer_camera, true);
+  box_camera_ = std::make_unique<Camera>(*this, config_.layout.box_intrinsics, config_.layout.box_camera, false);
   gripper_ = std::make_unique<SuctionGripper>(*this);
 }
 

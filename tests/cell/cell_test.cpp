@@ -44,6 +44,15 @@ TEST(DepthCamera, ABoxSeenFromAboveHasItsTopAtTheAnalyticDepth) {
   EXPECT_EQ(moved.at(320, 240), 0.0f);
 }
 
+TEST(DepthCamera, PixelOfProjectsAWorldPointThroughThePinhole) {
+  const PinholeIntrinsics k;
+  const Eigen::Isometry3d camera = top_down_camera(Eigen::Vector3d::Zero(), 1.0);
+  EXPECT_TRUE(pixel_of({0, 0, 0}, k, camera).isApprox(Eigen::Vector2d(320, 240)));
+  // 10 cm along world x at 1 m: 60 pixels right; along world y: up the image.
+  EXPECT_TRUE(pixel_of({0.1, 0, 0}, k, camera).isApprox(Eigen::Vector2d(380, 240)));
+  EXPECT_TRUE(pixel_of({0, 0.1, 0.5}, k, camera).isApprox(Eigen::Vector2d(320, 120)));
+}
+
 TEST(DepthCamera, TheNearerSurfaceWins) {
   const geometry::TriangleMesh low = test::box_mesh({0.2, 0.2, 0.02}, {-0.1, -0.1, 0.0});
   const geometry::TriangleMesh high = test::box_mesh({0.04, 0.04, 0.04}, {-0.02, -0.02, 0.02});

@@ -3,8 +3,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -47,6 +45,20 @@ std::vector<std::size_t> all_of(const catalog::Catalog& c) {
   return out;
 }
 
+// A short run of one heuristic, one worker, no progress bar.
+CellRunConfig short_run(const std::string& method, std::size_t objects, std::uint64_t seed) {
+  CellRunConfig config;
+  config.methods = {method};
+  config.sequences = 1;
+  config.objects = objects;
+  config.seed = seed;
+  config.workers = 1;
+  config.progress = false;
+  return config;
+}
+
+std::unique_ptr<packing::Policy> heuristic(const std::string& method) { return packing::make_heuristic(method); }
+
 TEST(CellPerception, ARegionHoldsAnObjectFrom150Points) {
   RegionScan scan;
   scan.object_points.assign(149, Eigen::Vector3d::Zero());
@@ -80,10 +92,10 @@ TEST(CellPerception, ARegionUnder80PercentOfANormalScanIsIncomplete) {
   // The arm's reflection over about a third of region 1: under 80% of the normal returns.
   const auto& r = layout.regions[1];
   noise.occluded = PixelRect{0, 0, 0, 0};
-  const Eigen::Isometry3d camera_from_world = layout.buffer_camera.inverse();
-  const Eigen::Vector3d a = camera_from_world * Eigen::Vector3d(r.x0, r.y1, 0), b = camera_from_world * Eigen::Vector3d(r.x1, r.y0, 0);
-  const auto u = [&](const Eigen::Vector3d& p) { return static_cast<int>(layout.buffer_intrinsics.fx * p.x() / p.z() + layout.buffer_intrinsics.cx); };
-  const auto v = [&](const Eigen::Vector3d& p) { return static_cast<int>(layout.buffer_intrinsics.fy * p.y() / p.z() + layout.buffer_intrinsics.cy); };
+  const Eigen::Vector2d a = pixel_of({r.x0, r.y1, 0}, layout.buffer_intrinsics, layout.buffer_camera);
+  const Eigen::Vector2d b = pixel_of({r.x1, r.y0, 0}, layout.buffer_intrinsics, layout.buffer_camera);
+  const auto u = [](const Eigen::Vector2d& p) { return static_cast<int>(p.x()); };
+  const auto v = [](const Eigen::Vector2d& p) { return static_cast<int>(p.y()); };
   const int u0 = std::min(u(a), u(b)), u1 = std::max(u(a), u(b)), v0 = std::min(v(a), v(b)), v1 = std::max(v(a), v(b));
   for (const auto& [share, incomplete] : {std::pair{0.15, false}, std::pair{0.3, true}}) {
     noise.occluded = PixelRect{u0, v0, u0 + static_cast<int>(share * (u1 - u0)), v1};
@@ -175,18 +187,11 @@ TEST(CellPipeline, PacksASequenceAndRecoversFromEveryFault) {
   const auto* ycb = ycb_few();
   if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
   const packing::PackingModel model(*ycb, CellLayout{}.box);
-  CellRunConfig config;
-  config.methods = {"dbl"};
-  config.sequences = 1;
-  config.objects = 6;
-  config.seed = 5;
+  CellRunConfig config = short_run("dbl", 6, 5);
   config.world.faults = {0.3, 0.3};
-  config.workers = 1;
-  config.progress = false;
   std::string steps;
   config.on_step = [&](const nlohmann::json& step) { steps += step.dump() + "\n"; };
-  const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
-  const CellReport report = run_cell(model, all_of(*ycb), make, config);
+  const CellReport report = run_cell(model, all_of(*ycb), heuristic, config);
   SCOPED_TRACE(cell_table(report) + steps);
   EXPECT_EQ(report.sequences_completed, 1u);
   EXPECT_EQ(report.objects_lost, 0);
@@ -197,7 +202,6 @@ TEST(CellPipeline, PacksASequenceAndRecoversFromEveryFault) {
   EXPECT_LT(report.pose_error_translation_mm_median, 5.0);
   EXPECT_LT(report.pose_error_rotation_deg_median, 5.0);
   EXPECT_GE(report.methods[0].objects_packed, 5.0);
-  if (std::getenv("OPAPACK_CELL_TRACE") != nullptr) std::fprintf(stderr, "%s%s", cell_table(report).c_str(), steps.c_str());
 }
 
 // No stage reads the world's truth: identification built from a catalog whose objects carry other
@@ -239,25 +243,20 @@ TEST(CellPipeline, TheSameSeedGivesTheSameRun) {
   const auto* ycb = ycb_few();
   if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
   const packing::PackingModel model(*ycb, CellLayout{}.box);
-  CellRunConfig config;
-  config.methods = {"minz"};
+  CellRunConfig config = short_run("minz", 4, 21);
   config.sequences = 2;
-  config.objects = 4;
-  config.seed = 21;
   config.workers = 2;
-  config.progress = false;
-  const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
   const auto without_times = [](nlohmann::json j) {
     j.erase("stage_s");
     j.erase("wall_s");
     for (auto& [name, m] : j["methods"].items()) m.erase("step_s");
     return j;
   };
-  const auto a = without_times(run_cell(model, all_of(*ycb), make, config).to_json());
-  const auto b = without_times(run_cell(model, all_of(*ycb), make, config).to_json());
+  const auto a = without_times(run_cell(model, all_of(*ycb), heuristic, config).to_json());
+  const auto b = without_times(run_cell(model, all_of(*ycb), heuristic, config).to_json());
   EXPECT_EQ(a.dump(), b.dump());
   config.seed = 22;
-  EXPECT_NE(without_times(run_cell(model, all_of(*ycb), make, config).to_json()).dump(), a.dump());
+  EXPECT_NE(without_times(run_cell(model, all_of(*ycb), heuristic, config).to_json()).dump(), a.dump());
 }
 
 // A PNG's width, height and bit depth, from its IHDR chunk.
@@ -278,17 +277,10 @@ TEST(CellRun, FramesHoldEachStepsDepthImagesAndItsFigure) {
   if (ycb == nullptr) GTEST_SKIP() << "YCB meshes not found";
   const packing::PackingModel model(*ycb, CellLayout{}.box);
   test::TempDir dir;
-  CellRunConfig config;
-  config.methods = {"hm"};
-  config.sequences = 1;
-  config.objects = 2;
-  config.seed = 4;
-  config.workers = 1;
-  config.progress = false;
+  CellRunConfig config = short_run("hm", 2, 4);
   config.world.faults = {0.0, 0.0};
   config.frames_dir = dir / "frames";
-  const auto make = [](const std::string& method) { return packing::make_heuristic(method); };
-  const CellReport report = run_cell(model, all_of(*ycb), make, config);
+  const CellReport report = run_cell(model, all_of(*ycb), heuristic, config);
   ASSERT_EQ(report.methods[0].objects_packed, 2.0);
   const CellLayout layout;
   for (const std::string step : {"00", "01"}) {

@@ -84,6 +84,10 @@ DepthImage with_noise(const DepthImage& image, const DepthNoise& noise, std::uin
 std::vector<Eigen::Vector3d> world_points(const DepthImage& image, const PinholeIntrinsics& intrinsics,
                                           const Eigen::Isometry3d& world_from_camera);
 
+/// Where the world point `world` (in front of the camera) appears in the image: (u, v) in pixels,
+/// the image plane's coordinates (a pixel's centre is at its index + 0.5).
+Eigen::Vector2d pixel_of(const Eigen::Vector3d& world, const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& world_from_camera);
+
 /// A camera `height_m` above the world point `target`, looking straight down, with the image's
 /// rows along world -y (so the image shows the scene as a plan view with x to the right).
 Eigen::Isometry3d top_down_camera(const Eigen::Vector3d& target, double height_m);

@@ -86,8 +86,7 @@ class SimulatedCell {
   std::size_t undelivered() const { return sequence_.size() - next_; }
 
  private:
-  class BufferCamera;
-  class BoxCamera;
+  class Camera;
   class SuctionGripper;
   struct Buffered {
     std::size_t object = 0;  ///< catalog index
@@ -106,8 +105,8 @@ class SimulatedCell {
   Rng rng_;
   WorldLog log_;
   std::vector<geometry::TriangleMesh> fixtures_;  ///< table and box walls
-  std::unique_ptr<BufferCamera> buffer_camera_;
-  std::unique_ptr<BoxCamera> box_camera_;
+  std::unique_ptr<Camera> buffer_camera_;
+  std::unique_ptr<Camera> box_camera_;
   std::unique_ptr<SuctionGripper> gripper_;
   // What the cup holds: its region's object and the object's pose in the cup frame.
   std::optional<Buffered> held_;
