@@ -4,7 +4,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(OPAPACK_MODULES core geometry properties catalog packing sim recognition learning viz eval cell)
+set(OPAPACK_MODULES core geometry properties catalog packing sim recognition learning viz eval cell service)
 set(opapack_targets)
 foreach(module IN LISTS OPAPACK_MODULES)
   list(APPEND opapack_targets opapack_${module})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages opapack builds and tests with. Installs only what is missing,
 # so it is quick on a machine that already has them. --browser adds Chromium, which the viewer's
-# browser test drives (the test job passes it).
+# browser test drives (the test job passes it). wrk is the load generator of scripts/loadtest.sh.
 set -euo pipefail
 
 packages=(
@@ -11,7 +11,7 @@ packages=(
   libbullet-dev libbullet-extras-dev
   libopencv-dev
   wordnet-base wordnet-dev
-  libcpp-httplib-dev libssl-dev
+  libcpp-httplib-dev libssl-dev wrk
   libtinygltf-dev libosmesa6-dev librsvg2-dev
   libtorch-dev libopenblas0-pthread
   libopen3d-dev

@@ -54,6 +54,11 @@ if(TARGET opapack)
   add_dependencies(test_cli opapack)
 endif()
 opapack_test(cell LIBS opapack::cell opapack::catalog opapack::geometry)
+# The service tests talk HTTP to it with cpp-httplib's client.
+opapack_test(service LIBS opapack::service opapack::eval opapack::geometry ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto)
+if(TARGET opapack)
+  add_dependencies(test_service opapack)  # ServeCommand runs the command
+endif()
 # The learning tests reach OPA-Net through the module's internal headers.
 opapack_test(learning LIBS opapack::learning opapack::sim opapack::catalog)
 find_package(Torch REQUIRED)

@@ -22,30 +22,6 @@ using nlohmann::json;
 
 namespace {
 
-properties::Properties properties_from_json(const json& j, const std::string& source, const std::string& path) {
-  properties::Properties p;
-  for (auto flag : properties::kAllFlags) {
-    const std::string column(properties::flag_name(flag));
-    const json& value = json_member(j, column, source, path);
-    if (!value.is_boolean() && !(value.is_number_integer() && (value == 0 || value == 1))) {
-      throw_input(source, "field '" + path + "." + column + "' value " + value.dump() + " is not a boolean");
-    }
-    p.set(flag, value.is_boolean() ? value.get<bool>() : value.get<int>() == 1);
-  }
-  const json& level = json_member(j, "density_level", source, path);
-  const auto density_level = json_whole_number(level, 0, properties::kMaxDensityLevel);
-  if (!density_level) throw_input(source, "field '" + path + ".density_level' value " + level.dump() + " is not an integer in 0..5");
-  p.density_level = static_cast<int>(*density_level);
-  for (const auto& [key, material] : {std::pair{"outer_material", &p.outer_material}, std::pair{"inner_material", &p.inner_material}}) {
-    const auto it = j.find(key);
-    if (it == j.end() || it->is_null()) continue;
-    if (!it->is_string()) throw_input(source, "field '" + path + "." + key + "' value " + it->dump() + " is not a material name");
-    *material = it->get<std::string>();
-  }
-  properties::validate(p, source + " (" + path + ")");
-  return p;
-}
-
 geometry::TriangleMesh load_convex_part(const fs::path& file) {
   // Parts from files may be slightly non-convex (CoACD pieces): take each one's hull.
   return geometry::convex_hull(geometry::load_mesh(file).vertices, file.string()).mesh;
@@ -126,7 +102,7 @@ Catalog parse_catalog_json(const fs::path& path) {
     object.category = text_field(j, "category", source, where);
     object.subset = text_field(j, "subset", source, where);
     check_subset(object.subset, source + " (" + where + ".subset)");
-    object.properties = properties_from_json(json_member(j, "properties", source, where), source, where + ".properties");
+    object.properties = properties::from_json(json_member(j, "properties", source, where), source, where + ".properties");
     const fs::path mesh_file = folder / text_field(j, "mesh", source, where);
     object.source = mesh_file.string();
     object.mesh = geometry::load_mesh(mesh_file);

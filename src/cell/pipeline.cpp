@@ -215,16 +215,19 @@ StepLog CellPipeline::step() {
     for (int attempt = 0; attempt < config_.max_pick_attempts; ++attempt) {
       start = Clock::now();
       // The flattest patch not tried yet for the widest cup that fits one: after a failure, a
-      // different patch, or a narrower cup.
+      // different patch, or a narrower cup. When every patch has been tried, one tried once is
+      // tried again: a cup that sealed and then lost its vacuum may hold there the next time.
       std::optional<PickPoint> pick;
       std::size_t cup = 0;
-      for (; cup < cups.size() && !pick; ++cup) {
-        if (weight > cups[cup].max_payload_kg) continue;
-        for (const PickPoint& p : pick_points(points, centre, 4 + tried[cup].size(), 0.06, cups[cup].lip_radius_m + 0.001)) {
-          const bool fresh = std::all_of(tried[cup].begin(), tried[cup].end(), [&](const Eigen::Vector3d& t) { return (t - p.point).norm() >= 0.012; });
-          if (fresh) {
-            pick = p;
-            break;
+      for (std::size_t most_tries = 0; most_tries < 2 && !pick; ++most_tries) {
+        for (cup = 0; cup < cups.size() && !pick; ++cup) {
+          if (weight > cups[cup].max_payload_kg) continue;
+          for (const PickPoint& p : pick_points(points, centre, 4 + tried[cup].size(), 0.06, cups[cup].lip_radius_m + 0.001)) {
+            const auto tries = std::count_if(tried[cup].begin(), tried[cup].end(), [&](const Eigen::Vector3d& t) { return (t - p.point).norm() < 0.012; });
+            if (static_cast<std::size_t>(tries) <= most_tries) {
+              pick = p;
+              break;
+            }
           }
         }
       }

@@ -11,6 +11,7 @@
 #include "opapack/cell/identification.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/geometry/raster.hpp"
+#include "opapack/packing/scene.hpp"
 
 namespace opapack::cell {
 
@@ -171,14 +172,7 @@ class SimulatedCell::SuctionGripper final : public Gripper {
     Eigen::Isometry3d released = w.config_.layout.world_from_box().inverse() * world_from_cup * w.cup_from_held_;
     // Coming down vertically, it stops where its lowest point first meets what is in the box
     // (or the rim of a wall it overhangs).
-    std::vector<geometry::TriangleMesh> posed;
-    for (const auto& part : model.object(object).object->convex_parts) {
-      posed.push_back(part);
-      for (auto& v : posed.back().vertices) v = released * v;
-    }
-    std::vector<const geometry::TriangleMesh*> surfaces;
-    for (const auto& p : posed) surfaces.push_back(&p);
-    const geometry::GridMaps maps = geometry::rasterize_on_grid(surfaces, container.cell_m);
+    const geometry::GridMaps maps = packing::posed_maps(model, object, released);
     const auto& hc = w.box_.heightmap();
     float lift = -std::numeric_limits<float>::infinity();
     for (int i = 0; i < maps.maps.nx; ++i) {
@@ -194,23 +188,7 @@ class SimulatedCell::SuctionGripper final : public Gripper {
     released.translation().z() += static_cast<double>(std::max(lift, -0.05f)) + w.config_.physics.release_height_m;
     // The world's record of the placement: the orientation of the true object nearest to how it
     // hangs, on the cell it hangs over. Its settled pose, read back by the physics, is the truth.
-    const auto& orientations = model.object(object).orientations;
-    std::size_t nearest = 0;
-    double best = -2;
-    for (std::size_t o = 0; o < orientations.size(); ++o) {
-      const double alignment = (orientations[o].rotation.transpose() * released.linear()).trace();
-      if (alignment > best) best = alignment, nearest = o;
-    }
-    const auto& orientation = orientations[nearest];
-    packing::Placement placement;
-    placement.object = object;
-    placement.orientation = static_cast<int>(nearest);
-    const auto cell_of = [&](double offset, int cells, int footprint) {
-      return std::clamp(static_cast<int>(std::lround(offset / container.cell_m)), 0, std::max(0, cells - footprint));
-    };
-    placement.x = cell_of(released.translation().x() - orientation.translation.x(), container.nx(), orientation.maps.nx);
-    placement.y = cell_of(released.translation().y() - orientation.translation.y(), container.ny(), orientation.maps.ny);
-    placement.z_m = static_cast<float>(released.translation().z() - orientation.translation.z());
+    const packing::Placement placement = packing::nearest_placement(model, object, released);
     const packing::StepOutcome outcome = w.physics_.place_released(model, w.box_, placement, released);
     w.log_.fallen += outcome.fallen;
     ++w.log_.placements;

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   for (auto& command : cli::add_catalog_commands(app, common)) commands.push_back(std::move(command));
   commands.push_back(cli::add_recognize_command(app));
   commands.push_back(cli::add_cell_command(app, common));
+  commands.push_back(cli::add_serve_command(app, common));
   try {
     app.parse(argc, argv);
     for (const auto& command : commands) {

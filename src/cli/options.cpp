@@ -61,9 +61,10 @@ void add_physics_parameter_options(CLI::App& app, eval::PhysicsParameters& physi
       ->capture_default_str();
 }
 
-void add_models_option(CLI::App& app, fs::path& models_dir) {
-  app.add_option("--models", models_dir, "Folder of the learned methods' models (<dir>/<method>/model.pt)")
-      ->default_str(learning::default_models_dir().string());
+void add_models_option(CLI::App& app, fs::path& models_dir, const std::string& models_subfolder) {
+  const fs::path default_dir = models_subfolder.empty() ? learning::default_models_dir() : learning::default_models_dir() / models_subfolder;
+  if (!models_subfolder.empty()) models_dir = default_dir;
+  app.add_option("--models", models_dir, "Folder of the learned methods' models (<dir>/<method>/model.pt)")->default_str(default_dir.string());
 }
 
 void add_safety_options(CLI::App& app, eval::RunConfig& run) {

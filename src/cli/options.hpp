@@ -39,8 +39,9 @@ void add_container_options(CLI::App& app, CommonOptions& common);
 void add_sequence_options(CLI::App& app, std::size_t& sequence_length, std::size_t* buffer);
 /// --friction, --restitution and --settle (the physics mode itself is each command's own).
 void add_physics_parameter_options(CLI::App& app, eval::PhysicsParameters& physics);
-/// --models, defaulting to the installed or the project's models.
-void add_models_option(CLI::App& app, std::filesystem::path& models_dir);
+/// --models, defaulting to the installed or the project's models (their `models_subfolder`, when
+/// given: the cell's are in models/cell).
+void add_models_option(CLI::App& app, std::filesystem::path& models_dir, const std::string& models_subfolder = "");
 /// --safety, --lookahead-depth, --lookahead-width, --safety-margin-cm, --boxes, --box-assignment
 /// and --rules.
 void add_safety_options(CLI::App& app, eval::RunConfig& run);

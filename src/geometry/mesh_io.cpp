@@ -19,6 +19,8 @@
 namespace opapack::geometry {
 namespace {
 
+constexpr std::size_t kPlyHeaderLimit = 64 * 1024;  // a PLY header must end within this many bytes
+
 void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, const std::string& name, TriangleMesh& out) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
@@ -58,12 +60,8 @@ bool is_ply_scalar_type(const std::string& type) {
   return std::find(std::begin(kTypes), std::end(kTypes), type) != std::end(kTypes);
 }
 
-void check_ply_header(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(64 * 1024, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  const std::string name = path.string();
+// `head`: the first 64 KiB of the file (or all of it when shorter); `name` for messages.
+void check_ply_header(const std::string& head, const std::string& name) {
   if (head.rfind("ply", 0) != 0) throw_input(name, "not a PLY file (it does not start with 'ply')");
   bool seen_format = false, seen_element = false;
   std::size_t begin = 0;
@@ -114,6 +112,20 @@ void check_ply_header(const std::filesystem::path& path) {
   }
 }
 
+TriangleMesh mesh_of_scene(const Assimp::Importer& importer, const aiScene* scene, const std::string& name) {
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    std::string reason = importer.GetErrorString();
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    throw_input(name, "cannot read mesh: " + (reason.empty() ? std::string("unknown assimp error") : reason));
+  }
+  TriangleMesh mesh;
+  collect(scene, scene->mRootNode, aiMatrix4x4(), name, mesh);
+  if (mesh.faces.empty()) throw_input(name, "mesh has no faces");
+  check_finite(mesh, name);  // welding needs finite coordinates
+  mesh.weld(1e-9);
+  return mesh;
+}
+
 }  // namespace
 
 bool is_mesh_file(const std::filesystem::path& path) {
@@ -128,21 +140,27 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (!is_mesh_file(path)) {
     throw_input(name, "unsupported mesh format '" + path.extension().string() + "' (use .obj, .stl, .ply, .gltf or .glb)");
   }
-  if (ascii_lower(path.extension().string()) == ".ply") check_ply_header(path);
+  if (ascii_lower(path.extension().string()) == ".ply") {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(kPlyHeaderLimit, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    check_ply_header(head, name);
+  }
   Assimp::Importer importer;
   // Keep NaN and degenerate input as it is, so validation can name it instead of assimp hiding it.
-  const aiScene* scene = importer.ReadFile(name, 0);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    std::string reason = importer.GetErrorString();
-    std::replace(reason.begin(), reason.end(), '\n', ' ');
-    throw_input(name, "cannot read mesh: " + (reason.empty() ? std::string("unknown assimp error") : reason));
+  return mesh_of_scene(importer, importer.ReadFile(name, 0), name);
+}
+
+TriangleMesh load_mesh_from_memory(const std::string& bytes, const std::string& format, const std::string& source) {
+  static const char* const kFormats[] = {"obj", "stl", "ply", "glb"};
+  if (std::find(std::begin(kFormats), std::end(kFormats), format) == std::end(kFormats)) {
+    throw_input(source, "unsupported mesh format '" + format + "' (use obj, stl, ply or glb)");
   }
-  TriangleMesh mesh;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), name, mesh);
-  if (mesh.faces.empty()) throw_input(name, "mesh has no faces");
-  check_finite(mesh, name);  // welding needs finite coordinates
-  mesh.weld(1e-9);
-  return mesh;
+  if (bytes.empty()) throw_input(source, "mesh is empty");
+  if (format == "ply") check_ply_header(bytes.substr(0, kPlyHeaderLimit), source);
+  Assimp::Importer importer;
+  return mesh_of_scene(importer, importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, format.c_str()), source);
 }
 
 std::string to_obj_text(const TriangleMesh& mesh) {

@@ -14,6 +14,7 @@
 #include "opapack/geometry/mass.hpp"
 #include "opapack/geometry/raster.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/packing/scene.hpp"
 
 namespace opapack::sim {
 namespace {
@@ -480,8 +481,6 @@ packing::StepOutcome BulletSimulator::read_back(const packing::PackingModel& mod
   // Read back, count, and rebuild the heightmap from the settled parts.
   packing::StepOutcome outcome;
   const auto& c = model.config();
-  std::vector<float> hc(c.cells(), 0.0f);
-  const int nx = c.nx(), ny = c.ny();
   auto& placed = state.placed_mutable();
   for (std::size_t i = 0; i < world_->bodies.size(); ++i) {
     auto& b = *world_->bodies[i];
@@ -510,28 +509,12 @@ packing::StepOutcome BulletSimulator::read_back(const packing::PackingModel& mod
     if ((placed[i].pose.translation() - planned_pose.translation()).norm() < 2e-3 && turn < M_PI / 180) {
       b.maps.reset();
     } else if (!b.maps || !(now == b.mapped_at)) {
-      const auto& parts = model.object(b.object).object->convex_parts;
-      std::vector<geometry::TriangleMesh> world_parts;
-      for (const auto& part : parts) world_parts.push_back(part.transformed(placed[i].pose));
-      std::vector<const geometry::TriangleMesh*> pointers;
-      for (const auto& part : world_parts) pointers.push_back(&part);
-      b.maps = std::make_shared<const geometry::GridMaps>(geometry::rasterize_on_grid(pointers, c.cell_m));
+      b.maps = std::make_shared<const geometry::GridMaps>(packing::posed_maps(model, b.object, placed[i].pose));
       b.mapped_at = now;
     }
     placed[i].settled_maps = b.maps;
-    const packing::GridFootprint f = packing::footprint_of(model, placed[i]);
-    for (int u = 0; u < f.nx; ++u) {
-      const int x = f.x + u;
-      if (x < 0 || x >= nx) continue;
-      for (int v = 0; v < f.ny; ++v) {
-        const int y = f.y + v;
-        if (y < 0 || y >= ny || !f.maps->covers(u, v)) continue;
-        float& cell = hc[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
-        cell = std::max(cell, f.top(u, v));
-      }
-    }
   }
-  state.set_heightmap(std::move(hc));
+  state.set_heightmap(packing::scene_heightmap(model, placed));
   return outcome;
 }
 

@@ -4,6 +4,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
+#include "opapack/core/text.hpp"
 
 namespace opapack::viz {
 #if OPAPACK_HAVE_VIEWER
@@ -14,24 +15,6 @@ extern const char* const kViewerBundle;
 #endif
 
 namespace {
-
-std::string base64(const void* data, std::size_t size) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  for (std::size_t i = 0; i < size; i += 3) {
-    const unsigned b0 = bytes[i];
-    const unsigned b1 = i + 1 < size ? bytes[i + 1] : 0u;
-    const unsigned b2 = i + 2 < size ? bytes[i + 2] : 0u;
-    const unsigned triple = (b0 << 16) | (b1 << 8) | b2;
-    out += kAlphabet[(triple >> 18) & 63];
-    out += kAlphabet[(triple >> 12) & 63];
-    out += i + 1 < size ? kAlphabet[(triple >> 6) & 63] : '=';
-    out += i + 2 < size ? kAlphabet[triple & 63] : '=';
-  }
-  return out;
-}
 
 // The page decodes with typed arrays, which use the machine's byte order: the format is
 // little-endian, as every machine opapack targets.
@@ -48,8 +31,8 @@ nlohmann::json mesh_json(const geometry::TriangleMesh& mesh) {
   for (const auto& f : mesh.faces) {
     for (const int i : f) indices.push_back(static_cast<std::uint32_t>(i));
   }
-  return {{"positions", base64(positions.data(), positions.size() * sizeof(float))},
-          {"indices", base64(indices.data(), indices.size() * sizeof(std::uint32_t))}};
+  return {{"positions", base64_encode(positions.data(), positions.size() * sizeof(float))},
+          {"indices", base64_encode(indices.data(), indices.size() * sizeof(std::uint32_t))}};
 }
 
 #if OPAPACK_HAVE_VIEWER

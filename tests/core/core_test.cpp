@@ -15,6 +15,7 @@
 #include "opapack/core/parallel.hpp"
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
+#include "opapack/core/text.hpp"
 #include "test_support.hpp"
 
 namespace opapack {
@@ -265,6 +266,29 @@ TEST(Errors, ExitCodesFollowOneScheme) {
   EXPECT_EQ(exit_code(ErrorKind::kInput), 3);
   EXPECT_EQ(exit_code(ErrorKind::kOutput), 4);
   EXPECT_EQ(exit_code(ErrorKind::kUnavailable), 5);
+}
+
+}  // namespace
+}  // namespace opapack
+
+namespace opapack {
+namespace {
+
+TEST(Base64, KnownEncodingsAndPadding) {
+  EXPECT_EQ(base64_encode("Man", 3), "TWFu");
+  EXPECT_EQ(base64_encode("Ma", 2), "TWE=");
+  EXPECT_EQ(base64_encode("M", 1), "TQ==");
+  EXPECT_EQ(base64_decode("TWE="), std::optional<std::string>("Ma"));
+  EXPECT_EQ(base64_decode("TWE"), std::optional<std::string>("Ma"));  // unpadded
+  EXPECT_EQ(base64_decode(""), std::optional<std::string>(""));
+  EXPECT_FALSE(base64_decode("TW=E"));  // padding inside
+  EXPECT_FALSE(base64_decode("T"));     // no encoding has 4n + 1 characters
+  EXPECT_FALSE(base64_decode("TWE!"));
+  EXPECT_FALSE(base64_decode("T==="));
+}
+
+RC_GTEST_PROP(Base64, DecodeInvertsEncode, (const std::string& bytes)) {
+  RC_ASSERT(base64_decode(base64_encode(bytes.data(), bytes.size())) == std::optional<std::string>(bytes));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <rapidcheck/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <cstring>
 #include <numbers>
 
@@ -410,6 +411,35 @@ TEST(Distance, MatchesBruteForceOnSampledPoints) {
     brute = std::sqrt(brute);
     EXPECT_GE(brute, d - 1e-6) << trial;      // samples lie on the surfaces: never closer
     EXPECT_LE(brute, d + 0.004) << trial;     // and dense enough to come within 4 mm
+  }
+}
+
+}  // namespace
+}  // namespace opapack::geometry
+
+namespace opapack::geometry {
+namespace {
+
+TEST(MeshIo, BytesInMemoryReadAsTheFileDoes) {
+  test::TempDir dir;
+  const TriangleMesh box = test::box_mesh({0.03, 0.02, 0.01});
+  save_obj(box, dir / "box.obj");
+  const TriangleMesh from_file = load_mesh(dir / "box.obj");
+  const TriangleMesh from_memory = load_mesh_from_memory(to_obj_text(box), "obj", "request");
+  EXPECT_EQ(from_memory.vertices.size(), from_file.vertices.size());
+  EXPECT_EQ(from_memory.faces, from_file.faces);
+  for (std::size_t i = 0; i < from_file.vertices.size(); ++i) EXPECT_TRUE(from_memory.vertices[i].isApprox(from_file.vertices[i]));
+  for (const auto& [bytes, format, message] : {std::tuple{std::string("v 0 0 0\n"), std::string("fbx"), std::string("unsupported mesh format 'fbx'")},
+                                               std::tuple{std::string(), std::string("obj"), std::string("mesh is empty")},
+                                               std::tuple{std::string("ply\nformat ascii 1.0\nelement vertex 3\x02"), std::string("ply"), std::string("PLY header")}}) {
+    try {
+      load_mesh_from_memory(bytes, format, "request");
+      ADD_FAILURE() << "no error for " << message;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("request"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -17,6 +17,7 @@
 #include "opapack/packing/rules.hpp"
 #include "opapack/packing/runner.hpp"
 #include "opapack/packing/safety.hpp"
+#include "opapack/packing/scene.hpp"
 #include "test_support.hpp"
 
 namespace opapack::packing {
@@ -939,6 +940,52 @@ TEST(PropertyMaps, FragilityAndAvoidanceHeights) {
   EXPECT_NEAR(hd[static_cast<std::size_t>(5 * ny + 5)], 0.01, 1e-6);  // the knife, for a soft candidate
   EXPECT_EQ(hd[0], 0.0f);                                              // the glass is no threat to bread
   EXPECT_EQ(avoidance_heightmap(model, state.placed(), footprints, 3), std::vector<float>(model.config().cells(), 0.0f));
+}
+
+}  // namespace
+}  // namespace opapack::packing
+
+namespace opapack::packing {
+namespace {
+
+// A scene given by poses is the state its placements make: same placements, same heightmap.
+TEST(Scene, PosesOfPlacementsGiveThePlacedState) {
+  const auto catalog = boxes({{0.04, 0.04, 0.02}, {0.06, 0.03, 0.05}});
+  const PackingModel model(catalog, ContainerConfig{0.20, 0.20, 0.20, 0.01});
+  PackingState applied(model, {}, 0);
+  const Placement a{0, find_orientation(model, 0, 4, 4, 0.02), 2, 3, 0.0f};
+  applied.apply(model, a);
+  const Placement b{1, find_orientation(model, 1, 6, 3, 0.05), 1, 4, 0.02f};
+  ASSERT_GE(a.orientation, 0);
+  ASSERT_GE(b.orientation, 0);
+  applied.apply(model, b);
+  const PackingState scene = state_from_scene(model, {{0, placement_pose(model, a)}, {1, placement_pose(model, b)}}, {0, 1});
+  ASSERT_EQ(scene.placed().size(), 2u);
+  EXPECT_EQ(scene.placed()[0].placement, a);
+  EXPECT_EQ(scene.placed()[1].placement, b);
+  EXPECT_FALSE(scene.placed()[1].settled_maps);  // on its placement: planned maps
+  EXPECT_EQ(scene.heightmap(), applied.heightmap());
+  ASSERT_EQ(scene.buffer().size(), 2u);
+  EXPECT_EQ(scene.buffer()[1].object, 1u);
+}
+
+// A box turned 45 degrees about z at the middle of the floor covers its rotated footprint.
+TEST(Scene, AnOffGridPoseKeepsItsOwnMaps) {
+  const auto catalog = boxes({{0.04, 0.04, 0.02}});
+  const PackingModel model(catalog, ContainerConfig{0.20, 0.20, 0.20, 0.01});
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translate(Vector3d(0.10, 0.10, 0.0));
+  pose.rotate(Eigen::AngleAxisd(M_PI / 4, Vector3d::UnitZ()));
+  pose.translate(Vector3d(-0.02, -0.02, 0.0));  // the box's centre on (0.10, 0.10)
+  const PackingState scene = state_from_scene(model, {{0, pose}}, {0});
+  ASSERT_TRUE(scene.placed()[0].settled_maps);
+  const auto& hc = scene.heightmap();
+  const auto at = [&](double x, double y) { return hc[static_cast<std::size_t>(x / 0.01) * 20 + static_cast<std::size_t>(y / 0.01)]; };
+  EXPECT_NEAR(at(0.105, 0.105), 0.02f, 1e-6);  // under the centre
+  EXPECT_NEAR(at(0.125, 0.105), 0.02f, 1e-6);  // a corner reaches 2.8 cm out along x
+  EXPECT_NEAR(at(0.125, 0.125), 0.0f, 1e-6);   // the diagonal reaches only 1.4 cm
+  EXPECT_NEAR(at(0.035, 0.035), 0.0f, 1e-6);
+  EXPECT_EQ(scene_heightmap(model, scene.placed()), hc);
 }
 
 }  // namespace

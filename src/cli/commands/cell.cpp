@@ -64,7 +64,7 @@ Command add_cell_command(CLI::App& app, CommonOptions& common) {
   cell->require_subcommand(1);
   auto* run = cell->add_subcommand("run", "Pack sequences in the simulated cell: perception, planning, suction picks, physics");
   add_catalog_option(*run, common);
-  add_models_option(*run, options->run.models_dir);
+  add_models_option(*run, options->run.models_dir, "cell");  // trained for the cell's box and buffer
   run->add_option("--subset", options->subset, "Objects to draw from")->capture_default_str();
   run->add_option("--methods", config.methods, "Comma-separated methods")->delimiter(',')->capture_default_str();
   run->add_option("--sequences", config.sequences, "Number of sequences")->check(whole_number())->capture_default_str();

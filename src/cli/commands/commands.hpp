@@ -29,5 +29,7 @@ std::vector<Command> add_catalog_commands(CLI::App& app, CommonOptions& common);
 Command add_recognize_command(CLI::App& app);
 /// cell run.
 Command add_cell_command(CLI::App& app, CommonOptions& common);
+/// serve: the planning service.
+Command add_serve_command(CLI::App& app, CommonOptions& common);
 
 }  // namespace opapack::cli

@@ -3,6 +3,7 @@
 /// Reading and writing mesh files. Coordinates are taken as metres, unchanged.
 
 #include <filesystem>
+#include <string>
 
 #include "opapack/geometry/mesh.hpp"
 
@@ -16,6 +17,12 @@ bool is_mesh_file(const std::filesystem::path& path);
 /// @throws Error(kInput) naming the file when it is missing, of an unknown format, unreadable,
 /// or holds no triangles.
 TriangleMesh load_mesh(const std::filesystem::path& path);
+
+/// load_mesh() for a file's bytes held in memory (a mesh sent over the network): `format` is
+/// "obj", "stl", "ply" or "glb" (glTF's text form names outside buffers, so it is not taken).
+/// @throws Error(kInput) naming `source` for an unknown format, empty or unreadable bytes, or
+/// a mesh with no triangles.
+TriangleMesh load_mesh_from_memory(const std::string& bytes, const std::string& format, const std::string& source);
 
 /// Writes a Wavefront OBJ (v and f lines only), atomically. @throws Error(kOutput).
 void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path);

@@ -28,5 +28,9 @@ Properties from_csv_row(const CsvRow& row, bool require_materials);
 
 /// {"soft": false, ..., "density_level": 2, "outer_material": "...", "inner_material": "..."}.
 nlohmann::json to_json(const Properties& p);
+/// The properties to_json wrote (materials optional), validated. `path` names the object in
+/// messages ("objects[3].properties"). @throws Error(kInput) naming `source`, the field and its
+/// value.
+Properties from_json(const nlohmann::json& j, const std::string& source, const std::string& path);
 
 }  // namespace opapack::properties
