@@ -40,6 +40,12 @@ HttpServer::HttpServer(PlanningService& service, HttpConfig config) : impl_(std:
   auto& server = impl_->server;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(service.limits().max_body_bytes);
+  // Replies go out at once: with Nagle's algorithm a reply written in two parts waits for the
+  // client's delayed ACK, 40 ms on Linux (it held scripts/loadtest.sh to 65 requests/s).
+  server.set_tcp_nodelay(true);
+  // One request per connection: a worker waiting on an idle keep-alive connection would leave
+  // the other clients queued behind it (with 8 clients on 2 threads, p99 78 ms instead of 20).
+  server.set_keep_alive_max_count(1);
   const auto seconds = static_cast<time_t>(c.io_timeout_s);
   const auto microseconds = static_cast<time_t>((c.io_timeout_s - static_cast<double>(seconds)) * 1e6);
   server.set_read_timeout(seconds, microseconds);
