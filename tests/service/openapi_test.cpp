@@ -64,7 +64,9 @@ void expect_fits(const json& spec, const json& schema_or_ref, const json& value,
 TEST(ServiceDocs, OpenApiMatchesTheServer) {
   const json spec = openapi_block();
   EXPECT_EQ(spec["openapi"].get<std::string>().substr(0, 2), "3.");
-  PlanningService service(catalog::builtin_catalog(), ServiceConfig{});
+  ServiceConfig config;
+  config.limits.time_limit_s = 3600;  // the limit has its own test; sanitized model builds are slow
+  PlanningService service(catalog::builtin_catalog(), config);
   int operations = 0;
   for (const auto& [path, item] : spec["paths"].items()) {
     for (const auto& [verb, operation] : item.items()) {

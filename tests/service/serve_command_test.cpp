@@ -49,7 +49,7 @@ TEST(ServeCommand, AnswersAndStopsGracefullyOnSigterm) {
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&actions, out[0]);
   const std::string binary = OPAPACK_BINARY;
-  std::vector<std::string> args = {binary, "serve", "--port", "0", "--threads", "2"};
+  std::vector<std::string> args = {binary, "serve", "--port", "0", "--threads", "2", "--time-limit", "3600"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -30,8 +30,16 @@ const catalog::Catalog& builtin() {
   return catalog;
 }
 
-ServiceConfig config_with_models() {
+// The time limit is tested on its own: under the sanitizers, building a model of the whole
+// built-in catalog takes longer than the default limit.
+ServiceConfig untimed() {
   ServiceConfig config;
+  config.limits.time_limit_s = 3600;
+  return config;
+}
+
+ServiceConfig config_with_models() {
+  ServiceConfig config = untimed();
   config.models_dir = kModels;
   return config;
 }
@@ -99,7 +107,7 @@ TEST(Service, HealthNamesVersionAndLoadedMethods) {
 
 TEST(Service, AMethodWhoseModelIsMissingIsLeftOut) {
   test::TempDir empty;
-  ServiceConfig config;
+  ServiceConfig config = untimed();
   config.models_dir = empty.path();
   PlanningService service(builtin(), config);
   EXPECT_TRUE(has_method(service, "dbl"));
@@ -266,7 +274,7 @@ TEST(Service, MalformedRequestsGetFourHundredsNamingTheField) {
 }
 
 TEST(Service, ARegisteredMeshIsPlannedWith) {
-  PlanningService service(builtin(), ServiceConfig{});
+  PlanningService service(builtin(), untimed());
   const std::string obj = geometry::to_obj_text(test::box_mesh({0.10, 0.06, 0.04}));
   const json request = {{"id", "client_box"},
                         {"name", "cardboard box of tea"},
@@ -303,7 +311,7 @@ TEST(Service, ARequestPastTheTimeLimitGetsAFiveOhThree) {
 }
 
 TEST(HttpServer, ServesJsonAndRefusesAnOversizedBody) {
-  ServiceConfig config;
+  ServiceConfig config = untimed();
   config.limits.max_body_bytes = 4096;
   PlanningService service(builtin(), config);
   HttpConfig http;
