@@ -61,7 +61,18 @@ TEST(ServeCommand, AnswersAndStopsGracefullyOnSigterm) {
   std::smatch match;
   ASSERT_TRUE(std::regex_search(started, match, std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"))) << started;
   const int port = std::stoi(match[1]);
+  struct KillOnExit {  // an assertion that returns early leaves no server running
+    pid_t pid;
+    bool waited = false;
+    ~KillOnExit() {
+      if (!waited) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+    }
+  } kill_on_exit{pid};
   httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(600);  // the first plan builds the model: slow under the sanitizers
   const auto health = client.Get("/v1/health");
   ASSERT_TRUE(health);
   EXPECT_EQ(health->status, 200);
@@ -73,6 +84,7 @@ TEST(ServeCommand, AnswersAndStopsGracefullyOnSigterm) {
   const std::string stopped = read_until(out[0], std::regex("stopped after \\d+ requests"), 30);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  kill_on_exit.waited = true;
   close(out[0]);
   ASSERT_TRUE(WIFEXITED(status)) << "the server did not exit by itself (signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0) << ")";
   EXPECT_EQ(WEXITSTATUS(status), 0);

@@ -320,7 +320,16 @@ TEST(HttpServer, ServesJsonAndRefusesAnOversizedBody) {
   HttpServer server(service, http);
   const int port = server.bind();
   std::thread serving([&] { server.serve(); });
+  struct StopOnExit {  // also when an assertion returns early
+    HttpServer& server;
+    std::thread& serving;
+    ~StopOnExit() {
+      server.stop();
+      if (serving.joinable()) serving.join();
+    }
+  } stop_on_exit{server, serving};
   httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(600);  // the first plan builds the model: slow under the sanitizers
   const auto health = client.Get("/v1/health");
   ASSERT_TRUE(health);
   EXPECT_EQ(health->status, 200);
