@@ -6,6 +6,7 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/packing/metrics.hpp"
+#include "opapack/packing/property_maps.hpp"
 
 namespace opapack::packing {
 
@@ -43,21 +44,9 @@ geometry::GridMaps posed_maps(const PackingModel& model, std::size_t object, con
 
 std::vector<float> scene_heightmap(const PackingModel& model, const std::vector<PlacedObject>& placed) {
   const auto& c = model.config();
-  const int nx = c.nx(), ny = c.ny();
   std::vector<float> hc(c.cells(), 0.0f);
   for (const auto& p : placed) {
-    if (!p.inside) continue;
-    const GridFootprint f = footprint_of(model, p);
-    for (int u = 0; u < f.nx; ++u) {
-      const int x = f.x + u;
-      if (x < 0 || x >= nx) continue;
-      for (int v = 0; v < f.ny; ++v) {
-        const int y = f.y + v;
-        if (y < 0 || y >= ny || !f.maps->covers(u, v)) continue;
-        float& cell = hc[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
-        cell = std::max(cell, f.top(u, v));
-      }
-    }
+    if (p.inside) raise_to_top(footprint_of(model, p), c.nx(), c.ny(), 1.0f, hc.data());
   }
   return hc;
 }
