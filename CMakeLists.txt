@@ -14,6 +14,7 @@ option(OPAPACK_BUILD_VIEWER "Bundle the HTML viewer page (three.js from npm at b
 option(OPAPACK_WERROR "Treat warnings in opapack's own targets as errors" OFF)
 option(OPAPACK_SANITIZE "Instrument opapack's libraries, programs and tests with ASan and UBSan (scripts/sanitize_tests.sh)" OFF)
 option(OPAPACK_FUZZ "Build the libFuzzer targets in fuzz/ (clang), with opapack's code instrumented by ASan and UBSan" OFF)
+option(OPAPACK_BUILD_PYTHON "Build the Python module (pybind11) into <build>/python/opapack" ${OPAPACK_MAIN_PROJECT})
 option(OPAPACK_INSTALL "Generate install rules (libraries, headers, the CLI, models and data, CMake package)" ${OPAPACK_MAIN_PROJECT})
 
 set(CMAKE_CXX_STANDARD 20)
@@ -23,6 +24,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Project defaults only at the top level: an embedding project keeps its own build type.
 if(OPAPACK_MAIN_PROJECT AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The Python module is a shared object that links the module libraries, so they are built as
+# position-independent code; without semantic interposition, GCC still inlines across their
+# functions as it does for an executable.
+if(OPAPACK_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
@@ -78,6 +87,9 @@ add_subdirectory(src/cell)
 add_subdirectory(src/service)
 if(OPAPACK_BUILD_CLI)
   add_subdirectory(src/cli)
+endif()
+if(OPAPACK_BUILD_PYTHON)
+  add_subdirectory(src/python)
 endif()
 if(OPAPACK_FUZZ)
   add_subdirectory(fuzz)

@@ -16,7 +16,7 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 # The same objects from any clone: ccache keys on paths below the base folder relatively.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOPAPACK_FUZZ=ON \
-  -DOPAPACK_BUILD_TESTS=OFF -DOPAPACK_BUILD_BENCHMARKS=OFF -DOPAPACK_BUILD_CLI=OFF -DOPAPACK_BUILD_VIEWER=OFF > build-fuzz.log
+  -DOPAPACK_BUILD_TESTS=OFF -DOPAPACK_BUILD_BENCHMARKS=OFF -DOPAPACK_BUILD_CLI=OFF -DOPAPACK_BUILD_VIEWER=OFF -DOPAPACK_BUILD_PYTHON=OFF > build-fuzz.log
 cmake --build build-fuzz --target "${targets[@]/#/fuzz_}" >> build-fuzz.log
 for target in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$target" "build-fuzz/findings/$target"

@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages opapack builds and tests with. Installs only what is missing,
 # so it is quick on a machine that already has them. --browser adds Chromium, which the viewer's
 # browser test drives (the test job passes it). wrk is the load generator of scripts/loadtest.sh.
+# pybind11 builds the Python module, whose tests run with Debian's numpy and pytest.
 set -euo pipefail
 
 packages=(
@@ -16,6 +17,7 @@ packages=(
   libtorch-dev libopenblas0-pthread
   libopen3d-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
   nodejs
 )
 if [ "${1:-}" = "--browser" ]; then

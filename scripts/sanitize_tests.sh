@@ -15,7 +15,7 @@ export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
 # The same objects from any clone: ccache keys on paths below the base folder relatively.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DOPAPACK_SANITIZE=ON -DOPAPACK_WERROR=ON -DOPAPACK_BUILD_TESTS=ON -DOPAPACK_BUILD_BENCHMARKS=OFF > build-sanitize.log 2>&1 ||
+  -DOPAPACK_SANITIZE=ON -DOPAPACK_WERROR=ON -DOPAPACK_BUILD_TESTS=ON -DOPAPACK_BUILD_BENCHMARKS=OFF -DOPAPACK_BUILD_PYTHON=OFF > build-sanitize.log 2>&1 ||
   { cat build-sanitize.log; exit 1; }
 cmake --build build-sanitize -j "$(nproc)"
 # Third-party libraries keep some allocations until exit: fuzz/lsan.supp names them.

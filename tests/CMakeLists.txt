@@ -77,3 +77,16 @@ set_tests_properties(Install.EveryOptionCombinationConfigures PROPERTIES TIMEOUT
 add_test(NAME Install.EmbedsWithAddSubdirectory
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/embed_with_add_subdirectory.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Install.EmbedsWithAddSubdirectory PROPERTIES TIMEOUT 900)
+# The Python suite (tests/python, pytest): the module in <build>/python and the opapack command,
+# one test per file so that ctest runs them side by side.
+if(TARGET opapack_python)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file IN LISTS python_tests)
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME Python.${stem} COMMAND ${OPAPACK_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set_tests_properties(Python.${stem} PROPERTIES TIMEOUT 900
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OPAPACK_BIN=${OPAPACK_BINARY_FILE};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  add_test(NAME Python.PipInstallWorksOffline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(Python.PipInstallWorksOffline PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()

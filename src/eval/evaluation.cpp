@@ -287,9 +287,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   if (config.audit_avoidance && config.run.several_boxes()) throw_usage("--audit-avoidance audits one box: leave out --boxes");
   for (const auto& m : config.methods) make_run_policy(m, config.run);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
-  const auto model = std::make_shared<packing::PackingModel>(
-      catalog, config.run.container, catalog.subset_indices(config.run.subset), config.workers, config.run.cache_dir, config.run.rules);
-  check_objects_fit(*model, config.run.subset);
+  const auto model = make_run_model(catalog, config.run, config.workers);
 
   EvalReport report;
   report.config = config;
@@ -541,13 +539,19 @@ std::string format_table(const EvalReport& report) {
   return out;
 }
 
+std::shared_ptr<const packing::PackingModel> make_run_model(const catalog::Catalog& catalog, const RunConfig& config, std::size_t workers) {
+  config.validate();
+  auto model = std::make_shared<const packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), workers,
+                                                             config.cache_dir, config.rules);
+  check_objects_fit(*model, config.subset);
+  return model;
+}
+
 PackResult run_pack(const catalog::Catalog& catalog, const RunConfig& config, const std::string& method) {
   config.validate();
   auto policy = make_run_policy(method, config);
   auto simulator = make_simulator(config.physics, config.physics_parameters);
-  auto model = std::make_shared<packing::PackingModel>(catalog, config.container, catalog.subset_indices(config.subset), 0,
-                                                       config.cache_dir, config.rules);
-  check_objects_fit(*model, config.subset);
+  auto model = make_run_model(catalog, config);
   auto sequence = make_run_sequence(catalog, config, 0);
   packing::SequenceMetrics metrics;
   auto boxes = pack_sequence(*model, sequence, method, config, *policy, *simulator, {}, metrics);

@@ -2,7 +2,7 @@
 # without torch headers.
 find_package(Torch REQUIRED)
 opapack_module(learning
-  SOURCES config.cpp observation.cpp reward.cpp replay.cpp opa_net.cpp model_metadata.cpp model_file.cpp policy.cpp threads.cpp trainer.cpp
+  SOURCES config.cpp environment.cpp observation.cpp reward.cpp replay.cpp opa_net.cpp model_metadata.cpp model_file.cpp policy.cpp threads.cpp trainer.cpp
           training_log.cpp
   PUBLIC_DEPS opapack::packing opapack::sim
   PRIVATE_DEPS ${TORCH_LIBRARIES} fmt::fmt)

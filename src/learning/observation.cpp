@@ -141,6 +141,15 @@ ObjectTable build_object_table(const packing::PackingModel& model, int points) {
   return table;
 }
 
+void avoidance_maps(const BufferObservation& observation, const ObjectTable& table, std::vector<float>& out) {
+  const std::size_t cells = observation.maps.size() / kMaps;
+  out.assign(observation.slots * cells, 0.0f);
+  for (std::size_t slot = 0; slot < observation.count; ++slot) {
+    const int row = observation.object_rows[slot];
+    if (row >= 0) avoidance_map(partner_mask(table, row), observation.maps, cells, out.data() + slot * cells);
+  }
+}
+
 bool BufferObservation::any_fits() const {
   return std::any_of(fits.begin(), fits.end(), [](std::uint8_t f) { return f != 0; });
 }
@@ -271,17 +280,21 @@ const float* Observer::clearance_window(std::uint32_t partners, int fx, int fy, 
   return window;
 }
 
+void Observer::candidate_placements(const packing::PackingState& state, std::size_t slot, std::vector<packing::Placement>& out) const {
+  packing::CandidateOptions candidate_options;
+  candidate_options.max_candidates = options_.max_candidates;
+  // The offset maps observe() brought up to date already hold every orientation's heights.
+  packing::generate_candidates(
+      model_, state, state.buffer().at(slot).object, [&](std::size_t o) { return offsets_.z(slot, o); }, out, candidate_options);
+}
+
 void Observer::observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
                                   CandidateObservation& out) const {
   const auto& config = model_.config();
   const int nx = config.nx(), ny = config.ny();
   const std::size_t cells = config.cells();
   const std::size_t object_index = state.buffer().at(slot).object;
-  packing::CandidateOptions candidate_options;
-  candidate_options.max_candidates = options_.max_candidates;
-  // The offset maps observe() brought up to date already hold every orientation's heights.
-  packing::generate_candidates(
-      model_, state, object_index, [&](std::size_t o) { return offsets_.z(slot, o); }, out.placements, candidate_options);
+  candidate_placements(state, slot, out.placements);
   const std::size_t n = out.placements.size();
   out.pose.assign(n * kPose, 0.0f);
   out.place.assign(n * kPlace, 0.0f);

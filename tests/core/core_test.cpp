@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -13,6 +14,7 @@
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/core/parallel.hpp"
+#include "opapack/core/paths.hpp"
 #include "opapack/core/progress.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/core/text.hpp"
@@ -293,3 +295,24 @@ RC_GTEST_PROP(Base64, DecodeInvertsEncode, (const std::string& bytes)) {
 
 }  // namespace
 }  // namespace opapack
+
+TEST(Paths, AShareHintIsSearchedAfterTheEnvironmentAndBeforeTheProgramsFolder) {
+  const char* saved = std::getenv("OPAPACK_MODELS");
+  const std::string saved_value = saved ? saved : "";
+  ::unsetenv("OPAPACK_MODELS");
+  opapack::set_share_hint("/opt/elsewhere/share/opapack");
+  auto candidates = opapack::share_candidates("models");
+  ASSERT_GE(candidates.size(), 2u);
+  EXPECT_EQ(candidates.front(), std::filesystem::path("/opt/elsewhere/share/opapack/models"));
+  ::setenv("OPAPACK_MODELS", "/from/environment", 1);
+  candidates = opapack::share_candidates("models");
+  EXPECT_EQ(candidates[0], std::filesystem::path("/from/environment"));
+  EXPECT_EQ(candidates[1], std::filesystem::path("/opt/elsewhere/share/opapack/models"));
+  opapack::set_share_hint({});
+  EXPECT_EQ(opapack::share_candidates("models").size(), candidates.size() - 1);
+  if (saved) {
+    ::setenv("OPAPACK_MODELS", saved_value.c_str(), 1);
+  } else {
+    ::unsetenv("OPAPACK_MODELS");
+  }
+}

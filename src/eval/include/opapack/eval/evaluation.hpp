@@ -153,6 +153,12 @@ nlohmann::json report_json(const EvalReport& report);
 /// A fixed-width table of the method summaries.
 std::string format_table(const EvalReport& report);
 
+/// The packing model of a run: the subset's objects on the run's container and rules, with the
+/// run's orientation cache, built with `workers` threads (0: one per core). @throws
+/// Error(kUsage) for a bad config, or naming the container when it is too small for every
+/// object of the subset.
+std::shared_ptr<const packing::PackingModel> make_run_model(const catalog::Catalog& catalog, const RunConfig& config, std::size_t workers = 0);
+
 struct PackResult {
   RunConfig config;
   std::string method;

@@ -86,6 +86,10 @@ struct BufferObservation {
   bool any_fits() const;
 };
 
+/// H_D^b of every buffer slot of `observation`: [observation.slots, nx, ny], divided by H like
+/// its maps; zero for empty slots and where nothing the slot's object must avoid is packed.
+void avoidance_maps(const BufferObservation& observation, const ObjectTable& table, std::vector<float>& out);
+
 struct CandidateObservation {
   std::vector<packing::Placement> placements;  ///< n, from packing::generate_candidates (the replay memory drops them)
   std::vector<float> pose;                     ///< [n, kPose]
@@ -117,6 +121,8 @@ class Observer {
   /// `observation` must come from observe() of the same state (its offset maps are reused).
   void observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,
                           CandidateObservation& out) const;
+  /// observe_candidates' placements alone, without their features (about a third of its time).
+  void candidate_placements(const packing::PackingState& state, std::size_t slot, std::vector<packing::Placement>& out) const;
 
  private:
   const packing::PackingModel& model_;

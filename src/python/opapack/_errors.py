@@ -1,0 +1,48 @@
+"""opapack's error kinds as Python exceptions (docs/python.md, "Errors").
+
+Every error the C++ library reports is one of these. Each is also a standard exception, so
+``except ValueError`` catches bad arguments and bad input files alike. ``kind`` is the
+library's error kind and ``exit_code`` the code the ``opapack`` command exits with for it.
+"""
+
+
+class Error(Exception):
+    """Base of every opapack error. ``str(e)`` is one line naming the file, field and value."""
+
+    kind = "internal"
+    exit_code = 1
+
+
+class UsageError(Error, ValueError):
+    """A bad argument: an unknown method or subset, a value out of range."""
+
+    kind = "usage"
+    exit_code = 2
+
+
+class InputError(Error, ValueError):
+    """A bad input file or value: a mesh, a CSV, a catalog or rules file, a model file."""
+
+    kind = "input"
+    exit_code = 3
+
+
+class OutputError(Error, OSError):
+    """An output could not be written."""
+
+    kind = "output"
+    exit_code = 4
+
+
+class UnavailableError(Error, ConnectionError):
+    """A remote service opapack was told to use did not answer or refused."""
+
+    kind = "unavailable"
+    exit_code = 5
+
+
+class InternalError(Error, RuntimeError):
+    """A broken invariant inside opapack: please report it."""
+
+    kind = "internal"
+    exit_code = 1
