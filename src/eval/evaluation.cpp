@@ -21,7 +21,7 @@
 #include "opapack/learning/config.hpp"
 #include "opapack/learning/policy.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
-#include "opapack/viz/scene.hpp"
+#include "opapack/packing/scene.hpp"
 
 namespace opapack::eval {
 using nlohmann::json;
@@ -235,7 +235,7 @@ std::vector<packing::EpisodeResult> pack_sequence(const packing::PackingModel& m
 json poses_json(const catalog::Catalog& catalog, const packing::PackingState& state) {
   json out = json::array();
   for (const auto& p : state.placed()) {
-    json entry = viz::pose_json(p.pose);
+    json entry = packing::pose_json(p.pose);
     entry["object"] = catalog.objects()[p.placement.object].id;
     entry["inside"] = p.inside;
     out.push_back(entry);
@@ -576,7 +576,7 @@ json pack_json(const catalog::Catalog& catalog, const PackResult& result) {
                             {"cell", {p.x, p.y}},
                             {"position_m", {p.x * cell, p.y * cell, static_cast<double>(p.z_m)}},
                             {"z_m", static_cast<double>(p.z_m)},
-                            {"pose", viz::pose_json(placed.pose)},
+                            {"pose", packing::pose_json(placed.pose)},
                             {"inside", placed.inside}});
       if (result.config.several_boxes()) placements.back()["box"] = box;
     }

@@ -32,6 +32,12 @@ Placement nearest_placement(const PackingModel& model, std::size_t object, const
   return placement;
 }
 
+nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d t = pose.translation();
+  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
 geometry::GridMaps posed_maps(const PackingModel& model, std::size_t object, const Eigen::Isometry3d& pose) {
   const auto& parts = model.object(object).object->convex_parts;
   std::vector<geometry::TriangleMesh> posed;

@@ -63,9 +63,7 @@ class PolicyPool {
   };
 
   Lease lease(const std::string& method, const eval::RunConfig& run) {
-    const std::string key = fmt::format("{}|{}|{:.9g}|{}|{}|{:.9g}|{}", method, run.safety, run.metrics.close_distance_m,
-                                        run.safety_options.lookahead_depth, run.safety_options.lookahead_width, run.safety_options.margin_m,
-                                        packing::rules_json(run.rules).dump());
+    const std::string key = key_of(method, run);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       auto& idle = idle_[key];
@@ -77,8 +75,16 @@ class PolicyPool {
     }
     return Lease(*this, key, eval::make_run_policy(method, run));
   }
+  /// Keeps a policy made for (method, run) for the next lease with those settings.
+  void keep(const std::string& method, const eval::RunConfig& run, std::unique_ptr<packing::Policy> policy) {
+    give_back(key_of(method, run), std::move(policy));
+  }
 
  private:
+  static std::string key_of(const std::string& method, const eval::RunConfig& run) {
+    return fmt::format("{}|{}|{:.9g}|{}|{}|{:.9g}|{}", method, run.safety, run.metrics.close_distance_m, run.safety_options.lookahead_depth,
+                       run.safety_options.lookahead_width, run.safety_options.margin_m, packing::rules_json(run.rules).dump());
+  }
   void give_back(const std::string& key, std::unique_ptr<packing::Policy> policy) {
     const std::lock_guard<std::mutex> lock(mutex_);
     idle_[key].push_back(std::move(policy));
@@ -89,12 +95,6 @@ class PolicyPool {
 
 Reply error_reply(int status, const std::string& kind, const std::string& field, const std::string& message) {
   return {status, error_body(kind, field, message)};
-}
-
-json pose_members(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Vector3d t = pose.translation();
-  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
 }  // namespace
@@ -254,7 +254,7 @@ struct PlanningService::State {
     const auto& p = choice.placement;
     const auto& orientation = model->object(p.object).orientations[static_cast<std::size_t>(p.orientation)];
     json out = {{"status", "ok"}, {"object", catalog.objects()[p.object].id}, {"buffer_index", choice.buffer_slot}};
-    out.update(pose_members(packing::placement_pose(*model, p)));
+    out.update(packing::pose_json(packing::placement_pose(*model, p)));
     out["stable_pose"] = orientation.pose;
     out["yaw_deg"] = orientation.yaw * 45;
     out["placement"] = {{"orientation", p.orientation}, {"cell", {p.x, p.y}}, {"z_m", static_cast<double>(p.z_m)}};
@@ -454,7 +454,8 @@ PlanningService::PlanningService(catalog::Catalog catalog, ServiceConfig config)
   const eval::RunConfig run = state_->run_config({});
   for (const auto& method : eval::available_methods()) {
     try {
-      eval::make_run_policy(method, run);
+      // Made once to see whether its model is there, and kept for the first request.
+      state_->policies.keep(method, run, eval::make_run_policy(method, run));
       state_->methods.push_back(method);
     } catch (const Error&) {
       // Its model is not there: the method is left out of this server's list.

@@ -69,12 +69,6 @@ PackedScene packed_scene(const packing::PackingModel& model, const std::vector<p
   return scene;
 }
 
-nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.linear());
-  const Eigen::Vector3d t = pose.translation();
-  return {{"translation_m", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
 unsigned property_colour(const std::vector<std::string>& properties) {
   static const std::pair<const char*, unsigned> kColours[] = {
       {"fragile", 0xe6c229},  {"sharp", 0xd7263d},   {"soft", 0xf49ac1},

@@ -5,6 +5,7 @@
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/core/text.hpp"
+#include "opapack/packing/scene.hpp"
 
 namespace opapack::viz {
 #if OPAPACK_HAVE_VIEWER
@@ -57,8 +58,8 @@ nlohmann::json viewer_scene(const PackedScene& scene, const nlohmann::json& metr
                        {"weight_kg", o.weight_kg},
                        {"load_kg", o.load_kg},
                        {"inside", o.inside},
-                       {"planned_pose", pose_json(o.planned_pose)},
-                       {"settled_pose", o.settled_pose ? pose_json(*o.settled_pose) : nlohmann::json(nullptr)}});
+                       {"planned_pose", packing::pose_json(o.planned_pose)},
+                       {"settled_pose", o.settled_pose ? packing::pose_json(*o.settled_pose) : nlohmann::json(nullptr)}});
   }
   for (const auto& pair : scene.close_avoidance_pairs) pairs.push_back({pair.a, pair.b, pair.distance_m});
   return {{"format", "opapack-viewer-scene"},

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "opapack/geometry/raster.hpp"
 #include "opapack/packing/state.hpp"
@@ -18,6 +19,10 @@ struct PosedObject {
   std::size_t object = 0;  ///< catalog index
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
 };
+
+/// A pose as JSON, the form pack results, viewer scenes and the planning service use:
+/// {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]}.
+nlohmann::json pose_json(const Eigen::Isometry3d& pose);
 
 /// The placement nearest to an object's pose: the orientation whose rotation is nearest to the
 /// pose's (largest trace of R_o^T R), the footprint cell nearest to where the pose puts it

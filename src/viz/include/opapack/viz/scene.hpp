@@ -54,9 +54,6 @@ PackedScene packed_scene(const packing::PackingModel& model, const packing::Epis
 PackedScene packed_scene(const packing::PackingModel& model, const std::vector<packing::EpisodeResult>& boxes,
                          const packing::MetricsConfig& config);
 
-/// A pose as JSON, the form the pack result and the viewer scene use:
-/// {translation_m: [x, y, z], quaternion_wxyz: [w, x, y, z]}.
-nlohmann::json pose_json(const Eigen::Isometry3d& pose);
 
 /// The colour of an object (0xRRGGBB): its first property in the order fragile, sharp, soft,
 /// medicine, edible, household chemical, ignition, flammable; grey with none of these. The
