@@ -157,7 +157,10 @@ bool BufferObservation::any_fits() const {
 Observer::Observer(const packing::PackingModel& model, const ObjectTable& table, const ObserverOptions& options)
     : model_(model), table_(table), options_(options) {}
 
-void Observer::reset(const packing::PackingState& state) { offsets_.reset(model_, state); }
+void Observer::reset(const packing::PackingState& state) {
+  offsets_.reset(model_, state);
+  candidates_.reset();
+}
 
 void Observer::observe(const packing::PackingState& state, BufferObservation& out) {
   const auto& config = model_.config();
@@ -284,8 +287,7 @@ void Observer::candidate_placements(const packing::PackingState& state, std::siz
   packing::CandidateOptions candidate_options;
   candidate_options.max_candidates = options_.max_candidates;
   // The offset maps observe() brought up to date already hold every orientation's heights.
-  packing::generate_candidates(
-      model_, state, state.buffer().at(slot).object, [&](std::size_t o) { return offsets_.z(slot, o); }, out, candidate_options);
+  candidates_.generate(model_, state, slot, [&](std::size_t o) { return offsets_.z(slot, o); }, out, candidate_options);
 }
 
 void Observer::observe_candidates(const packing::PackingState& state, const BufferObservation& observation, std::size_t slot,

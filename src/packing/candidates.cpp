@@ -47,22 +47,30 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
   generate_candidates(model, state, object, evaluate, out, options);
 }
 
-void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
-                         const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
-                         const CandidateOptions& options) {
-  out.clear();
+namespace {
+
+// Appends the candidates of `object` to `out` (unsorted) from each orientation's raw heights,
+// tracing only the level sets whose cells changed since `kept` was filled (all of them when it
+// is empty), and leaves in `kept` what this call traced.
+void collect_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                        const std::function<const float*(std::size_t)>& z_of, std::vector<CandidateCache::OrientationLevels>& kept,
+                        std::vector<Placement>& out, const CandidateOptions& options) {
   const int nx = state.nx(), ny = state.ny();
+  const std::size_t cells = state.heightmap().size();
   const double step = model.config().z_step();
-  std::vector<int> level(state.heightmap().size());
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Point> simplified, vertices;
   std::vector<CellRect> boxes(64);
+  std::vector<char> changed;
+  std::vector<int> level(cells);
   cv::Mat mask(nx + 2, ny + 2, CV_8UC1);
   const ObjectModel& om = model.object(object);
+  kept.resize(om.orientations.size());
   for (std::size_t o = 0; o < om.orientations.size(); ++o) {
     const auto& maps = om.orientations[o].maps;
     const CellRect range = offset_range(nx, ny, maps);
     if (range.empty()) continue;
+    CandidateCache::OrientationLevels& before = kept[o];
     const float* z = z_of(o);
     const float limit = z_limit(model.config().height_m, maps);
     // Quantise, and keep each level's bounding box so its contours are traced on that window only.
@@ -79,40 +87,67 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
         top_level = std::max(top_level, level[k]);
       }
     }
-    for (int lv = 0; lv <= top_level; ++lv) {
-      const CellRect& b = boxes[static_cast<std::size_t>(lv)];
-      if (b.empty()) continue;
-      // The window with a 1-cell zero border, so contours touching its edge close properly;
-      // mask cell (x + 1, y + 1) holds offset (x, y).
-      cv::Mat window = mask(cv::Rect(b.y0, b.x0, b.y1 - b.y0 + 2, b.x1 - b.x0 + 2));
-      window.setTo(0);
-      for (int x = b.x0; x < b.x1; ++x) {
-        for (int y = b.y0; y < b.y1; ++y) {
-          if (level[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)] == lv) {
-            mask.at<unsigned char>(x + 1, y + 1) = 1;
-          }
-        }
-      }
-      contours.clear();
-      cv::findContours(window, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(b.y0, b.x0));
-      for (const auto& contour : contours) {
-        simplified.clear();
-        vertices.clear();
-        if (contour.size() >= 3) {
-          cv::approxPolyDP(contour, simplified, options.simplify_cells, true);
-        } else {
-          simplified = contour;
-        }
-        convex_vertices(simplified, vertices);
-        for (const cv::Point& p : vertices) {
-          // OpenCV points are (column, row) = (y + 1, x + 1) here.
-          const int x = p.y - 1, y = p.x - 1;
-          const float zc = z[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)];
-          out.push_back({object, static_cast<int>(o), x, y, zc});
+    // A level set is the same as before when no offset entered or left it: its contours are too.
+    const std::size_t levels = static_cast<std::size_t>(top_level + 1);
+    changed.assign(std::max(levels, before.corners.size()), before.traced ? 0 : 1);
+    if (before.traced) {
+      for (int x = range.x0; x < range.x1; ++x) {
+        for (int y = range.y0; y < range.y1; ++y) {
+          const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
+          const int was = before.level[k], is = level[k];
+          if (was == is) continue;
+          if (was >= 0) changed[static_cast<std::size_t>(was)] = 1;
+          if (is >= 0) changed[static_cast<std::size_t>(is)] = 1;
         }
       }
     }
+    before.corners.resize(levels);
+    for (std::size_t lv = 0; lv < levels; ++lv) {
+      const CellRect& b = boxes[lv];
+      auto& corners = before.corners[lv];
+      if (b.empty()) {
+        corners.clear();
+        continue;
+      }
+      if (changed[lv]) {
+        corners.clear();
+        // The window with a 1-cell zero border, so contours touching its edge close properly;
+        // mask cell (x + 1, y + 1) holds offset (x, y).
+        cv::Mat window = mask(cv::Rect(b.y0, b.x0, b.y1 - b.y0 + 2, b.x1 - b.x0 + 2));
+        window.setTo(0);
+        for (int x = b.x0; x < b.x1; ++x) {
+          for (int y = b.y0; y < b.y1; ++y) {
+            if (level[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)] == static_cast<int>(lv)) {
+              mask.at<unsigned char>(x + 1, y + 1) = 1;
+            }
+          }
+        }
+        contours.clear();
+        cv::findContours(window, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(b.y0, b.x0));
+        for (const auto& contour : contours) {
+          simplified.clear();
+          vertices.clear();
+          if (contour.size() >= 3) {
+            cv::approxPolyDP(contour, simplified, options.simplify_cells, true);
+          } else {
+            simplified = contour;
+          }
+          convex_vertices(simplified, vertices);
+          // OpenCV points are (column, row) = (y + 1, x + 1) here.
+          for (const cv::Point& p : vertices) corners.push_back({p.y - 1, p.x - 1});
+        }
+      }
+      for (const auto& [x, y] : corners) {
+        out.push_back({object, static_cast<int>(o), x, y, z[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)]});
+      }
+    }
+    before.level.swap(level);
+    level.resize(cells);
+    before.traced = true;
   }
+}
+
+void sort_and_cut(std::vector<Placement>& out, const CandidateOptions& options) {
   std::sort(out.begin(), out.end(), [](const Placement& a, const Placement& b) {
     if (a.z_m != b.z_m) return a.z_m < b.z_m;
     if (a.orientation != b.orientation) return a.orientation < b.orientation;
@@ -120,6 +155,48 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
   });
   out.erase(std::unique(out.begin(), out.end()), out.end());
   if (out.size() > options.max_candidates) out.resize(options.max_candidates);
+}
+
+}  // namespace
+
+void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
+                         const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
+                         const CandidateOptions& options) {
+  out.clear();
+  std::vector<CandidateCache::OrientationLevels> none;
+  collect_candidates(model, state, object, z_of, none, out, options);
+  sort_and_cut(out, options);
+}
+
+void CandidateCache::reset() {
+  for (auto& entry : entries_) entry.in_use = false;
+}
+
+void CandidateCache::generate(const PackingModel& model, const PackingState& state, std::size_t slot,
+                              const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
+                              const CandidateOptions& options) {
+  const BufferEntry& buffered = state.buffer().at(slot);
+  Entry* entry = nullptr;
+  for (auto& e : entries_) {
+    if (e.in_use && e.serial == buffered.serial) entry = &e;
+  }
+  if (entry == nullptr) {  // a new object: take the place of one that left the buffer
+    for (auto& e : entries_) {
+      const bool buffered_still = e.in_use && std::any_of(state.buffer().begin(), state.buffer().end(),
+                                                          [&](const BufferEntry& b) { return b.serial == e.serial; });
+      if (!buffered_still) {
+        entry = &e;
+        break;
+      }
+    }
+    if (entry == nullptr) entry = &entries_.emplace_back();
+    entry->serial = buffered.serial;
+    entry->in_use = true;
+    for (auto& o : entry->orientations) o.traced = false;
+  }
+  out.clear();
+  collect_candidates(model, state, buffered.object, z_of, entry->orientations, out, options);
+  sort_and_cut(out, options);
 }
 
 }  // namespace opapack::packing

@@ -359,6 +359,34 @@ TEST(Candidates, AfterAPlacementTheNookIsACandidate) {
 
 // On random states: every candidate is a valid placement at its exact height, on the boundary
 // of its level set, sorted by height, at most 500.
+// The cache traces only the level sets that changed; its placements must be a fresh trace's,
+// whether it is asked every step or skips some (a policy asks for its chosen object only).
+RC_GTEST_PROP(CandidateCache, GivesExactlyTheCandidatesOfAFreshTrace, (std::uint64_t seed)) {
+  const PackingModel& model = builtin_model();
+  Rng rng(seed);
+  PackingState state(model, make_sequence(model.indices(), 40, rng));
+  auto policy = make_heuristic(rng.uniform_index(2) == 0 ? "dbl" : "hm");
+  policy->reset(model, state);
+  BufferOffsetMaps offsets(false);
+  offsets.reset(model, state);
+  CandidateCache cache;
+  std::vector<Placement> cached, fresh;
+  const int steps = 1 + static_cast<int>(rng.uniform_index(14));
+  for (int s = 0; s < steps && !state.buffer().empty(); ++s) {
+    offsets.update(model, state);
+    for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
+      if (rng.uniform_index(4) == 0) continue;  // not asked this step
+      cache.generate(model, state, slot, [&](std::size_t o) { return offsets.z(slot, o); }, cached);
+      generate_candidates(model, state, state.buffer()[slot].object, fresh);
+      RC_ASSERT(cached == fresh);
+    }
+    const Decision d = policy->decide(model, state);
+    if (d.status != DecisionStatus::kPlace) break;
+    state.apply(model, d.placement);
+    state.consume(d.buffer_slot);
+  }
+}
+
 RC_GTEST_PROP(Candidates, AreValidBoundaryPointsOfTheirLevelSets, (std::uint64_t seed)) {
   const PackingModel& model = builtin_model();
   Rng rng(seed);

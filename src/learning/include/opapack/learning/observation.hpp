@@ -40,6 +40,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "opapack/packing/candidates.hpp"
 #include "opapack/packing/model.hpp"
 #include "opapack/packing/offsets.hpp"
 #include "opapack/packing/state.hpp"
@@ -146,6 +147,7 @@ class Observer {
   std::vector<float> windows_;  ///< [window_keys_, nx, ny]
   std::vector<float> avoid_, window_rows_, line_scratch_;
   mutable std::vector<float> candidate_avoid_;  ///< observe_candidates' H_D^b, kept to allocate once
+  mutable packing::CandidateCache candidates_;  ///< level sets traced at earlier steps of the episode
 };
 
 }  // namespace opapack::learning

@@ -8,6 +8,8 @@
 /// convex vertices become candidates at their exact placement height. All orientations are
 /// merged, duplicates removed, and at most `max_candidates` kept, lowest z first.
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -32,5 +34,35 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
 void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
                          const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
                          const CandidateOptions& options = {});
+
+/// generate_candidates for the buffered objects of one episode, step after step: an
+/// orientation's level set is traced again only when its cells changed since the last call for
+/// the same buffered object (BufferEntry::serial); the other level sets keep their contour
+/// corners, at their current heights. The placements are exactly generate_candidates' (a test
+/// compares them). One per episode and thread; allocates only for objects it has not seen.
+class CandidateCache {
+ public:
+  /// Forgets every object (a new episode).
+  void reset();
+  /// generate_candidates(model, state, state.buffer()[slot].object, z_of, out, options).
+  void generate(const PackingModel& model, const PackingState& state, std::size_t slot,
+                const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out, const CandidateOptions& options = {});
+
+  /// What is kept of one orientation: each offset's level (-1: over the lid) and each level's
+  /// contour corners (cells x, y).
+  struct OrientationLevels {
+    bool traced = false;
+    std::vector<int> level;
+    std::vector<std::vector<std::array<int, 2>>> corners;
+  };
+
+ private:
+  struct Entry {
+    std::uint64_t serial = 0;
+    bool in_use = false;
+    std::vector<OrientationLevels> orientations;
+  };
+  std::vector<Entry> entries_;
+};
 
 }  // namespace opapack::packing
