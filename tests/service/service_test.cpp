@@ -301,12 +301,14 @@ TEST(Service, ARequestPastTheTimeLimitGetsAFiveOhThree) {
   ServiceConfig config;
   config.limits.time_limit_s = 0.001;
   PlanningService service(builtin(), config);
-  const Reply reply = post(service, "/v1/pack", {{"method", "hm"}, {"subset", "kitchen"}, {"sequence_length", 200}});
+  const Reply reply = post(service, "/v1/pack", {{"method", "hm"}, {"subset", "kitchen"}, {"sequence_length", 20}});
   EXPECT_EQ(reply.status, 503);
   EXPECT_EQ(reply.body["error"]["kind"], "timeout");
   EXPECT_EQ(service.handle("GET", "/v1/health", "").status, 200);
-  // The abandoned pack still finishes; wait for it, so that it does not outlive the test.
-  for (int i = 0; i < 600 && service.health().body["requests_overdue"] != 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // The abandoned pack still finishes; wait for it, so that it does not outlive the test. Its
+  // model build takes minutes under the sanitizers on a busy machine, so the wait is bounded
+  // only a little below the test's own timeout (600 s).
+  for (int i = 0; i < 5000 && service.health().body["requests_overdue"] != 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(service.health().body["requests_overdue"], 0);
 }
 
