@@ -90,14 +90,14 @@ void Environment::observe() {
 }
 
 const CandidateFeatures& Environment::candidate_features() {
-  if (!state_) throw_usage("environment: reset() it before use");
+  const packing::PackingState& state = this->state();  // throws before the first reset
   if (features_ready_) return features_;
   features_.pose.clear();
   features_.place.clear();
   for (std::size_t slot = 0; slot < observation_.count; ++slot) {
     if (observation_.fits[slot] == 0) continue;
     // The same placements as candidates() holds for this slot: one generator, the same state.
-    observer_.observe_candidates(*state_, observation_, slot, slot_candidates_);
+    observer_.observe_candidates(state, observation_, slot, slot_candidates_);
     features_.pose.insert(features_.pose.end(), slot_candidates_.pose.begin(), slot_candidates_.pose.end());
     features_.place.insert(features_.place.end(), slot_candidates_.place.begin(), slot_candidates_.place.end());
   }
@@ -105,9 +105,13 @@ const CandidateFeatures& Environment::candidate_features() {
   return features_;
 }
 
-EnvironmentStep Environment::step(std::size_t index) {
+void Environment::check_steppable() const {
   if (!state_) throw_usage("environment: reset() it before step()");
   if (terminated_) throw_usage("environment: the episode has terminated; reset() it");
+}
+
+EnvironmentStep Environment::step(std::size_t index) {
+  check_steppable();
   if (index >= candidates_.size()) {
     throw_usage("environment: action " + std::to_string(index) + " is outside the " + std::to_string(candidates_.size()) + " candidates");
   }
@@ -115,8 +119,7 @@ EnvironmentStep Environment::step(std::size_t index) {
 }
 
 EnvironmentStep Environment::step(std::size_t slot, int orientation, int x, int y) {
-  if (!state_) throw_usage("environment: reset() it before step()");
-  if (terminated_) throw_usage("environment: the episode has terminated; reset() it");
+  check_steppable();
   const auto& buffer = state_->buffer();
   if (slot >= buffer.size()) throw_usage("environment: slot " + std::to_string(slot) + " is outside the buffer of " + std::to_string(buffer.size()));
   const packing::ObjectModel& object = model_->object(buffer[slot].object);

@@ -99,6 +99,8 @@ class Environment {
 
  private:
   void observe();
+  /// @throws Error(kUsage) before the first reset() and after the episode terminated.
+  void check_steppable() const;
   EnvironmentStep execute(std::size_t slot, const packing::Placement& placement);
 
   std::shared_ptr<const packing::PackingModel> model_;

@@ -54,7 +54,6 @@ PackedScene packed_scene(const packing::PackingModel& model, const packing::Epis
 PackedScene packed_scene(const packing::PackingModel& model, const std::vector<packing::EpisodeResult>& boxes,
                          const packing::MetricsConfig& config);
 
-
 /// The colour of an object (0xRRGGBB): its first property in the order fragile, sharp, soft,
 /// medicine, edible, household chemical, ignition, flammable; grey with none of these. The
 /// viewer page uses the same table.
