@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
-
 #include "opapack/packing/offsets.hpp"
+#include "opapack/packing/contours.hpp"
 
 namespace opapack::packing {
 namespace {
 
 // Convex vertices of a closed polygon (integer points). Collinear vertices are not convex.
-void convex_vertices(const std::vector<cv::Point>& polygon, std::vector<cv::Point>& out) {
+void convex_vertices(const std::vector<BorderPoint>& polygon, std::vector<BorderPoint>& out) {
   const std::size_t n = polygon.size();
   if (n < 3) {
     out.insert(out.end(), polygon.begin(), polygon.end());
@@ -19,16 +18,16 @@ void convex_vertices(const std::vector<cv::Point>& polygon, std::vector<cv::Poin
   }
   long twice_area = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const cv::Point& a = polygon[k];
-    const cv::Point& b = polygon[(k + 1) % n];
-    twice_area += static_cast<long>(a.x) * b.y - static_cast<long>(b.x) * a.y;
+    const BorderPoint& a = polygon[k];
+    const BorderPoint& b = polygon[(k + 1) % n];
+    twice_area += static_cast<long>(a.col) * b.row - static_cast<long>(b.col) * a.row;
   }
   const long orientation = twice_area >= 0 ? 1 : -1;
   for (std::size_t k = 0; k < n; ++k) {
-    const cv::Point& prev = polygon[(k + n - 1) % n];
-    const cv::Point& cur = polygon[k];
-    const cv::Point& next = polygon[(k + 1) % n];
-    const long cross = static_cast<long>(cur.x - prev.x) * (next.y - cur.y) - static_cast<long>(cur.y - prev.y) * (next.x - cur.x);
+    const BorderPoint& prev = polygon[(k + n - 1) % n];
+    const BorderPoint& cur = polygon[k];
+    const BorderPoint& next = polygon[(k + 1) % n];
+    const long cross = static_cast<long>(cur.col - prev.col) * (next.row - cur.row) - static_cast<long>(cur.row - prev.row) * (next.col - cur.col);
     if (cross * orientation > 0) out.push_back(cur);
   }
 }
@@ -54,16 +53,13 @@ namespace {
 // is empty), and leaves in `kept` what this call traced.
 void collect_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
                         const std::function<const float*(std::size_t)>& z_of, std::vector<CandidateCache::OrientationLevels>& kept,
-                        std::vector<Placement>& out, const CandidateOptions& options) {
+                        CandidateScratch& scratch, std::vector<Placement>& out, const CandidateOptions& options) {
   const int nx = state.nx(), ny = state.ny();
   const std::size_t cells = state.heightmap().size();
   const double step = model.config().z_step();
-  std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Point> simplified, vertices;
-  std::vector<CellRect> boxes(64);
-  std::vector<char> changed;
-  std::vector<int> level(cells);
-  cv::Mat mask(nx + 2, ny + 2, CV_8UC1);
+  auto& [borders, simplified, vertices, dp_stack, boxes, changed, level, grid] = scratch;
+  level.resize(cells);
+  grid.resize(static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(ny + 2));
   const ObjectModel& om = model.object(object);
   kept.resize(om.orientations.size());
   for (std::size_t o = 0; o < om.orientations.size(); ++o) {
@@ -74,7 +70,7 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     const float* z = z_of(o);
     const float limit = z_limit(model.config().height_m, maps);
     // Quantise, and keep each level's bounding box so its contours are traced on that window only.
-    std::fill(boxes.begin(), boxes.end(), CellRect{nx, ny, 0, 0});
+    boxes.assign(std::max<std::size_t>(boxes.size(), 64), CellRect{nx, ny, 0, 0});
     int top_level = -1;
     for (int x = range.x0; x < range.x1; ++x) {
       for (int y = range.y0; y < range.y1; ++y) {
@@ -111,30 +107,24 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
       }
       if (changed[lv]) {
         corners.clear();
-        // The window with a 1-cell zero border, so contours touching its edge close properly;
-        // mask cell (x + 1, y + 1) holds offset (x, y).
-        cv::Mat window = mask(cv::Rect(b.y0, b.x0, b.y1 - b.y0 + 2, b.x1 - b.x0 + 2));
-        window.setTo(0);
+        // The window with a 1-cell zero frame; grid row r, column c hold offset (b.x0 + r - 1, b.y0 + c - 1).
+        const int rows = b.x1 - b.x0 + 2, cols = b.y1 - b.y0 + 2;
+        std::fill(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(rows) * cols, std::int8_t{0});
         for (int x = b.x0; x < b.x1; ++x) {
-          for (int y = b.y0; y < b.y1; ++y) {
-            if (level[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)] == static_cast<int>(lv)) {
-              mask.at<unsigned char>(x + 1, y + 1) = 1;
-            }
-          }
+          const int* row = level.data() + static_cast<std::ptrdiff_t>(x) * ny;
+          std::int8_t* cell = grid.data() + static_cast<std::ptrdiff_t>(x - b.x0 + 1) * cols + 1 - b.y0;
+          for (int y = b.y0; y < b.y1; ++y) cell[y] = row[y] == static_cast<int>(lv) ? 1 : 0;
         }
-        contours.clear();
-        cv::findContours(window, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, cv::Point(b.y0, b.x0));
-        for (const auto& contour : contours) {
-          simplified.clear();
+        trace_outer_borders(grid.data(), rows, cols, borders);
+        for (std::size_t c = 0; c < borders.size(); ++c) {
           vertices.clear();
-          if (contour.size() >= 3) {
-            cv::approxPolyDP(contour, simplified, options.simplify_cells, true);
+          if (borders.length(c) >= 3) {
+            simplify_closed_border(borders.data(c), borders.length(c), options.simplify_cells, simplified, dp_stack);
+            convex_vertices(simplified, vertices);
           } else {
-            simplified = contour;
+            vertices.assign(borders.data(c), borders.data(c) + borders.length(c));
           }
-          convex_vertices(simplified, vertices);
-          // OpenCV points are (column, row) = (y + 1, x + 1) here.
-          for (const cv::Point& p : vertices) corners.push_back({p.y - 1, p.x - 1});
+          for (const BorderPoint& p : vertices) corners.push_back({b.x0 + p.row - 1, b.y0 + p.col - 1});
         }
       }
       for (const auto& [x, y] : corners) {
@@ -164,7 +154,8 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
                          const CandidateOptions& options) {
   out.clear();
   std::vector<CandidateCache::OrientationLevels> none;
-  collect_candidates(model, state, object, z_of, none, out, options);
+  CandidateScratch scratch;
+  collect_candidates(model, state, object, z_of, none, scratch, out, options);
   sort_and_cut(out, options);
 }
 
@@ -195,7 +186,7 @@ void CandidateCache::generate(const PackingModel& model, const PackingState& sta
     for (auto& o : entry->orientations) o.traced = false;
   }
   out.clear();
-  collect_candidates(model, state, buffered.object, z_of, entry->orientations, out, options);
+  collect_candidates(model, state, buffered.object, z_of, entry->orientations, scratch_, out, options);
   sort_and_cut(out, options);
 }
 

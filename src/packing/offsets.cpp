@@ -4,6 +4,15 @@
 
 #include "opapack/core/error.hpp"
 
+// The offset loops are most of an environment step's work: on x86-64, AVX2 clones double their
+// width where the CPU has it. A subtraction and a max round alike at every width, so every clone
+// gives the same floats. (Clang and the sanitizers build the one portable version.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define OPAPACK_WIDE_LOOPS __attribute__((target_clones("avx2", "default")))
+#else
+#define OPAPACK_WIDE_LOOPS
+#endif
+
 namespace opapack::packing {
 
 CellRect offset_range(int nx, int ny, const geometry::HeightMaps& maps) {
@@ -20,7 +29,7 @@ float z_limit(double lid_m, const geometry::HeightMaps& maps) {
   return static_cast<float>(lid_m + 1e-5) - maps.height_m;
 }
 
-void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum) {
   const int y0 = offsets.y0, count = offsets.y1 - offsets.y0;
   if (offsets.empty()) return;
@@ -40,7 +49,7 @@ void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells
   }
 }
 
-void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
+OPAPACK_WIDE_LOOPS void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
                     const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum) {
   for (const FootprintCell& c : footprint.cells) {
     // Offsets whose covered cell (i, j) falls inside the changed rectangle.

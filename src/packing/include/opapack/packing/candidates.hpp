@@ -4,8 +4,9 @@
 ///
 /// For each orientation, the map of placement heights over all footprint offsets is cut into
 /// level sets (z quantised to the container's z step; offsets over the lid dropped); each level
-/// set's outer contours are traced (OpenCV), simplified (Douglas-Peucker, one cell), and their
-/// convex vertices become candidates at their exact placement height. All orientations are
+/// set's outer contours are traced, simplified (Douglas-Peucker, one cell; both as OpenCV 4.6
+/// does them, contours.hpp), and their convex vertices become candidates at their exact
+/// placement height. All orientations are
 /// merged, duplicates removed, and at most `max_candidates` kept, lowest z first.
 
 #include <array>
@@ -13,10 +14,10 @@
 #include <functional>
 #include <vector>
 
+#include "opapack/packing/contours.hpp"
 #include "opapack/packing/state.hpp"
 
 namespace opapack::packing {
-
 
 struct CandidateOptions {
   std::size_t max_candidates = 500;
@@ -34,6 +35,17 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
 void generate_candidates(const PackingModel& model, const PackingState& state, std::size_t object,
                          const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out,
                          const CandidateOptions& options = {});
+
+/// Working memory of a candidate trace, kept by a CandidateCache so that a step allocates nothing.
+struct CandidateScratch {
+  OuterBorders borders;
+  std::vector<BorderPoint> simplified, vertices;  ///< one border after Douglas-Peucker, its convex vertices
+  std::vector<std::array<std::size_t, 2>> dp_stack;
+  std::vector<CellRect> boxes;                    ///< per level: the bounding box of its offsets
+  std::vector<char> changed;                      ///< per level: whether it must be traced again
+  std::vector<int> level;                         ///< per offset: its level, -1 over the lid
+  std::vector<std::int8_t> grid;                  ///< one level set's window, framed, for tracing
+};
 
 /// generate_candidates for the buffered objects of one episode, step after step: an
 /// orientation's level set is traced again only when its cells changed since the last call for
@@ -63,6 +75,7 @@ class CandidateCache {
     std::vector<OrientationLevels> orientations;
   };
   std::vector<Entry> entries_;
+  CandidateScratch scratch_;
 };
 
 }  // namespace opapack::packing

@@ -1,0 +1,179 @@
+#include "opapack/packing/contours.hpp"
+
+#include <cmath>
+
+#include "opapack/core/error.hpp"
+
+namespace opapack::packing {
+namespace {
+
+// Cell marks: a traced border cell becomes kBorder, or kRightBorder when its right neighbour
+// (direction 0) is outside the component. Unvisited component cells stay 1.
+constexpr std::int8_t kBorder = 2;
+constexpr std::int8_t kRightBorder = static_cast<std::int8_t>(kBorder | 0x80);
+
+// Chain directions 0..7 counter-clockwise from "right" on screen (row up is -1), as OpenCV's.
+constexpr std::array<int, 8> kColStep{1, 1, 0, -1, -1, -1, 0, 1};
+constexpr std::array<int, 8> kRowStep{0, -1, -1, -1, 0, 1, 1, 1};
+
+// Follows one outer border from `start`, marking it, and appends its cells.
+void follow(std::int8_t* grid, int cols, int start, BorderPoint point, std::vector<BorderPoint>& out) {
+  std::array<int, 16> delta{};  // index offset of each direction, twice so a search can run past 7
+  for (int s = 0; s < 16; ++s) delta[static_cast<std::size_t>(s)] = kRowStep[static_cast<std::size_t>(s & 7)] * cols + kColStep[static_cast<std::size_t>(s & 7)];
+  // The first neighbour clockwise from the left (which is outside: the scan entered here).
+  int s = 4, first = start;
+  do {
+    s = (s - 1) & 7;
+    first = start + delta[static_cast<std::size_t>(s)];
+  } while (grid[first] == 0 && s != 4);
+  if (s == 4) {  // a single cell
+    grid[start] = kRightBorder;
+    out.push_back(point);
+    return;
+  }
+  int current = start, next = start;
+  for (;;) {
+    // Counter-clockwise from the cell we came from, to the next cell of the component.
+    const int from = s;
+    while (s < 15) {
+      next = current + delta[static_cast<std::size_t>(++s)];
+      if (grid[next] != 0) break;
+    }
+    s &= 7;
+    if (static_cast<unsigned>(s - 1) < static_cast<unsigned>(from)) {
+      grid[current] = kRightBorder;  // the search passed direction 0: nothing to the right
+    } else if (grid[current] == 1) {
+      grid[current] = kBorder;
+    }
+    out.push_back(point);
+    point.col += kColStep[static_cast<std::size_t>(s)];
+    point.row += kRowStep[static_cast<std::size_t>(s)];
+    if (next == start && current == first) return;
+    current = next;
+    s = (s + 4) & 7;
+  }
+}
+
+}  // namespace
+
+void trace_outer_borders(std::int8_t* grid, int rows, int cols, OuterBorders& out) {
+  out.points.clear();
+  out.begin.assign(1, 0);
+  for (int row = 1; row < rows - 1; ++row) {
+    std::int8_t* line = grid + static_cast<std::ptrdiff_t>(row) * cols;
+    int previous = 0;
+    int last_border = 0;  // column of the last border cell met on this row (0: the frame)
+    for (int col = 1; col < cols - 1; ++col) {
+      int cell = line[col];
+      if (cell == previous) continue;
+      if (previous == 0 && cell == 1) {
+        // An outer border starts here. It is outside every other component unless the last
+        // border met on the row is a left side (positive mark): then this lies in a hole.
+        if (line[last_border] <= 0) {
+          follow(grid, cols, row * cols + col, {col, row}, out.points);
+          out.begin.push_back(out.points.size());
+          last_border = col;
+          previous = line[col];
+          continue;
+        }
+      } else if (cell == 0 && previous >= 1) {
+        // A hole's border starts left of here; external tracing skips holes.
+        if ((previous & -2) != 0) last_border = col - 1;
+      }
+      previous = cell;
+      if ((cell & -2) != 0) last_border = col;
+    }
+  }
+}
+
+void simplify_closed_border(const BorderPoint* curve, std::size_t count, double tolerance, std::vector<BorderPoint>& out,
+                            std::vector<std::array<std::size_t, 2>>& stack) {
+  out.clear();
+  if (count == 0) return;
+  const double eps2 = tolerance * tolerance;
+  const auto after = [count](std::size_t k) { return k + 1 == count ? 0 : k + 1; };
+  // 1. Two far-apart points: the farthest from curve[0], then the farthest from that, twice.
+  std::size_t start = 0, farthest = 0;
+  bool within = false;
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    start = (start + farthest) % count;
+    const BorderPoint s = curve[start];
+    double max_dist = 0;
+    std::size_t k = after(start);
+    for (std::size_t j = 1; j < count; ++j, k = after(k)) {
+      const double dx = curve[k].col - s.col, dy = curve[k].row - s.row;
+      const double dist = dx * dx + dy * dy;
+      if (dist > max_dist) {
+        max_dist = dist;
+        farthest = j;
+      }
+    }
+    within = max_dist <= eps2;
+  }
+  // 2. Split the curve there and refine each part, last pushed first.
+  stack.clear();
+  if (within) {
+    out.push_back(curve[start]);
+  } else {
+    const std::size_t far = (farthest + start) % count;
+    stack.push_back({far, start});
+    stack.push_back({start, far});
+  }
+  while (!stack.empty()) {
+    auto [first, last] = stack.back();
+    stack.pop_back();
+    const BorderPoint s = curve[first], e = curve[last];
+    std::size_t k = after(first);
+    bool keep = true;
+    std::size_t split = 0;
+    if (k != last) {
+      const double dx = e.col - s.col, dy = e.row - s.row;
+      if (dx == 0 && dy == 0) throw_internal("contour simplification: a part of the curve starts and ends at one point");
+      double max_dist = 0;
+      for (; k != last; k = after(k)) {
+        const double dist = std::fabs((curve[k].row - s.row) * dx - (curve[k].col - s.col) * dy);
+        if (dist > max_dist) {
+          max_dist = dist;
+          split = k;
+        }
+      }
+      keep = max_dist * max_dist <= eps2 * (dx * dx + dy * dy);
+    }
+    if (keep) {
+      out.push_back(s);
+    } else {
+      stack.push_back({split, last});
+      stack.push_back({first, split});
+    }
+  }
+  // 3. Drop vertices on nearly straight, diagonal runs, going round once from the last vertex.
+  const std::size_t n = out.size();
+  std::size_t kept = n;
+  std::size_t read = 0, write = 0;
+  const auto next = [n](std::size_t k) { return k + 1 == n ? 0 : k + 1; };
+  BorderPoint s = out[n - 1];
+  BorderPoint p = out[read];
+  read = next(read);
+  for (std::size_t i = 0; i < n && kept > 2; ++i) {
+    const BorderPoint e = out[read];
+    read = next(read);
+    const double dx = e.col - s.col, dy = e.row - s.row;
+    const double dist = std::fabs((p.col - s.col) * dy - (p.row - s.row) * dx);
+    const int inner = (p.col - s.col) * (e.col - p.col) + (p.row - s.row) * (e.row - p.row);
+    if (dist * dist <= 0.5 * eps2 * (dx * dx + dy * dy) && dx != 0 && dy != 0 && inner >= 0) {
+      --kept;
+      out[write] = s = e;
+      write = next(write);
+      p = out[read];
+      read = next(read);
+      ++i;
+      continue;
+    }
+    out[write] = s = p;
+    write = next(write);
+    p = e;
+  }
+  out.resize(kept);
+}
+
+}  // namespace opapack::packing
