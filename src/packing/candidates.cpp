@@ -57,11 +57,11 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
   const int nx = state.nx(), ny = state.ny();
   const std::size_t cells = state.heightmap().size();
   const double step = model.config().z_step();
-  auto& [borders, simplified, vertices, dp_stack, boxes, changed, level, grid] = scratch;
-  level.resize(cells);
+  auto& [borders, simplified, vertices, dp_stack, boxes, changed, grid] = scratch;
   grid.resize(static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(ny + 2));
   const ObjectModel& om = model.object(object);
   kept.resize(om.orientations.size());
+  const auto index = [ny](int x, int y) { return static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y); };
   for (std::size_t o = 0; o < om.orientations.size(); ++o) {
     const auto& maps = om.orientations[o].maps;
     const CellRect range = offset_range(nx, ny, maps);
@@ -69,49 +69,61 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     CandidateCache::OrientationLevels& before = kept[o];
     const float* z = z_of(o);
     const float limit = z_limit(model.config().height_m, maps);
-    // Quantise, and keep each level's bounding box so its contours are traced on that window only.
-    boxes.assign(std::max<std::size_t>(boxes.size(), 64), CellRect{nx, ny, 0, 0});
-    int top_level = -1;
+    // Quantise the offsets whose height changed since the last trace (all at the first), and
+    // mark the levels they left or entered: the other level sets are the same, and so are their
+    // contours.
+    const bool incremental = before.traced;
+    if (!incremental) {
+      before.level.assign(cells, -1);
+      before.z.resize(cells);
+      before.corners.clear();
+    }
+    changed.assign(before.corners.size(), 0);
+    const auto mark = [&](int lv) {
+      if (lv < 0) return;
+      if (static_cast<std::size_t>(lv) >= changed.size()) changed.resize(static_cast<std::size_t>(lv) + 1, 0);
+      changed[static_cast<std::size_t>(lv)] = 1;
+    };
+    bool any_changed = false;
     for (int x = range.x0; x < range.x1; ++x) {
       for (int y = range.y0; y < range.y1; ++y) {
-        const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
-        level[k] = z[k] > limit ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
-        if (level[k] < 0) continue;
-        if (static_cast<std::size_t>(level[k]) >= boxes.size()) boxes.resize(static_cast<std::size_t>(level[k]) + 1, CellRect{nx, ny, 0, 0});
-        CellRect& b = boxes[static_cast<std::size_t>(level[k])];
-        b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x + 1), std::max(b.y1, y + 1)};
-        top_level = std::max(top_level, level[k]);
+        const std::size_t k = index(x, y);
+        if (incremental && z[k] == before.z[k]) continue;
+        before.z[k] = z[k];
+        const int is = z[k] > limit ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
+        const int was = incremental ? before.level[k] : -1;
+        if (is == was) continue;
+        before.level[k] = is;
+        mark(was);
+        mark(is);
+        any_changed = true;
       }
     }
-    // A level set is the same as before when no offset entered or left it: its contours are too.
-    const std::size_t levels = static_cast<std::size_t>(top_level + 1);
-    changed.assign(std::max(levels, before.corners.size()), before.traced ? 0 : 1);
-    if (before.traced) {
+    before.traced = true;
+    if (before.corners.size() < changed.size()) before.corners.resize(changed.size());
+    // Each changed level's bounding box, so its contours are traced on that window only.
+    if (any_changed) {
+      boxes.assign(changed.size(), CellRect{nx, ny, 0, 0});
       for (int x = range.x0; x < range.x1; ++x) {
         for (int y = range.y0; y < range.y1; ++y) {
-          const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y);
-          const int was = before.level[k], is = level[k];
-          if (was == is) continue;
-          if (was >= 0) changed[static_cast<std::size_t>(was)] = 1;
-          if (is >= 0) changed[static_cast<std::size_t>(is)] = 1;
+          const int lv = before.level[index(x, y)];
+          if (lv < 0 || !changed[static_cast<std::size_t>(lv)]) continue;
+          CellRect& b = boxes[static_cast<std::size_t>(lv)];
+          b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x + 1), std::max(b.y1, y + 1)};
         }
       }
     }
-    before.corners.resize(levels);
-    for (std::size_t lv = 0; lv < levels; ++lv) {
-      const CellRect& b = boxes[lv];
+    for (std::size_t lv = 0; lv < before.corners.size(); ++lv) {
       auto& corners = before.corners[lv];
-      if (b.empty()) {
+      if (lv < changed.size() && changed[lv]) {
         corners.clear();
-        continue;
-      }
-      if (changed[lv]) {
-        corners.clear();
+        const CellRect& b = boxes[lv];
+        if (b.empty()) continue;  // the level set emptied
         // The window with a 1-cell zero frame; grid row r, column c hold offset (b.x0 + r - 1, b.y0 + c - 1).
         const int rows = b.x1 - b.x0 + 2, cols = b.y1 - b.y0 + 2;
         std::fill(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(rows) * cols, std::int8_t{0});
         for (int x = b.x0; x < b.x1; ++x) {
-          const int* row = level.data() + static_cast<std::ptrdiff_t>(x) * ny;
+          const int* row = before.level.data() + index(x, 0);
           std::int8_t* cell = grid.data() + static_cast<std::ptrdiff_t>(x - b.x0 + 1) * cols + 1 - b.y0;
           for (int y = b.y0; y < b.y1; ++y) cell[y] = row[y] == static_cast<int>(lv) ? 1 : 0;
         }
@@ -127,13 +139,8 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
           for (const BorderPoint& p : vertices) corners.push_back({b.x0 + p.row - 1, b.y0 + p.col - 1});
         }
       }
-      for (const auto& [x, y] : corners) {
-        out.push_back({object, static_cast<int>(o), x, y, z[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)]});
-      }
+      for (const auto& [x, y] : corners) out.push_back({object, static_cast<int>(o), x, y, z[index(x, y)]});
     }
-    before.level.swap(level);
-    level.resize(cells);
-    before.traced = true;
   }
 }
 

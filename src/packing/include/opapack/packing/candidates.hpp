@@ -43,7 +43,6 @@ struct CandidateScratch {
   std::vector<std::array<std::size_t, 2>> dp_stack;
   std::vector<CellRect> boxes;                    ///< per level: the bounding box of its offsets
   std::vector<char> changed;                      ///< per level: whether it must be traced again
-  std::vector<int> level;                         ///< per offset: its level, -1 over the lid
   std::vector<std::int8_t> grid;                  ///< one level set's window, framed, for tracing
 };
 
@@ -60,10 +59,11 @@ class CandidateCache {
   void generate(const PackingModel& model, const PackingState& state, std::size_t slot,
                 const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out, const CandidateOptions& options = {});
 
-  /// What is kept of one orientation: each offset's level (-1: over the lid) and each level's
-  /// contour corners (cells x, y).
+  /// What is kept of one orientation: each offset's height and level (-1: over the lid) when
+  /// last traced, and each level's contour corners (cells x, y).
   struct OrientationLevels {
     bool traced = false;
+    std::vector<float> z;
     std::vector<int> level;
     std::vector<std::vector<std::array<int, 2>>> corners;
   };
