@@ -1,12 +1,14 @@
 #include "opapack/packing/offsets.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "opapack/core/error.hpp"
 
 // The offset loops are most of an environment step's work: on x86-64, AVX2 clones double their
-// width where the CPU has it. A subtraction and a max round alike at every width, so every clone
-// gives the same floats. (Clang and the sanitizers build the one portable version.)
+// width where the CPU has it. A subtraction, a max and a sum in a fixed order round alike at
+// every width, so every clone gives the same floats. (Clang and the sanitizers build the one
+// portable version.)
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define OPAPACK_WIDE_LOOPS __attribute__((target_clones("avx2", "default")))
 #else
@@ -29,22 +31,61 @@ float z_limit(double lid_m, const geometry::HeightMaps& maps) {
   return static_cast<float>(lid_m + 1e-5) - maps.height_m;
 }
 
+namespace {
+
+// Offsets are done kLanes at a time, each block's heights and sums held in vector registers
+// while every covered cell is folded in, in the footprint's cell order (so each sum adds its
+// terms in the same order as one offset at a time would). A row's last, partial block is the
+// block that ends at the row's end; only its lanes that no earlier block did are stored.
+constexpr int kLanes = 8;
+using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+
+// Vectors go by reference: passed by value they would change the ABI between the clones. The
+// helpers are inlined so that they take each clone's instruction set.
+[[gnu::always_inline]] inline void load(const float* p, Lanes& v) { std::memcpy(&v, p, sizeof v); }
+
+// Stores lanes [from, kLanes) of `v` at out[0, kLanes).
+[[gnu::always_inline]] inline void store(const Lanes& v, int from, float* out) {
+  float lanes[kLanes];
+  std::memcpy(lanes, &v, sizeof lanes);
+  std::copy(lanes + from, lanes + kLanes, out + from);
+}
+
+}  // namespace
+
 OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
-                      float* z, float* covered_sum) {
-  const int y0 = offsets.y0, count = offsets.y1 - offsets.y0;
+                                         float* z, float* covered_sum) {
   if (offsets.empty()) return;
+  const auto& cells = footprint.cells;
   for (int x = offsets.x0; x < offsets.x1; ++x) {
-    float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny + y0;
-    std::fill(zrow, zrow + count, 0.0f);
-    float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny + y0 : nullptr;
-    if (srow) std::fill(srow, srow + count, 0.0f);
-    for (const FootprintCell& c : footprint.cells) {
-      const float* src = hc.data() + static_cast<std::ptrdiff_t>(x + c.i) * ny + y0 + c.j;
-      const float b = c.bottom;
-      for (int k = 0; k < count; ++k) zrow[k] = std::max(zrow[k], src[k] - b);
-      if (srow) {
-        for (int k = 0; k < count; ++k) srow[k] += src[k];
+    float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny;
+    float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny : nullptr;
+    if (offsets.y1 - offsets.y0 < kLanes) {  // a footprint nearly as wide as the box: one offset at a time
+      for (int y = offsets.y0; y < offsets.y1; ++y) {
+        float height = 0.0f, sum = 0.0f;
+        for (const FootprintCell& c : cells) {
+          const float h = hc[static_cast<std::size_t>((x + c.i) * ny + y + c.j)];
+          height = std::max(height, h - c.bottom);
+          sum += h;
+        }
+        zrow[y] = height;
+        if (srow) srow[y] = sum;
       }
+      continue;
+    }
+    // Blocks from y0; the last one ends at y1 and stores only its lanes from `from` on.
+    for (int next = offsets.y0; next < offsets.y1; next += kLanes) {
+      const int y = std::min(next, offsets.y1 - kLanes), from = next - y;
+      Lanes height{}, sum{};
+      for (const FootprintCell& c : cells) {
+        Lanes h;
+        load(hc.data() + static_cast<std::ptrdiff_t>(x + c.i) * ny + y + c.j, h);
+        const Lanes raised = h - c.bottom;
+        height = height < raised ? raised : height;  // std::max, lane by lane
+        sum += h;
+      }
+      store(height, from, zrow + y);
+      if (srow) store(sum, from, srow + y);
     }
   }
 }

@@ -98,6 +98,10 @@ RC_GTEST_PROP(Offsets, MatchBruteForce, (std::uint64_t seed)) {
     for (int y = range.y0; y < range.y1; ++y) {
       const std::size_t k = static_cast<std::size_t>(x * ny + y);
       RC_ASSERT(z[k] == placement_height(hc, ny, maps, x, y));
+      // The covered sum adds its terms in the footprint's cell order, whatever the loops' width.
+      float in_order = 0.0f;
+      for (const FootprintCell& c : om.footprints[o].cells) in_order += hc[static_cast<std::size_t>((x + c.i) * ny + y + c.j)];
+      RC_ASSERT(sum[k] == in_order);
       double increase = 0;
       for (int i = 0; i < maps.nx; ++i) {
         for (int j = 0; j < maps.ny; ++j) {
