@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "opapack/packing/offsets.hpp"
 #include "opapack/packing/contours.hpp"
@@ -57,7 +58,7 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
   const int nx = state.nx(), ny = state.ny();
   const std::size_t cells = state.heightmap().size();
   const double step = model.config().z_step();
-  auto& [borders, simplified, vertices, dp_stack, boxes, changed, grid] = scratch;
+  auto& [borders, simplified, vertices, dp_stack, changed, grid] = scratch;
   grid.resize(static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(ny + 2));
   const ObjectModel& om = model.object(object);
   kept.resize(om.orientations.size());
@@ -71,21 +72,27 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     const float limit = z_limit(model.config().height_m, maps);
     // Quantise the offsets whose height changed since the last trace (all at the first), and
     // mark the levels they left or entered: the other level sets are the same, and so are their
-    // contours.
+    // contours. Each level keeps a window that holds its offsets; it grows as offsets enter and
+    // is not shrunk as they leave (a larger window traces the same contours).
     const bool incremental = before.traced;
     if (!incremental) {
       before.level.assign(cells, -1);
       before.z.resize(cells);
       before.corners.clear();
+      before.windows.clear();
     }
     changed.assign(before.corners.size(), 0);
-    const auto mark = [&](int lv) {
-      if (lv < 0) return;
-      if (static_cast<std::size_t>(lv) >= changed.size()) changed.resize(static_cast<std::size_t>(lv) + 1, 0);
-      changed[static_cast<std::size_t>(lv)] = 1;
+    const auto enter = [&](int lv, int x, int y) {
+      const auto l = static_cast<std::size_t>(lv);
+      if (l >= changed.size()) changed.resize(l + 1, 0);
+      if (l >= before.windows.size()) before.windows.resize(l + 1, CellRect{nx, ny, 0, 0});
+      changed[l] = 1;
+      CellRect& w = before.windows[l];
+      w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
     };
-    bool any_changed = false;
+    const auto row_bytes = static_cast<std::size_t>(range.y1 - range.y0) * sizeof(float);
     for (int x = range.x0; x < range.x1; ++x) {
+      if (incremental && std::memcmp(z + index(x, range.y0), before.z.data() + index(x, range.y0), row_bytes) == 0) continue;
       for (int y = range.y0; y < range.y1; ++y) {
         const std::size_t k = index(x, y);
         if (incremental && z[k] == before.z[k]) continue;
@@ -94,31 +101,17 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         const int was = incremental ? before.level[k] : -1;
         if (is == was) continue;
         before.level[k] = is;
-        mark(was);
-        mark(is);
-        any_changed = true;
+        if (was >= 0) changed[static_cast<std::size_t>(was)] = 1;
+        if (is >= 0) enter(is, x, y);
       }
     }
     before.traced = true;
     if (before.corners.size() < changed.size()) before.corners.resize(changed.size());
-    // Each changed level's bounding box, so its contours are traced on that window only.
-    if (any_changed) {
-      boxes.assign(changed.size(), CellRect{nx, ny, 0, 0});
-      for (int x = range.x0; x < range.x1; ++x) {
-        for (int y = range.y0; y < range.y1; ++y) {
-          const int lv = before.level[index(x, y)];
-          if (lv < 0 || !changed[static_cast<std::size_t>(lv)]) continue;
-          CellRect& b = boxes[static_cast<std::size_t>(lv)];
-          b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x + 1), std::max(b.y1, y + 1)};
-        }
-      }
-    }
     for (std::size_t lv = 0; lv < before.corners.size(); ++lv) {
       auto& corners = before.corners[lv];
       if (lv < changed.size() && changed[lv]) {
         corners.clear();
-        const CellRect& b = boxes[lv];
-        if (b.empty()) continue;  // the level set emptied
+        const CellRect& b = before.windows[lv];
         // The window with a 1-cell zero frame; grid row r, column c hold offset (b.x0 + r - 1, b.y0 + c - 1).
         const int rows = b.x1 - b.x0 + 2, cols = b.y1 - b.y0 + 2;
         std::fill(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(rows) * cols, std::int8_t{0});

@@ -41,7 +41,6 @@ struct CandidateScratch {
   OuterBorders borders;
   std::vector<BorderPoint> simplified, vertices;  ///< one border after Douglas-Peucker, its convex vertices
   std::vector<std::array<std::size_t, 2>> dp_stack;
-  std::vector<CellRect> boxes;                    ///< per level: the bounding box of its offsets
   std::vector<char> changed;                      ///< per level: whether it must be traced again
   std::vector<std::int8_t> grid;                  ///< one level set's window, framed, for tracing
 };
@@ -60,11 +59,13 @@ class CandidateCache {
                 const std::function<const float*(std::size_t)>& z_of, std::vector<Placement>& out, const CandidateOptions& options = {});
 
   /// What is kept of one orientation: each offset's height and level (-1: over the lid) when
-  /// last traced, and each level's contour corners (cells x, y).
+  /// last traced, and per level a window of offsets that holds it and its contour corners
+  /// (cells x, y).
   struct OrientationLevels {
     bool traced = false;
     std::vector<float> z;
     std::vector<int> level;
+    std::vector<CellRect> windows;
     std::vector<std::vector<std::array<int, 2>>> corners;
   };
 
