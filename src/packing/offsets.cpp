@@ -90,24 +90,49 @@ OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, c
   }
 }
 
-OPAPACK_WIDE_LOOPS void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
-                    const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum) {
+OPAPACK_WIDE_LOOPS void update_offsets(const std::vector<float>& hc, const std::vector<float>& rise, int ny, const FootprintCells& footprint,
+                                       const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum) {
+  const int width = offsets.y1 - offsets.y0;
   for (const FootprintCell& c : footprint.cells) {
     // Offsets whose covered cell (i, j) falls inside the changed rectangle.
     const int x0 = std::max(offsets.x0, changed.x0 - c.i), x1 = std::min(offsets.x1, changed.x1 - c.i);
-    const int y0 = std::max(offsets.y0, changed.y0 - c.j), y1 = std::min(offsets.y1, changed.y1 - c.j);
+    int y0 = std::max(offsets.y0, changed.y0 - c.j), y1 = std::min(offsets.y1, changed.y1 - c.j);
     if (x0 >= x1 || y0 >= y1) continue;
-    const int count = y1 - y0;
+    // Widened to whole blocks within the offsets: there the cell did not change, so it gives
+    // max(z, hc - bottom) = z and a rise of +0, and no row needs a scalar tail.
+    const int blocks = (y1 - y0 + kLanes - 1) / kLanes;
+    const bool whole = blocks * kLanes <= width;
+    if (whole) {
+      y0 = std::min(y0, offsets.y1 - blocks * kLanes);
+      y1 = y0 + blocks * kLanes;
+    }
     const float b = c.bottom;
     for (int x = x0; x < x1; ++x) {
-      const std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(x + c.i) * ny + y0 + c.j;
+      const std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(x + c.i) * ny + c.j;
       const float* src = hc.data() + cell;
-      float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny + y0;
-      for (int k = 0; k < count; ++k) zrow[k] = std::max(zrow[k], src[k] - b);
-      if (covered_sum) {
-        const float* old = old_hc.data() + cell;
-        float* srow = covered_sum + static_cast<std::ptrdiff_t>(x) * ny + y0;
-        for (int k = 0; k < count; ++k) srow[k] += src[k] - old[k];
+      const float* up = rise.data() + cell;
+      float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny;
+      float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny : nullptr;
+      if (!whole) {
+        for (int y = y0; y < y1; ++y) zrow[y] = std::max(zrow[y], src[y] - b);
+        if (srow) {
+          for (int y = y0; y < y1; ++y) srow[y] += up[y];
+        }
+        continue;
+      }
+      for (int y = y0; y < y1; y += kLanes) {
+        Lanes height, h;
+        load(zrow + y, height);
+        load(src + y, h);
+        const Lanes raised = h - b;
+        height = height < raised ? raised : height;
+        store(height, 0, zrow + y);
+        if (!srow) continue;
+        Lanes sum, added;
+        load(srow + y, sum);
+        load(up + y, added);
+        sum += added;
+        store(sum, 0, srow + y);
       }
     }
   }
@@ -126,6 +151,7 @@ void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& stat
   }
   slot_entry_.assign(state.buffer().size(), 0);
   seen_hc_ = state.heightmap();
+  rise_.assign(cells_, 0.0f);
 }
 
 void BufferOffsetMaps::update(const PackingModel& model, const PackingState& state) {
@@ -138,6 +164,7 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
   for (int x = 0; x < nx_; ++x) {
     for (int y = 0; y < ny_; ++y) {
       const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y);
+      rise_[k] = hc[k] - seen_hc_[k];
       if (hc[k] == seen_hc_[k]) continue;
       monotone = monotone && hc[k] > seen_hc_[k];
       changed = {std::min(changed.x0, x), std::min(changed.y0, y), std::max(changed.x1, x + 1), std::max(changed.y1, y + 1)};
@@ -177,7 +204,7 @@ void BufferOffsetMaps::refresh(const ObjectModel& object, Entry& entry, bool fre
     if (fresh) {
       evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
     } else if (monotone) {
-      update_offsets(hc, seen_hc_, ny_, object.footprints[o], all, changed, z, covered);
+      update_offsets(hc, rise_, ny_, object.footprints[o], all, changed, z, covered);
     } else {
       // A settled scene can also lower cells: recompute the offsets that see the change.
       const CellRect affected = affected_offsets(nx_, ny_, object.orientations[o].maps, changed);

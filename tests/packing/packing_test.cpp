@@ -126,14 +126,23 @@ RC_GTEST_PROP(Offsets, MatchBruteForce, (std::uint64_t seed)) {
   for (int x = rect.x0; x < rect.x1; ++x) {
     for (int y = rect.y0; y < rect.y1; ++y) risen[static_cast<std::size_t>(x * ny + y)] += static_cast<float>(rng.uniform(0, 0.05));
   }
-  std::vector<float> z2(hc.size()), sum2(hc.size());
+  std::vector<float> z2(hc.size()), sum2(hc.size()), rise(hc.size());
+  for (std::size_t k = 0; k < hc.size(); ++k) rise[k] = risen[k] - hc[k];
   evaluate_offsets(risen, ny, om.footprints[o], range, z2.data(), sum2.data());
-  update_offsets(risen, hc, ny, om.footprints[o], range, rect, z.data(), sum.data());
+  const std::vector<float> sum_before = sum;
+  update_offsets(risen, rise, ny, om.footprints[o], range, rect, z.data(), sum.data());
   for (int x = range.x0; x < range.x1; ++x) {
     for (int y = range.y0; y < range.y1; ++y) {
       const std::size_t k = static_cast<std::size_t>(x * ny + y);
       RC_ASSERT(z[k] == z2[k]);
       RC_ASSERT(std::abs(sum[k] - sum2[k]) < 1e-4f);
+      // Each sum adds the rises of its changed cells in cell order.
+      float in_order = sum_before[k];
+      for (const FootprintCell& c : om.footprints[o].cells) {
+        const int u = x + c.i, v = y + c.j;
+        if (u >= rect.x0 && u < rect.x1 && v >= rect.y0 && v < rect.y1) in_order += rise[static_cast<std::size_t>(u * ny + v)];
+      }
+      RC_ASSERT(sum[k] == in_order);
     }
   }
 }

@@ -39,10 +39,11 @@ inline float heightmap_increase(const FootprintCells& footprint, float z, float 
 void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum);
 
-/// Brings z and covered_sum up to date after the heightmap rose from `old_hc` to `hc` inside
-/// `changed` only (every cell of hc >= old_hc there). Work is |changed| x covered cells rather
-/// than offsets x covered cells. Allocates nothing.
-void update_offsets(const std::vector<float>& hc, const std::vector<float>& old_hc, int ny, const FootprintCells& footprint,
+/// Brings z and covered_sum up to date after the heightmap rose to `hc` by `rise` (hc minus the
+/// heightmap before, per cell, >= 0) inside `changed` only (rise is 0 elsewhere). Each sum adds
+/// its cells' rises in the footprint's cell order. Work is |changed| x covered cells rather than
+/// offsets x covered cells. Allocates nothing.
+void update_offsets(const std::vector<float>& hc, const std::vector<float>& rise, int ny, const FootprintCells& footprint,
                     const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum);
 
 /// The offset maps of every buffered object (placement height z and, optionally, the covered-height
@@ -79,6 +80,7 @@ class BufferOffsetMaps {
   std::vector<Entry> entries_;
   std::vector<std::size_t> slot_entry_;  ///< buffer slot -> entry, after update()
   std::vector<float> seen_hc_;
+  std::vector<float> rise_;  ///< hc - seen_hc_ at the last update()
 };
 
 }  // namespace opapack::packing
