@@ -193,9 +193,15 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
 
   offsets_.update(model_, state);
   const float close = static_cast<float>(options_.close_distance_m) * inv_h;
-  dilated_keys_.clear();
-  empty_keys_.clear();
-  window_keys_.clear();
+  // The clearance windows depend on the partner maps alone: kept while those stay the same
+  // (after most placements: only an object of a partner class changes them).
+  const auto partner_maps = out.maps.begin() + 2 * static_cast<std::ptrdiff_t>(cells);
+  if (!std::equal(partner_maps, out.maps.end(), windows_source_.begin(), windows_source_.end())) {
+    windows_source_.assign(partner_maps, out.maps.end());
+    dilated_keys_.clear();
+    empty_keys_.clear();
+    window_keys_.clear();
+  }
   for (std::size_t slot = 0; slot < buffer.size(); ++slot) {
     const packing::ObjectModel& object = model_.object(buffer[slot].object);
     const int row = table_.row_of.at(buffer[slot].object);

@@ -144,7 +144,8 @@ class Observer {
   std::vector<std::uint32_t> empty_keys_;    ///< partner sets with nothing packed
   std::vector<float> dilated_;               ///< [dilated_keys_, nx, ny]
   std::vector<WindowKey> window_keys_;
-  std::vector<float> windows_;  ///< [window_keys_, nx, ny]
+  std::vector<float> windows_;         ///< [window_keys_, nx, ny]
+  std::vector<float> windows_source_;  ///< the partner maps the keys above were made from
   std::vector<float> avoid_, window_rows_, line_scratch_;
   mutable std::vector<float> candidate_avoid_;  ///< observe_candidates' H_D^b, kept to allocate once
   mutable packing::CandidateCache candidates_;  ///< level sets traced at earlier steps of the episode
