@@ -58,7 +58,11 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
   const int nx = state.nx(), ny = state.ny();
   const std::size_t cells = state.heightmap().size();
   const double step = model.config().z_step();
-  auto& [borders, simplified, vertices, dp_stack, changed, grid] = scratch;
+  OuterBorders& borders = scratch.borders;
+  std::vector<BorderPoint>& simplified = scratch.simplified;
+  std::vector<BorderPoint>& vertices = scratch.vertices;
+  std::vector<char>& changed = scratch.changed;
+  std::vector<std::int8_t>& grid = scratch.grid;
   grid.resize(static_cast<std::size_t>(nx + 2) * static_cast<std::size_t>(ny + 2));
   const ObjectModel& om = model.object(object);
   kept.resize(om.orientations.size());
@@ -124,7 +128,7 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         for (std::size_t c = 0; c < borders.size(); ++c) {
           vertices.clear();
           if (borders.length(c) >= 3) {
-            simplify_closed_border(borders.data(c), borders.length(c), options.simplify_cells, simplified, dp_stack);
+            simplify_closed_border(borders.data(c), borders.length(c), options.simplify_cells, simplified, scratch.dp_stack);
             convex_vertices(simplified, vertices);
           } else {
             vertices.assign(borders.data(c), borders.data(c) + borders.length(c));
