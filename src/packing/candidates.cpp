@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "opapack/packing/offsets.hpp"
 #include "opapack/packing/contours.hpp"
+#include "opapack/packing/offsets.hpp"
 
 namespace opapack::packing {
 namespace {

@@ -64,7 +64,7 @@ void trace_outer_borders(std::int8_t* grid, int rows, int cols, OuterBorders& ou
     int previous = 0;
     int last_border = 0;  // column of the last border cell met on this row (0: the frame)
     for (int col = 1; col < cols - 1; ++col) {
-      int cell = line[col];
+      const int cell = line[col];
       if (cell == previous) continue;
       if (previous == 0 && cell == 1) {
         // An outer border starts here. It is outside every other component unless the last

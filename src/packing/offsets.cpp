@@ -33,10 +33,11 @@ float z_limit(double lid_m, const geometry::HeightMaps& maps) {
 
 namespace {
 
-// Offsets are done kLanes at a time, each block's heights and sums held in vector registers
-// while every covered cell is folded in, in the footprint's cell order (so each sum adds its
-// terms in the same order as one offset at a time would). A row's last, partial block is the
-// block that ends at the row's end; only its lanes that no earlier block did are stored.
+// evaluate_offsets does offsets kLanes at a time, each block's heights and sums held in vector
+// registers while every covered cell is folded in, in the footprint's cell order (so each sum
+// adds its terms in the same order as one offset at a time would); a row's last, partial block
+// is the block that ends at the row's end, and only its lanes that no earlier block did are
+// stored. update_offsets instead widens each cell's rows to whole blocks.
 constexpr int kLanes = 8;
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 

@@ -6,8 +6,8 @@
 /// level sets (z quantised to the container's z step; offsets over the lid dropped); each level
 /// set's outer contours are traced, simplified (Douglas-Peucker, one cell; both as OpenCV 4.6
 /// does them, contours.hpp), and their convex vertices become candidates at their exact
-/// placement height. All orientations are
-/// merged, duplicates removed, and at most `max_candidates` kept, lowest z first.
+/// placement height. All orientations are merged, duplicates removed, and at most
+/// `max_candidates` kept, lowest z first.
 
 #include <array>
 #include <cstdint>

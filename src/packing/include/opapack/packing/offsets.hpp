@@ -34,8 +34,8 @@ inline float heightmap_increase(const FootprintCells& footprint, float z, float 
 
 /// Fills z[x * ny + y] with the raw placement height max(hc - bottom) for every offset in
 /// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells, from
-/// which heightmap_increase() gives the hm score (every covered cell ends at z + top >= hc).
-/// Allocates nothing.
+/// which heightmap_increase() gives the hm score (every covered cell ends at z + top >= hc); each
+/// sum adds its cells in the footprint's cell order. Allocates nothing.
 void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum);
 
