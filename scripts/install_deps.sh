@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages opapack builds and tests with. Installs only what is missing,
 # so it is quick on a machine that already has them. --browser adds Chromium, which the viewer's
 # browser test drives (the test job passes it). wrk is the load generator of scripts/loadtest.sh.
+# libgloo-dev has the headers of c10d's Gloo process group (distributed jobs, docs/scale.md).
 # pybind11 builds the Python module, whose tests run with Debian's numpy and pytest.
 set -euo pipefail
 
@@ -14,7 +15,7 @@ packages=(
   wordnet-base wordnet-dev
   libcpp-httplib-dev libssl-dev wrk
   libtinygltf-dev libosmesa6-dev librsvg2-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread libgloo-dev
   libopen3d-dev
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   pybind11-dev python3-dev python3-numpy python3-pytest

@@ -2,8 +2,8 @@
 // options.hpp. It uses the public API of the library modules only.
 //
 // Exit codes: 0 success, 1 internal error, 2 usage error (bad option, unknown method or
-// subset), 3 bad input file or value, 4 an output could not be written or a remote service did
-// not answer.
+// subset), 3 bad input file or value, 4 an output could not be written, 5 a remote service or a
+// rank of a distributed job did not answer.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // One line, like every other error (CLI11's default adds a second "Run with --help" line).
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return "opapack: error: " + std::string(e.what()) + " (see --help)\n"; });
-  app.footer("Exit codes: 0 success, 1 internal error, 2 usage error, 3 bad input, 4 output not written.");
+  app.footer("Exit codes: 0 success, 1 internal error, 2 usage error, 3 bad input, 4 output not written, 5 a remote service or rank did not answer.");
   cli::CommonOptions common;
   std::vector<cli::Command> commands = {
       cli::add_pack_command(app, common),

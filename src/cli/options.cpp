@@ -7,6 +7,7 @@
 
 #include "opapack/catalog/catalog_io.hpp"
 #include "opapack/core/error.hpp"
+#include "opapack/learning/distributed.hpp"
 #include "opapack/learning/policy.hpp"
 #include "opapack/packing/rules.hpp"
 
@@ -36,6 +37,23 @@ CLI::Validator whole_number() {
         return "";
       },
       "UINT", "whole number");
+}
+
+void add_dist_options(CLI::App& app, DistConfig& dist) {
+  app.add_option("--dist-world", dist.world, "Ranks (processes) of a distributed job; 1: this process alone")
+      ->check(whole_number())->capture_default_str()->group("Distributed");
+  app.add_option("--dist-rank", dist.rank, "This process's rank in the job, 0..world-1 (rank 0 hosts the rendezvous and writes)")
+      ->check(whole_number())->capture_default_str()->group("Distributed");
+  app.add_option_function<std::string>("--dist-master", [&dist](const std::string& text) { parse_master(text, dist); },
+                                       "HOST:PORT of rank 0's rendezvous store (default 127.0.0.1:29500)")
+      ->group("Distributed");
+  app.add_option("--dist-timeout", dist.peer_timeout_s, "Seconds without a rank's heartbeat (or its joining) before the job stops")
+      ->capture_default_str()->group("Distributed");
+}
+
+std::unique_ptr<Communicator> join_if_distributed(const DistConfig& dist) {
+  dist.validate();
+  return dist.distributed() ? learning::join_job(dist) : nullptr;
 }
 
 void add_catalog_option(CLI::App& app, CommonOptions& common) {

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <initializer_list>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "opapack/catalog/catalog.hpp"
+#include "opapack/core/distributed.hpp"
 #include "opapack/eval/evaluation.hpp"
 
 namespace opapack::cli {
@@ -48,6 +50,13 @@ void add_safety_options(CLI::App& app, eval::RunConfig& run);
 /// Every option of a run (pack and eval): the groups above plus --subset, --seed, --physics and
 /// --close-cm.
 void add_run_options(CLI::App& app, CommonOptions& common, eval::RunConfig& run);
+
+/// The distributed job's options (docs/scale.md): --dist-world, --dist-rank, --dist-master
+/// HOST:PORT and --dist-timeout, into `dist`.
+void add_dist_options(CLI::App& app, DistConfig& dist);
+/// Joins the job when `dist` has more than one rank (learning::join_job), else null.
+/// @throws as join_job.
+std::unique_ptr<Communicator> join_if_distributed(const DistConfig& dist);
 
 /// Fills the run's container, cell, cache folder and rules from the parsed options.
 /// @throws Error(kInput) naming the rules file and field at fault.

@@ -1,5 +1,5 @@
 opapack_module(core
-  SOURCES error.cpp rng.cpp progress.cpp csv.cpp io.cpp parallel.cpp paths.cpp text.cpp ${OPAPACK_VERSION_CPP}
+  SOURCES error.cpp distributed.cpp rng.cpp progress.cpp csv.cpp io.cpp parallel.cpp paths.cpp text.cpp ${OPAPACK_VERSION_CPP}
   PUBLIC_DEPS nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_DEPS fmt::fmt)
 add_dependencies(opapack_core opapack_version_info)

@@ -280,6 +280,37 @@ json machine_json() {
   return {{"host", host}, {"cores", std::thread::hardware_concurrency()}, {"compiler", "g++ " __VERSION__}};
 }
 
+namespace {
+
+// What a shared evaluation starts from: rank 0's known (method, sequence) metrics, broadcast so
+// that every rank splits the same remaining work.
+using KnownRows = std::vector<std::vector<std::optional<packing::SequenceMetrics>>>;
+
+KnownRows known_rows(const EvalConfig& config, const EvalHooks& hooks) {
+  KnownRows known(config.methods.size(), std::vector<std::optional<packing::SequenceMetrics>>(config.sequences));
+  Communicator* job = config.communicator;
+  std::string message;
+  if (!job || job->rank() == 0) {
+    json rows = json::array();
+    for (std::size_t i = 0; hooks.known && i < config.sequences; ++i) {
+      for (std::size_t m = 0; m < config.methods.size(); ++m) {
+        known[m][i] = hooks.known(m, i);
+        if (job && known[m][i]) rows.push_back({{"method", m}, {"sequence", i}, {"metrics", metrics_json(*known[m][i])}});
+      }
+    }
+    if (!job) return known;
+    message = rows.dump();
+  }
+  job->broadcast(message, 0);
+  if (job->rank() == 0) return known;
+  for (const auto& row : json::parse(message)) {
+    known[row["method"].get<std::size_t>()][row["sequence"].get<std::size_t>()] = metrics_from_json(row["metrics"], "rank 0's known rows");
+  }
+  return known;
+}
+
+}  // namespace
+
 EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config, const EvalHooks& hooks) {
   config.run.validate();
   if (config.methods.empty()) throw_usage("no methods given");
@@ -288,11 +319,23 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   for (const auto& m : config.methods) make_run_policy(m, config.run);  // reject unknown names before any work
   const auto start = std::chrono::steady_clock::now();
   const auto model = make_run_model(catalog, config.run, config.workers);
+  Communicator* job = config.communicator != nullptr && config.communicator->world() > 1 ? config.communicator : nullptr;
 
   EvalReport report;
   report.config = config;
   for (std::size_t i = 0; i < config.sequences; ++i) report.sequence_seeds.push_back(sequence_seed(config.run.seed, i));
-  const std::size_t workers = std::min(resolve_workers(config.workers), config.sequences);
+  const KnownRows known = known_rows(config, hooks);
+  // This rank's sequences: every one with an episode left to run, or this rank's shard of them.
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < config.sequences; ++i) {
+    if (std::any_of(known.begin(), known.end(), [&](const auto& rows) { return !rows[i]; })) todo.push_back(i);
+  }
+  std::vector<std::size_t> mine = todo;
+  if (job) {
+    mine.clear();
+    for (const std::size_t k : shard_indices(todo.size(), job->world(), job->rank())) mine.push_back(todo[k]);
+  }
+  const std::size_t workers = std::max<std::size_t>(std::min(resolve_workers(config.workers), mine.size()), 1);
   // One policy and simulator per worker and method: they keep scratch between episodes.
   std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
@@ -302,26 +345,35 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   }
   std::vector<std::vector<packing::SequenceMetrics>> rows(config.methods.size(),
                                                           std::vector<packing::SequenceMetrics>(config.sequences));
+  for (std::size_t m = 0; m < config.methods.size(); ++m) {
+    for (std::size_t i = 0; i < config.sequences; ++i) {
+      if (known[m][i]) rows[m][i] = *known[m][i];
+    }
+  }
   const bool physics = config.run.physics != "none";
   std::vector<std::vector<json>> poses(config.methods.size(), std::vector<json>(physics ? config.sequences : 0));
-  ProgressBar bar(config.sequences * config.methods.size(), "eval sequences x methods",
+  ProgressBar bar(mine.size() * config.methods.size(), job ? "eval sequences x methods (this rank)" : "eval sequences x methods",
                   config.progress && ProgressBar::stderr_is_terminal());
   std::mutex finished_mutex;
-  parallel_for(config.sequences, workers, [&](std::size_t i, std::size_t w) {
+  json ran = json::array();  // a shared evaluation's episodes of this rank, for the others
+  parallel_for(mine.size(), workers, [&](std::size_t k, std::size_t w) {
+    const std::size_t i = mine[k];
     std::optional<std::vector<std::size_t>> sequence;
     for (std::size_t m = 0; m < config.methods.size(); ++m) {
-      if (hooks.known) {
-        if (auto known = hooks.known(m, i)) {
-          rows[m][i] = *known;
-          bar.tick();
-          continue;
-        }
+      if (known[m][i]) {
+        bar.tick();
+        continue;
       }
+      if (job) job->check();
       if (!sequence) sequence = make_run_sequence(catalog, config.run, i);
       packing::AvoidanceAudit audit(config.run.metrics.close_distance_m);
       packing::DecisionInspector inspect;
-      if (config.audit_avoidance) {
-        inspect = [&](const packing::PackingState& state, const packing::Decision& d) { audit.record(*model, state, d); };
+      if (config.audit_avoidance || job) {
+        // A lost rank stops a long episode within a decision, not at its end.
+        inspect = [&](const packing::PackingState& state, const packing::Decision& d) {
+          if (job) job->check();
+          if (config.audit_avoidance) audit.record(*model, state, d);
+        };
       }
       const auto boxes = pack_sequence(*model, *sequence, config.methods[m], config.run, *policies[w][m], *simulators[w], inspect, rows[m][i]);
       record_set_aside(catalog, *model, config.run, boxes, rows[m][i]);
@@ -338,14 +390,37 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
           }
         }
       }
-      if (hooks.finished) {
+      {
         std::lock_guard lock(finished_mutex);
-        hooks.finished(m, i, rows[m][i]);
+        if (job) {
+          ran.push_back({{"method", m}, {"sequence", i}, {"metrics", metrics_json(rows[m][i])}, {"poses", physics ? poses[m][i] : json()}});
+        } else if (hooks.finished) {
+          hooks.finished(m, i, rows[m][i]);
+        }
       }
       bar.tick();
     }
   });
   bar.finish();
+  if (job) {
+    // Every rank's episodes, on every rank; rank 0 records them in sequence order.
+    std::vector<std::pair<std::size_t, std::size_t>> gathered;
+    const auto cbor = json::to_cbor(ran);
+    const auto messages = job->all_gather(std::string(cbor.begin(), cbor.end()));
+    for (std::size_t r = 0; r < messages.size(); ++r) {
+      const std::string source = "rank " + std::to_string(r) + "'s episodes";
+      for (const auto& episode : json::from_cbor(messages[r])) {
+        const auto m = episode["method"].get<std::size_t>(), i = episode["sequence"].get<std::size_t>();
+        rows[m][i] = metrics_from_json(episode["metrics"], source);
+        if (physics) poses[m][i] = episode["poses"];
+        gathered.emplace_back(i, m);
+      }
+    }
+    std::sort(gathered.begin(), gathered.end());
+    for (const auto& [i, m] : gathered) {
+      if (job->rank() == 0 && hooks.finished) hooks.finished(m, i, rows[m][i]);
+    }
+  }
   for (std::size_t m = 0; m < config.methods.size(); ++m) {
     report.methods.push_back(summarise_method(policies[0][m]->name(), std::move(rows[m])));
     report.methods.back().settled_poses = std::move(poses[m]);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <fmt/format.h>
 
@@ -251,6 +252,28 @@ const std::vector<ExperimentSpec>& experiments() {
 
 const ExperimentSpec& find_experiment(const std::string& name) { return find_named(experiments(), name, "experiment"); }
 
+namespace {
+
+// Creates the run folder with its record of the configuration, or checks that the record there
+// is of the same run (which then resumes).
+void open_run_folder(const std::filesystem::path& out, const json& wanted) {
+  const auto record = out / "experiment.json";
+  if (!std::filesystem::exists(record)) {
+    std::filesystem::create_directories(out / "sequences");
+    write_json_file(record, wanted);
+    return;
+  }
+  json recorded;
+  try {
+    recorded = json::parse(read_text_file(record));
+  } catch (const json::exception& e) {
+    throw_input(record.string(), std::string("not JSON: ") + e.what());
+  }
+  check_same_run(record, recorded, wanted);
+}
+
+}  // namespace
+
 ExperimentResult run_experiment(const catalog::Catalog& catalog, const ExperimentConfig& config) {
   ExperimentSpec spec = find_experiment(config.name);
   if (!config.methods.empty()) spec.methods = config.methods;
@@ -269,21 +292,9 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
   // A missing model or unknown name must fail before the run folder exists, or it leaves an empty one behind.
   for (const auto& method : spec.methods) make_run_policy(method, config.run);
   const auto start = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(config.out / "sequences");
-  const auto record = config.out / "experiment.json";
-  const json wanted = identity(config, spec);
-  if (std::filesystem::exists(record)) {
-    json recorded;
-    try {
-      recorded = json::parse(read_text_file(record));
-    } catch (const json::exception& e) {
-      throw_input(record.string(), std::string("not JSON: ") + e.what());
-    }
-    check_same_run(record, recorded, wanted);
-  } else {
-    write_json_file(record, wanted);
-  }
-
+  // In a distributed job only rank 0 reads and writes the run folder; the others run episodes.
+  const bool writer = config.communicator == nullptr || config.communicator->rank() == 0;
+  if (writer) open_run_folder(config.out, identity(config, spec));
   ExperimentResult result;
   result.config = config;
   result.spec = spec;
@@ -291,7 +302,7 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
       spec.variants.empty() ? std::vector<PhysicsVariant>{{"", config.run.physics_parameters}} : spec.variants;
   for (const auto& world : worlds) {
     const auto records = world.label.empty() ? config.out / "sequences" : config.out / "sequences" / world.label;
-    std::filesystem::create_directories(records);
+    if (writer) std::filesystem::create_directories(records);
     const std::size_t first_cell = result.cells.size();
     for (const auto& subset : spec.subsets) {
       EvalConfig eval;
@@ -306,11 +317,15 @@ ExperimentResult run_experiment(const catalog::Catalog& catalog, const Experimen
       eval.sequences = config.sequences;
       eval.workers = spec.one_worker ? 1 : config.workers;
       eval.progress = config.progress;
-      SequenceLog log(records / (subset + ".jsonl"), spec.methods);
-      result.resumed_sequences += log.size();
+      eval.communicator = config.communicator;
+      std::optional<SequenceLog> log;
       EvalHooks hooks;
-      hooks.known = [&](std::size_t m, std::size_t i) { return log.known(m, i); };
-      hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics& metrics) { log.append(spec.methods[m], i, metrics); };
+      if (writer) {
+        log.emplace(records / (subset + ".jsonl"), spec.methods);
+        result.resumed_sequences += log->size();
+        hooks.known = [&](std::size_t m, std::size_t i) { return log->known(m, i); };
+        hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics& metrics) { log->append(spec.methods[m], i, metrics); };
+      }
       EvalReport report = run_evaluation(catalog, eval, hooks);
       for (std::size_t m = 0; m < spec.methods.size(); ++m) {
         report.methods[m].name = spec.methods[m];

@@ -11,6 +11,7 @@ namespace {
 
 struct EvalOptions {
   eval::EvalConfig config;
+  DistConfig dist;
   std::string out;
 };
 
@@ -19,7 +20,13 @@ int run_eval(const CommonOptions& common, EvalOptions options) {
   apply_common(common, config.run);
   check_output(options.out, inputs_of(common, config.run));
   const auto cat = load_catalog(common);
+  const auto job = join_if_distributed(options.dist);
+  config.communicator = job.get();
   const auto report = eval::run_evaluation(cat, config);
+  if (options.dist.rank != 0) {  // rank 0 prints and writes the job's report
+    std::printf("rank %zu of %zu: done, rank 0 has the report\n", options.dist.rank, options.dist.world);
+    return 0;
+  }
   std::FILE* status = status_stream({&options.out});
   std::fprintf(status, "%zu sequences of %zu objects from '%s', seed %llu, physics %s, %.1f s\n", config.sequences,
               config.run.sequence_length, config.run.subset.c_str(), static_cast<unsigned long long>(config.run.seed),
@@ -43,6 +50,7 @@ Command add_eval_command(CLI::App& app, CommonOptions& common) {
   evaluate->add_option("--sequences", config.sequences, "Number of sequences")->check(whole_number())->capture_default_str();
   evaluate->add_option("--workers", config.workers, "Threads (0: one per core)")->check(whole_number())->capture_default_str();
   evaluate->add_option("--out", options->out, "Report JSON file");
+  add_dist_options(*evaluate, options->dist);
   evaluate->add_flag("--audit-avoidance", config.audit_avoidance,
                      "Class each placement that breaks an avoidance pair as avoidable or forced (no safe candidate)");
   return {evaluate, [&common, options] { return run_eval(common, *options); }};

@@ -8,10 +8,16 @@
 namespace opapack::cli {
 namespace {
 
-int run_experiment(const CommonOptions& common, eval::ExperimentConfig config) {
+int run_experiment(const CommonOptions& common, eval::ExperimentConfig config, const DistConfig& dist) {
   apply_common(common, config.run);
   const auto cat = load_catalog(common);
+  const auto job = join_if_distributed(dist);
+  config.communicator = job.get();
   const auto result = eval::run_experiment(cat, config);
+  if (dist.rank != 0) {  // rank 0 writes the tables and plots
+    std::printf("rank %zu of %zu: done, rank 0 writes %s\n", dist.rank, dist.world, config.out.string().c_str());
+    return 0;
+  }
   eval::write_experiment(result);
   std::fputs(eval::experiment_markdown(result).c_str(), stdout);
   const auto base = config.out / config.name;
@@ -24,6 +30,7 @@ int run_experiment(const CommonOptions& common, eval::ExperimentConfig config) {
 
 Command add_experiment_command(CLI::App& app, CommonOptions& common) {
   auto config = std::make_shared<eval::ExperimentConfig>();
+  auto dist = std::make_shared<DistConfig>();
   std::string names;
   for (const auto& e : eval::experiments()) names += (names.empty() ? "" : ", ") + e.name;
   auto* experiment = app.add_subcommand("experiment", "Run one of the paper's experiments (resumable) and write its table and plots");
@@ -41,7 +48,8 @@ Command add_experiment_command(CLI::App& app, CommonOptions& common) {
   add_container_options(*experiment, common);
   add_models_option(*experiment, config->run.models_dir);
   add_safety_options(*experiment, config->run);
-  return {experiment, [&common, config] { return run_experiment(common, *config); }};
+  add_dist_options(*experiment, *dist);
+  return {experiment, [&common, config, dist] { return run_experiment(common, *config, *dist); }};
 }
 
 }  // namespace opapack::cli

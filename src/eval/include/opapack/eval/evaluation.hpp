@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "opapack/catalog/catalog.hpp"
+#include "opapack/core/distributed.hpp"
 #include "opapack/packing/boxes.hpp"
 #include "opapack/packing/metrics.hpp"
 #include "opapack/packing/rules.hpp"
@@ -90,6 +91,11 @@ struct EvalConfig {
   /// classed as avoidable or forced (no buffered object had a safe candidate). Costs a candidate
   /// search per such placement, outside the timed decisions.
   bool audit_avoidance = false;
+  /// The job this evaluation is shared with (learning::join_job), or null for this process
+  /// alone. Every rank runs the same evaluation: each packs its shard of the sequences
+  /// (shard_indices over the sequences left to run) and every rank ends with the whole report,
+  /// the same as one process would give, timings aside. Not owned.
+  Communicator* communicator = nullptr;
 };
 
 struct MethodSummary {
@@ -135,7 +141,10 @@ std::uint64_t sequence_seed(std::uint64_t seed, std::size_t index);
 /// The object sequence for a run's sequence `index` (catalog indices).
 std::vector<std::size_t> make_run_sequence(const catalog::Catalog& catalog, const RunConfig& config, std::size_t index);
 
-/// Lets a caller persist and resume an evaluation one sequence at a time. Both are optional.
+/// Lets a caller persist and resume an evaluation one sequence at a time. Both are optional. In
+/// a shared evaluation (EvalConfig::communicator) only rank 0's hooks are called: `known` for
+/// every (method, sequence) before any episode runs, and `finished` for the episodes of every
+/// rank once they have been gathered.
 struct EvalHooks {
   /// The metrics of (method, sequence) when they are already known: that episode is not run.
   std::function<std::optional<packing::SequenceMetrics>(std::size_t method, std::size_t index)> known;
@@ -143,7 +152,8 @@ struct EvalHooks {
   std::function<void(std::size_t method, std::size_t index, const packing::SequenceMetrics&)> finished;
 };
 
-/// Runs every method on `sequences` sequences. @throws Error(kUsage) for a bad config or method.
+/// Runs every method on `sequences` sequences. @throws Error(kUsage) for a bad config or method;
+/// Error(kUnavailable) naming the rank when a rank of a shared evaluation is lost.
 EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& config, const EvalHooks& hooks = {});
 /// Summary of one method's per-sequence rows (the means of EvalReport).
 MethodSummary summarise_method(const std::string& name, std::vector<packing::SequenceMetrics> rows);

@@ -60,6 +60,9 @@ struct ExperimentConfig {
   std::string physics;
   std::size_t workers = 0;      ///< 0: one per core (timing uses one)
   bool progress = true;
+  /// The distributed job the experiment is shared with, or null (EvalConfig::communicator). Only
+  /// rank 0 reads and writes `out`; every rank returns the whole result. Not owned.
+  Communicator* communicator = nullptr;
 };
 
 struct ExperimentCell {
