@@ -47,7 +47,8 @@ target_compile_definitions(test_sim PRIVATE BT_USE_DOUBLE_PRECISION)
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 find_package(OpenSSL REQUIRED)
 opapack_test(recognition LIBS opapack::recognition opapack::core opapack::catalog ${HTTPLIB_LIBRARY} OpenSSL::SSL OpenSSL::Crypto)
-opapack_test(eval LIBS opapack::eval)
+# The distributed evaluation tests join jobs with the learning module's join_job.
+opapack_test(eval LIBS opapack::eval opapack::learning)
 # The viz tests read screenshots and renderings with OpenCV and glTF files with tinygltf's reader.
 find_package(TinyGLTF REQUIRED)
 opapack_test(viz LIBS opapack::viz opencv_imgcodecs opencv_imgproc TinyGLTF::TinyGLTF)

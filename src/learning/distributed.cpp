@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -28,6 +29,16 @@ constexpr auto kCollectiveLimit = std::chrono::hours(24 * 7);
 std::string beat_key(std::size_t rank) { return "opapack/beat/" + std::to_string(rank); }
 std::string done_key(std::size_t rank) { return "opapack/done/" + std::to_string(rank); }
 
+// The interface this rank's Gloo pairs listen on: GLOO_SOCKET_IFNAME when set (as in PyTorch),
+// loopback for a job on one machine, else the address this machine's host name resolves to.
+std::shared_ptr<::gloo::transport::Device> gloo_device(const std::string& master_host) {
+  if (const char* interface = std::getenv("GLOO_SOCKET_IFNAME"); interface != nullptr && *interface != '\0') {
+    return c10d::ProcessGroupGloo::createDeviceForInterface(interface);
+  }
+  if (master_host == "localhost" || master_host.rfind("127.", 0) == 0) return c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1");
+  return c10d::ProcessGroupGloo::createDefaultDevice();
+}
+
 class GlooCommunicator final : public Communicator {
  public:
   explicit GlooCommunicator(const DistConfig& config) : config_(config), timeout_(to_duration(config.peer_timeout_s)) {
@@ -45,7 +56,7 @@ class GlooCommunicator final : public Communicator {
       wait_for_every_rank();
       auto group_options = c10d::ProcessGroupGloo::Options::create();
       group_options->timeout = std::chrono::duration_cast<std::chrono::milliseconds>(kCollectiveLimit);
-      group_options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(config.master_host));
+      group_options->devices.push_back(gloo_device(config.master_host));
       group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store_, static_cast<int>(config.rank), static_cast<int>(config.world),
                                                            group_options);
     } catch (const Error&) {

@@ -3,8 +3,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+
+#include <chrono>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "opapack/geometry/mesh_io.hpp"
 #include "test_support.hpp"
@@ -470,6 +474,28 @@ TEST_F(Cli, HostileArgumentsEndWithTheDocumentedBehaviour) {
                         "holds a model of method 'irbpp', not 'opa'");
   // Under a name of its own, any model loads.
   EXPECT_EQ(run("pack --method mine=" + (home / "models" / "opa" / "model.pt").string() + " --sequence-length 5").exit_code, 0);
+}
+
+// A distributed eval whose rank 1 is killed: rank 0 stops with one line naming rank 1 (it never
+// joined, or its heartbeats stopped, depending on when the kill lands) and writes no report.
+TEST_F(Cli, DistributedEvalStopsWithOneLineNamingAKilledRank) {
+  const std::string job = "eval --sequences 2000 --workers 1 --dist-world 2 --dist-timeout 5 --dist-master 127.0.0.1:" +
+                          std::to_string(test::free_tcp_port());
+  const auto pid_file = home / "rank1.pid";
+  const std::string start_rank_one = "OPAPACK_HOME='" + home.path().string() + "' '" OPAPACK_BINARY "' " + job +
+                                     " --dist-rank 1 > /dev/null 2>&1 < /dev/null & echo $! > '" + pid_file.string() + "'";
+  ASSERT_EQ(std::system(start_rank_one.c_str()), 0);
+  std::thread killer([&] {
+    std::this_thread::sleep_for(std::chrono::seconds(8));
+    kill(static_cast<pid_t>(std::stol(test::read_file(pid_file))), SIGKILL);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run(job + " --dist-rank 0 --out '" + (home / "report.json").string() + "'");
+  killer.join();
+  expect_one_line_error(r, 5, "rank");
+  EXPECT_NE(r.err.find(" 1 "), std::string::npos) << r.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  EXPECT_FALSE(std::filesystem::exists(home / "report.json"));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers for opapack's tests: temporary folders, simple meshes, running the CLI.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -39,6 +40,10 @@ struct CommandResult {
 };
 /// Runs the opapack binary with `args` (shell-quoted by the caller), OPAPACK_HOME set to `home`.
 CommandResult run_opapack(const std::string& args, const std::filesystem::path& home);
+
+/// A TCP port on 127.0.0.1 that was free a moment ago (the OS picks it), for a test's server or
+/// distributed job; tests that run at once get different ones.
+std::uint16_t free_tcp_port();
 
 /// The YCB folder, or empty when it is absent (tests then skip).
 std::filesystem::path ycb_dir();

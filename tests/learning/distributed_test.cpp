@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "opapack/core/error.hpp"
+#include "opapack/learning/distributed.hpp"
+#include "test_support.hpp"
+
+namespace opapack::learning {
+namespace {
+
+// Runs `body(rank, communicator)` for every rank of a job on loopback, one thread per rank, and
+// rethrows the first failure.
+template <typename Body>
+void run_job(std::size_t world, Body body) {
+  DistConfig config;
+  config.world = world;
+  config.master_port = test::free_tcp_port();
+  config.peer_timeout_s = 20;
+  std::vector<std::exception_ptr> errors(world);
+  std::vector<std::thread> ranks;
+  for (std::size_t r = 0; r < world; ++r) {
+    ranks.emplace_back([&, r] {
+      try {
+        DistConfig mine = config;
+        mine.rank = r;
+        const auto job = join_job(mine);
+        body(r, *job);
+      } catch (...) {
+        errors[r] = std::current_exception();
+      }
+    });
+  }
+  for (auto& t : ranks) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+TEST(Distributed, ThreeRanksGatherBroadcastAndSumOnLoopback) {
+  constexpr std::size_t kWorld = 3;
+  std::vector<std::vector<std::string>> gathered(kWorld);
+  std::vector<std::string> broadcast(kWorld);
+  std::vector<std::vector<float>> sums(kWorld);
+  run_job(kWorld, [&](std::size_t rank, Communicator& job) {
+    EXPECT_EQ(job.rank(), rank);
+    EXPECT_EQ(job.world(), kWorld);
+    // Different sizes per rank, one of them empty, and bytes that are not text.
+    std::string mine(rank * 5, static_cast<char>('a' + rank));
+    if (rank == 2) mine += std::string("\0\xff", 2);
+    gathered[rank] = job.all_gather(mine);
+    broadcast[rank] = rank == 1 ? std::string(100000, 'b') : "replaced";
+    job.broadcast(broadcast[rank], 1);
+    sums[rank] = {0.5f * static_cast<float>(rank), 1.0f, -2.0f};
+    job.all_reduce_sum(sums[rank].data(), sums[rank].size());
+    job.barrier();
+    job.check();
+  });
+  for (std::size_t r = 0; r < kWorld; ++r) {
+    ASSERT_EQ(gathered[r].size(), kWorld);
+    EXPECT_EQ(gathered[r][0], "");
+    EXPECT_EQ(gathered[r][1], "bbbbb");
+    EXPECT_EQ(gathered[r][2], std::string(10, 'c') + std::string("\0\xff", 2));
+    EXPECT_EQ(broadcast[r], std::string(100000, 'b'));
+    EXPECT_EQ(sums[r], (std::vector<float>{1.5f, 3.0f, -6.0f}));
+  }
+}
+
+TEST(Distributed, ARankThatNeverJoinsIsNamedWithinTheTimeout) {
+  DistConfig config;
+  config.world = 2;
+  config.master_port = test::free_tcp_port();
+  config.peer_timeout_s = 2;
+  try {
+    join_job(config);
+    FAIL() << "rank 1 never started";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUnavailable);
+    EXPECT_NE(std::string(e.what()).find("rank(s) 1 did not join within 2 s"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace opapack::learning
