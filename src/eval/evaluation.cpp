@@ -392,18 +392,16 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
       }
       {
         std::lock_guard lock(finished_mutex);
-        if (job) {
-          ran.push_back({{"method", m}, {"sequence", i}, {"metrics", metrics_json(rows[m][i])}, {"poses", physics ? poses[m][i] : json()}});
-        } else if (hooks.finished) {
-          hooks.finished(m, i, rows[m][i]);
-        }
+        if (job) ran.push_back({{"method", m}, {"sequence", i}, {"metrics", metrics_json(rows[m][i])}, {"poses", physics ? poses[m][i] : json()}});
+        // Rank 0 records its own episodes as they finish, so that a lost job keeps them.
+        if ((!job || job->rank() == 0) && hooks.finished) hooks.finished(m, i, rows[m][i]);
       }
       bar.tick();
     }
   });
   bar.finish();
   if (job) {
-    // Every rank's episodes, on every rank; rank 0 records them in sequence order.
+    // Every rank's episodes, on every rank; rank 0 records the other ranks' in sequence order.
     std::vector<std::pair<std::size_t, std::size_t>> gathered;
     const auto cbor = json::to_cbor(ran);
     const auto messages = job->all_gather(std::string(cbor.begin(), cbor.end()));
@@ -413,7 +411,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
         const auto m = episode["method"].get<std::size_t>(), i = episode["sequence"].get<std::size_t>();
         rows[m][i] = metrics_from_json(episode["metrics"], source);
         if (physics) poses[m][i] = episode["poses"];
-        gathered.emplace_back(i, m);
+        if (r != 0) gathered.emplace_back(i, m);
       }
     }
     std::sort(gathered.begin(), gathered.end());

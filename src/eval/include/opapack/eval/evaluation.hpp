@@ -143,8 +143,8 @@ std::vector<std::size_t> make_run_sequence(const catalog::Catalog& catalog, cons
 
 /// Lets a caller persist and resume an evaluation one sequence at a time. Both are optional. In
 /// a shared evaluation (EvalConfig::communicator) only rank 0's hooks are called: `known` for
-/// every (method, sequence) before any episode runs, and `finished` for the episodes of every
-/// rank once they have been gathered.
+/// every (method, sequence) before any episode runs, and `finished` for rank 0's episodes as they
+/// end and for the other ranks' once they have been gathered.
 struct EvalHooks {
   /// The metrics of (method, sequence) when they are already known: that episode is not run.
   std::function<std::optional<packing::SequenceMetrics>(std::size_t method, std::size_t index)> known;
