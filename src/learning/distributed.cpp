@@ -124,13 +124,8 @@ class GlooCommunicator final : public Communicator {
     bytes.assign(static_cast<const char*>(data.data_ptr()), length);
   }
 
-  void all_reduce_sum(float* values, std::size_t count) override {
-    if (count == 0) return;
-    std::vector<at::Tensor> tensors{torch::from_blob(values, {static_cast<std::int64_t>(count)}, torch::kFloat32)};
-    c10d::AllreduceOptions options;
-    options.reduceOp = c10d::ReduceOp::SUM;
-    complete(group_->allreduce(tensors, options));
-  }
+  void all_reduce_sum(float* values, std::size_t count) override { sum_in_place(values, count, torch::kFloat32); }
+  void all_reduce_sum(std::int64_t* values, std::size_t count) override { sum_in_place(values, count, torch::kInt64); }
 
   void barrier() override { complete(group_->barrier()); }
 
@@ -156,6 +151,14 @@ class GlooCommunicator final : public Communicator {
   }
 
   bool failed() const { return dead_rank_.load() >= 0; }
+
+  void sum_in_place(void* values, std::size_t count, torch::Dtype type) {
+    if (count == 0) return;
+    std::vector<at::Tensor> tensors{torch::from_blob(values, {static_cast<std::int64_t>(count)}, type)};
+    c10d::AllreduceOptions options;
+    options.reduceOp = c10d::ReduceOp::SUM;
+    complete(group_->allreduce(tensors, options));
+  }
 
   // Gloo's rendezvous would wait for a missing rank as long as its collectives may take (days):
   // the ranks meet in the store first, within the peer timeout.

@@ -6,6 +6,8 @@
 #include <deque>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -33,6 +35,7 @@ constexpr std::uint64_t kSequenceStream = 0x5e9ULL << 40;
 constexpr std::uint64_t kExploreStream = 0xe4bULL << 40;
 constexpr std::uint64_t kLearnerStream = 0x1ea7ULL << 40;
 constexpr std::uint64_t kPhysicsStream = 0xb17ULL << 40;
+constexpr std::uint64_t kRankStream = 0x4a4cULL << 40;  // a distributed job's ranks other than 0
 constexpr std::size_t kRecentEpisodes = 100;
 
 /// A buffer observation kept in the replay memory: maps quantised to 16 bits of [0, 1].
@@ -185,6 +188,9 @@ struct TrainerSetup {
   ObserverOptions observer_options;
   double budget_s = 0;
   RunFiles files;
+  Communicator* job = nullptr;  ///< a distributed job of more than one rank, else null
+  std::size_t rank = 0, world = 1;
+  bool writer() const { return rank == 0; }
 };
 
 // The mutable part: networks, optimiser, replay memory, environments, counters and clocks
@@ -219,6 +225,10 @@ struct TrainerState {
   Clock::time_point run_start, last_log, last_checkpoint;
   std::uint64_t run_start_env = 0, run_start_learn = 0;
   double elapsed_at_start = 0;
+
+  // A distributed job's agreement on the iteration under way (agree_on_iteration).
+  std::uint64_t episodes_this_iteration = 0;
+  bool job_go_on = true, job_learn = false, job_log = false, job_checkpoint = false;
 
   // One iteration's scratch, kept between iterations.
   std::vector<const BufferObservation*> observation_ptr;
@@ -330,7 +340,8 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
   const auto& config = m.config;
   // A sequence whose whole first buffer fits nowhere teaches nothing: draw the next one.
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    const std::uint64_t episode = s.next_episode++;
+    // Ranks interleave their episode numbers, so that no two ranks play the same sequence.
+    const std::uint64_t episode = s.next_episode++ * m.world + m.rank;
     Rng sequence_rng(Rng::derive_seed(config.seed, kSequenceStream + episode));
     env.explore = Rng(Rng::derive_seed(config.seed, kExploreStream + episode));
     env.state = std::make_unique<packing::PackingState>(m.model, packing::make_sequence(m.pool, config.sequence_length, sequence_rng),
@@ -489,9 +500,9 @@ void record_steps(const TrainerSetup& m, TrainerState& s) {
     env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.avoidance_broken;
     env.stats.fragile_loaded += env.last_reward.fragile_loaded;
     env.state_id = next;
-    ++s.summary.env_steps;
+    s.summary.env_steps += m.world;  // every rank steps as many environments per iteration
     if (env.done) {
-      ++s.summary.episodes;
+      ++s.episodes_this_iteration;
       s.recent.push_back(env.stats);
       if (s.recent.size() > kRecentEpisodes) s.recent.pop_front();
       start_episode(m, s, env);
@@ -502,6 +513,25 @@ void record_steps(const TrainerSetup& m, TrainerState& s) {
 // One double-DQN step on a prioritised batch: the online net picks the next object, the target
 // net values it; both the chosen object's and the chosen placement's Q-values regress to the
 // n-step target.
+// Replaces every parameter's gradient by the mean over the job's ranks: one all-reduce of all of
+// them. A parameter without a gradient counts as zero, so that every rank sends the same length.
+void average_gradients(Communicator& job, OpaNet& net) {
+  auto parameters = net->parameters();
+  std::vector<torch::Tensor> grads;
+  for (auto& p : parameters) {
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+    grads.push_back(p.grad().flatten());
+  }
+  torch::Tensor flat = torch::cat(grads).contiguous();
+  job.all_reduce_sum(flat.data_ptr<float>(), static_cast<std::size_t>(flat.numel()));
+  flat.div_(static_cast<double>(job.world()));
+  std::int64_t offset = 0;
+  for (auto& p : parameters) {
+    p.mutable_grad().copy_(flat.narrow(0, offset, p.numel()).view_as(p));
+    offset += p.numel();
+  }
+}
+
 void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   std::vector<std::size_t> slots;
   std::vector<double> weights;
@@ -554,6 +584,7 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   const auto loss = (w * (huber(q_place) + huber(q_object))).mean();
   s.optimizer.zero_grad();
   loss.backward();
+  if (m.job) average_gradients(*m.job, s.online);
   torch::nn::utils::clip_grad_norm_(s.online->parameters(), 10.0);
   s.optimizer.step();
   const auto td = (q_place.detach() - y).abs().contiguous();
@@ -568,7 +599,7 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
 // Stage 6: learning, once the memory holds the warm-up; the priority exponent anneals to 1.
 void learn(const TrainerSetup& m, TrainerState& s) {
   const auto& config = m.config;
-  if (s.replay.size() < config.warmup) return;
+  if (m.job ? !s.job_learn : s.replay.size() < config.warmup) return;
   const double progress =
       std::min(1.0, static_cast<double>(s.summary.env_steps) / static_cast<double>(std::max<std::uint64_t>(config.priority_beta_steps, 1)));
   const double beta = config.priority_beta + progress * (1.0 - config.priority_beta);
@@ -610,24 +641,38 @@ nlohmann::json hyperparameters(const TrainConfig& config) {
           {"buffer_size", config.buffer_size}};
 }
 
-// model.pt, checkpoint.pt and train.json, each atomically.
+// The next episode number no rank has used: every rank's own count, the highest of them (a
+// collective in a job).
+std::uint64_t job_next_episode(const TrainerSetup& m, const TrainerState& s) {
+  if (!m.job) return s.next_episode;
+  std::uint64_t highest = 0;
+  for (const auto& count : m.job->all_gather(std::to_string(s.next_episode))) highest = std::max<std::uint64_t>(highest, std::stoull(count));
+  return highest;
+}
+
+// model.pt, checkpoint.pt and train.json, each atomically; in a job, rank 0's, after every rank
+// has given its episode count.
 void write_outputs(const TrainerSetup& m, TrainerState& s) {
+  const std::uint64_t next_episode = job_next_episode(m, s);
+  if (!m.writer()) return;
   s.summary.elapsed_s = s.elapsed_total();
   const auto meta = run_metadata(m, s);
   save_model(s.online, meta, m.files.model);
   auto checkpoint_meta = meta;
-  checkpoint_meta["next_episode"] = s.next_episode;
+  checkpoint_meta["next_episode"] = next_episode;
   checkpoint_meta["net"] = to_json(m.config.net);
   save_checkpoint(s.online, s.target, s.optimizer, checkpoint_meta, m.files.checkpoint);
   auto train_json = meta;
   train_json["net"] = to_json(m.config.net);
   train_json["hyperparameters"] = hyperparameters(m.config);
-  train_json["machine"] = {{"threads", m.workers}};
+  train_json["machine"] = {{"threads", m.workers}, {"ranks", m.world}};
   write_json_file(m.config.out / "train.json", train_json);
 }
 
-// One metrics.csv row (and a status line): means over the last episodes and learning steps.
+// One metrics.csv row (and a status line): means over the last episodes and learning steps. In a
+// job, rank 0's episodes stand for the job's.
 void log_metrics(const TrainerSetup& m, TrainerState& s) {
+  if (!m.writer()) return;
   const auto& config = m.config;
   auto& summary = s.summary;
   const double run_s = std::chrono::duration<double>(Clock::now() - s.run_start).count();
@@ -672,16 +717,95 @@ void log_metrics(const TrainerSetup& m, TrainerState& s) {
   }
 }
 
+bool log_due(const TrainerSetup& m, const TrainerState& s, Clock::time_point now) {
+  return std::chrono::duration<double>(now - s.last_log).count() >= m.config.log_seconds;
+}
+
+bool checkpoint_due(const TrainerSetup& m, const TrainerState& s, Clock::time_point now) {
+  return std::chrono::duration<double>(now - s.last_checkpoint).count() >= m.config.checkpoint_minutes * 60.0;
+}
+
+// Stage 5b, in a job: one all-reduce of small counts settles what this iteration ends with. The
+// ranks add up their finished episodes and learn only once every memory holds the warm-up;
+// rank 0's clock says whether to log, checkpoint and go on. Alone, each is decided where it is
+// needed.
+void agree_on_iteration(const TrainerSetup& m, TrainerState& s) {
+  if (!m.job) {
+    s.summary.episodes += s.episodes_this_iteration;
+    s.episodes_this_iteration = 0;
+    return;
+  }
+  const auto now = Clock::now();
+  const bool leader = m.rank == 0;
+  std::int64_t counts[5] = {static_cast<std::int64_t>(s.episodes_this_iteration), s.replay.size() >= m.config.warmup ? 1 : 0,
+                            leader && budget_left(m, s) ? 1 : 0, leader && log_due(m, s, now) ? 1 : 0,
+                            leader && checkpoint_due(m, s, now) ? 1 : 0};
+  m.job->all_reduce_sum(counts, 5);
+  s.summary.episodes += static_cast<std::uint64_t>(counts[0]);
+  s.episodes_this_iteration = 0;
+  s.job_learn = counts[1] == static_cast<std::int64_t>(m.world);
+  s.job_go_on = counts[2] > 0;
+  s.job_log = counts[3] > 0;
+  s.job_checkpoint = counts[4] > 0;
+}
+
+bool keep_going(const TrainerSetup& m, const TrainerState& s) { return m.job ? s.job_go_on : budget_left(m, s); }
+
 void log_and_checkpoint_when_due(const TrainerSetup& m, TrainerState& s) {
   const auto now = Clock::now();
-  if (std::chrono::duration<double>(now - s.last_log).count() >= m.config.log_seconds) {
+  if (m.job ? s.job_log : log_due(m, s, now)) {
     log_metrics(m, s);
     s.last_log = now;
   }
-  if (std::chrono::duration<double>(now - s.last_checkpoint).count() >= m.config.checkpoint_minutes * 60.0) {
+  if (m.job ? s.job_checkpoint : checkpoint_due(m, s, now)) {
     write_outputs(m, s);
     s.last_checkpoint = now;
   }
+}
+
+// In a job, rank 0 started or resumed the run; the others take its weights, optimiser and
+// counters, and its word on whether there is budget left.
+void share_start(const TrainerSetup& m, TrainerState& s) {
+  if (!m.job) return;
+  std::string message;
+  if (m.writer()) {
+    const auto bytes = [](const auto& value) {
+      std::ostringstream out;
+      torch::save(value, out);
+      const std::string text = out.str();
+      return nlohmann::json::binary(std::vector<std::uint8_t>(text.begin(), text.end()));
+    };
+    const nlohmann::json start = {{"online", bytes(s.online)},
+                                  {"target", bytes(s.target)},
+                                  {"optimizer", bytes(s.optimizer)},
+                                  {"env_steps", s.summary.env_steps},
+                                  {"learn_steps", s.summary.learn_steps},
+                                  {"episodes", s.summary.episodes},
+                                  {"next_episode", s.next_episode},
+                                  {"elapsed_s", s.summary.elapsed_s},
+                                  // The run's clock starts after this: its budget is what is left of earlier runs'.
+                                  {"go_on", s.summary.elapsed_s < m.budget_s &&
+                                                (m.config.max_env_steps == 0 || s.summary.env_steps < m.config.max_env_steps)}};
+    const auto cbor = nlohmann::json::to_cbor(start);
+    message.assign(cbor.begin(), cbor.end());
+  }
+  m.job->broadcast(message, 0);
+  const nlohmann::json start = nlohmann::json::from_cbor(message);
+  s.job_go_on = start["go_on"].get<bool>();
+  if (m.writer()) return;
+  const auto load = [&](const char* key, auto& value) {
+    const auto& data = start[key].get_binary();
+    std::istringstream in(std::string(data.begin(), data.end()));
+    torch::load(value, in);
+  };
+  load("online", s.online);
+  load("target", s.target);
+  load("optimizer", s.optimizer);
+  s.summary.env_steps = start["env_steps"].get<std::uint64_t>();
+  s.summary.learn_steps = start["learn_steps"].get<std::uint64_t>();
+  s.summary.episodes = start["episodes"].get<std::uint64_t>();
+  s.next_episode = start["next_episode"].get<std::uint64_t>();
+  s.summary.elapsed_s = start["elapsed_s"].get<double>();
 }
 
 }  // namespace
@@ -689,8 +813,9 @@ void log_and_checkpoint_when_due(const TrainerSetup& m, TrainerState& s) {
 TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   config.validate();
   const RunFiles files = run_files(config);
-  refuse_to_overwrite(config, files);
-  torch::manual_seed(config.seed);
+  Communicator* job = config.communicator != nullptr && config.communicator->world() > 1 ? config.communicator : nullptr;
+  const std::size_t rank = job ? job->rank() : 0;
+  if (rank == 0) refuse_to_overwrite(config, files);
   const std::size_t workers = std::min(resolve_workers(config.workers), config.envs);
   set_compute_threads(static_cast<int>(workers));
   keep_freed_memory();
@@ -712,26 +837,42 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
                            .state_capacity = config.replay_capacity + config.envs * static_cast<std::size_t>(config.n_step + 2),
                            .observer_options = observer_options,
                            .budget_s = config.hours * 3600.0,
-                           .files = files};
+                           .files = files,
+                           .job = job,
+                           .rank = rank,
+                           .world = job ? job->world() : 1};
 
-  TrainerState state(setup);
-  if (config.resume && std::filesystem::exists(files.checkpoint)) {
-    resume_from_checkpoint(setup, state);
-  } else {
-    start_new_run(setup, state);
+  // Torch's generator is the process's: trainings on several threads (a job's ranks in one
+  // process) seed it and draw their initial weights one at a time, each getting its seed's.
+  static std::mutex initial_weights;
+  TrainerState state = [&] {
+    std::lock_guard lock(initial_weights);
+    torch::manual_seed(config.seed);
+    return TrainerState(setup);
+  }();
+  if (setup.writer()) {  // in a job, rank 0 starts the run and share_start hands it to the others
+    if (config.resume && std::filesystem::exists(files.checkpoint)) {
+      resume_from_checkpoint(setup, state);
+    } else {
+      start_new_run(setup, state);
+    }
   }
+  share_start(setup, state);
   state.target->eval();
   state.runs.push_back({{"command", config.command}, {"commit", git_commit()}, {"from_elapsed_s", state.summary.elapsed_s},
                         {"from_env_steps", state.summary.env_steps}});
-  state.learner_rng = Rng(Rng::derive_seed(config.seed, kLearnerStream + state.summary.learn_steps));
+  // Each rank samples its own memory with a stream of its own (rank 0's is the one of a lone run).
+  const std::uint64_t rank_seed = rank == 0 ? config.seed : Rng::derive_seed(config.seed, kRankStream + rank);
+  state.learner_rng = Rng(Rng::derive_seed(rank_seed, kLearnerStream + state.summary.learn_steps));
   start_environments(setup, state);
-  while (budget_left(setup, state)) {
+  while (keep_going(setup, state)) {
     const double epsilon = epsilon_at(config, state.summary.env_steps);
     score_objects(setup, state);
     choose_objects(setup, state, epsilon);
     score_placements(state);
     place_objects(setup, state, epsilon);
     record_steps(setup, state);
+    agree_on_iteration(setup, state);
     learn(setup, state);
     log_and_checkpoint_when_due(setup, state);
   }

@@ -7,12 +7,15 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <exception>
 #include <map>
+#include <thread>
 
 #include "model_file.hpp"
 #include "opa_net.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
+#include "opapack/learning/distributed.hpp"
 #include "opapack/learning/observation.hpp"
 #include "opapack/packing/property_maps.hpp"
 #include "opapack/learning/policy.hpp"
@@ -799,6 +802,56 @@ TEST(Training, SameSeedSameModel) {
   train(first.catalog, first.config);
   train(second.catalog, second.config);
   auto ma = load_model(a / "model.pt"), mb = load_model(b / "model.pt");
+  const auto pa = ma.net->parameters(), pb = mb.net->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+}
+
+// Two ranks on loopback, data-parallel: one model, written by rank 0 only, the same for the same
+// seed and world; the job's counts are the sum of its ranks'.
+TEST(Training, TwoRanksTrainOneModelTheSameForTheSameSeed) {
+  const auto train_job = [](const std::filesystem::path& out0, const std::filesystem::path& out1) {
+    DistConfig dist;
+    dist.world = 2;
+    dist.master_port = test::free_tcp_port();
+    dist.peer_timeout_s = 60;
+    std::vector<TrainSummary> summaries(2);
+    std::vector<std::exception_ptr> errors(2);
+    std::vector<std::thread> ranks;
+    for (std::size_t r = 0; r < 2; ++r) {
+      ranks.emplace_back([&, r] {
+        try {
+          TinyProblem tiny(r == 0 ? out0 : out1);
+          tiny.config.max_env_steps = 400;
+          DistConfig mine = dist;
+          mine.rank = r;
+          const auto job = join_job(mine);
+          tiny.config.communicator = job.get();
+          summaries[r] = train(tiny.catalog, tiny.config);
+        } catch (...) {
+          errors[r] = std::current_exception();
+        }
+      });
+    }
+    for (auto& t : ranks) t.join();
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    return summaries;
+  };
+  test::TempDir a0, a1, b0, b1;
+  const auto first = train_job(a0.path(), a1.path());
+  train_job(b0.path(), b1.path());
+  EXPECT_EQ(first[0].env_steps, 400u);
+  EXPECT_EQ(first[1].env_steps, 400u);
+  EXPECT_GT(first[0].learn_steps, 0u);
+  EXPECT_EQ(first[0].learn_steps, first[1].learn_steps);
+  EXPECT_EQ(first[0].episodes, first[1].episodes);
+  EXPECT_TRUE(std::filesystem::is_empty(a1.path()));
+  const auto record = nlohmann::json::parse(test::read_file(a0 / "train.json"));
+  EXPECT_EQ(record["env_steps"], 400);
+  EXPECT_EQ(record["machine"]["ranks"], 2);
+  auto ma = load_model(a0 / "model.pt"), mb = load_model(b0 / "model.pt");
   const auto pa = ma.net->parameters(), pb = mb.net->parameters();
   ASSERT_EQ(pa.size(), pb.size());
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;

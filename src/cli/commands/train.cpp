@@ -20,6 +20,7 @@ struct TrainOptions {
   /// Reward weights that replace the method's own; NaN: the method's.
   double theta = std::numeric_limits<double>::quiet_NaN(), lambda = theta, beta = theta;
   std::string command;  ///< the whole command line, for train.json
+  DistConfig dist;
 };
 
 int run_train(const CommonOptions& common, TrainOptions options) {
@@ -37,7 +38,14 @@ int run_train(const CommonOptions& common, TrainOptions options) {
   config.cache_dir = run.cache_dir;
   config.command = options.command;
   const auto cat = load_catalog(common);
+  const auto job = join_if_distributed(options.dist);
+  config.communicator = job.get();
   const auto summary = learning::train(cat, config);
+  if (options.dist.rank != 0) {  // rank 0 writes the run and reports it
+    std::printf("rank %zu of %zu: done after %llu environment steps of the job; rank 0 wrote %s\n", options.dist.rank,
+                options.dist.world, static_cast<unsigned long long>(summary.env_steps), config.out.string().c_str());
+    return 0;
+  }
   std::printf("trained %s for %.1f min in total (this run %.1f min): %llu environment steps (%.1f/s), %llu learning steps "
               "(%.2f/s), %llu episodes; last 100 episodes: return %.3f, compactness %.3f, avoidance ok %.1f%%\n",
               config.method.c_str(), summary.elapsed_s / 60.0, summary.run_s / 60.0,
@@ -116,6 +124,7 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   trainer->add_option("--close-cm", config.metrics.close_distance_m, "d_close of the reward and avoidance features, in cm")
       ->transform(centimetres_to_metres, "", "")
       ->default_str("1");
+  add_dist_options(*trainer, options->dist);
   return {trainer, [&common, options] { return run_train(common, *options); }};
 }
 

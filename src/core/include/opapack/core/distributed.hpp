@@ -53,6 +53,8 @@ class Communicator {
   /// Element-wise sum of every rank's `values` (same length on every rank), in place on every
   /// rank. The summation order is fixed for a world size, so the result is reproducible.
   virtual void all_reduce_sum(float* values, std::size_t count) = 0;
+  /// The same for counts, exactly.
+  virtual void all_reduce_sum(std::int64_t* values, std::size_t count) = 0;
   /// Returns when every rank has called it.
   virtual void barrier() = 0;
   /// Cheap; callable from any thread between collectives. @throws Error(kUnavailable) naming

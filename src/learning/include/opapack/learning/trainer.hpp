@@ -16,6 +16,7 @@
 #include <string>
 
 #include "opapack/catalog/catalog.hpp"
+#include "opapack/core/distributed.hpp"
 #include "opapack/learning/config.hpp"
 #include "opapack/packing/container.hpp"
 #include "opapack/packing/metrics.hpp"
@@ -64,6 +65,14 @@ struct TrainConfig {
   std::filesystem::path cache_dir;  ///< orientation cache
   std::string command;              ///< recorded in train.json and the model
   bool progress = true;             ///< status lines on stderr
+  /// The distributed job this run is one rank of (join_job in distributed.hpp), or null for this
+  /// process alone. Data-parallel (docs/scale.md): every rank steps its own `envs`
+  /// environments into its own replay memory, and every learning step averages the ranks'
+  /// gradients (one all-reduce), so that every rank holds the same network. Rank 0 alone reads
+  /// and writes `out` and broadcasts its start (weights, optimiser, counters) to the others;
+  /// env_steps, episodes and max_env_steps count the whole job, and rank 0's clock decides
+  /// when the budget is spent. Not owned.
+  Communicator* communicator = nullptr;
   /// @throws Error(kUsage) naming the field and value when out of range.
   void validate() const;
 };
@@ -86,7 +95,8 @@ struct TrainSummary {
 /// @throws Error(kUsage) for a bad config or an init_from model whose network is not a subset of
 /// this method's, Error(kInput) for a checkpoint that does not match it on resume or an
 /// init_from file that is not a model, Error(kOutput) when the output directory cannot be
-/// written or `out` already holds a run and resume is off.
+/// written or `out` already holds a run and resume is off, Error(kUnavailable) naming the rank
+/// when a rank of the job is lost (the last checkpoint stays as it was).
 TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config);
 
 }  // namespace opapack::learning
