@@ -33,13 +33,4 @@ void parse_master(const std::string& host_port, DistConfig& config) {
   config.master_port = static_cast<std::uint16_t>(port);
 }
 
-std::vector<std::size_t> shard_indices(std::size_t count, std::size_t world, std::size_t rank) {
-  if (world == 0 || rank >= world) {
-    throw_usage("shard of rank " + std::to_string(rank) + " in a world of " + std::to_string(world));
-  }
-  std::vector<std::size_t> mine;
-  for (std::size_t i = rank; i < count; i += world) mine.push_back(i);
-  return mine;
-}
-
 }  // namespace opapack

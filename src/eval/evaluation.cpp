@@ -325,17 +325,14 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   report.config = config;
   for (std::size_t i = 0; i < config.sequences; ++i) report.sequence_seeds.push_back(sequence_seed(config.run.seed, i));
   const KnownRows known = known_rows(config, hooks);
-  // This rank's sequences: every one with an episode left to run, or this rank's shard of them.
+  // The sequences with an episode left to run. In a job, every rank's workers take the next of
+  // them from one shared counter, so that no rank idles while another has several left.
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < config.sequences; ++i) {
     if (std::any_of(known.begin(), known.end(), [&](const auto& rows) { return !rows[i]; })) todo.push_back(i);
   }
-  std::vector<std::size_t> mine = todo;
-  if (job) {
-    mine.clear();
-    for (const std::size_t k : shard_indices(todo.size(), job->world(), job->rank())) mine.push_back(todo[k]);
-  }
-  const std::size_t workers = std::max<std::size_t>(std::min(resolve_workers(config.workers), mine.size()), 1);
+  const std::unique_ptr<SharedCounter> next_sequence = job ? job->shared_counter() : nullptr;
+  const std::size_t workers = std::max<std::size_t>(std::min(resolve_workers(config.workers), todo.size()), 1);
   // One policy and simulator per worker and method: they keep scratch between episodes.
   std::vector<std::vector<std::unique_ptr<packing::Policy>>> policies(workers);
   std::vector<std::unique_ptr<packing::Simulator>> simulators(workers);
@@ -352,12 +349,11 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   }
   const bool physics = config.run.physics != "none";
   std::vector<std::vector<json>> poses(config.methods.size(), std::vector<json>(physics ? config.sequences : 0));
-  ProgressBar bar(mine.size() * config.methods.size(), job ? "eval sequences x methods (this rank)" : "eval sequences x methods",
+  ProgressBar bar(todo.size() * config.methods.size(), job ? "eval sequences x methods (this rank's part)" : "eval sequences x methods",
                   config.progress && ProgressBar::stderr_is_terminal());
   std::mutex finished_mutex;
   json ran = json::array();  // a shared evaluation's episodes of this rank, for the others
-  parallel_for(mine.size(), workers, [&](std::size_t k, std::size_t w) {
-    const std::size_t i = mine[k];
+  const auto run_sequence = [&](std::size_t i, std::size_t w) {
     std::optional<std::vector<std::size_t>> sequence;
     for (std::size_t m = 0; m < config.methods.size(); ++m) {
       if (known[m][i]) {
@@ -398,7 +394,14 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
       }
       bar.tick();
     }
-  });
+  };
+  if (job) {
+    parallel_for(workers, workers, [&](std::size_t, std::size_t w) {
+      for (std::uint64_t k; (k = next_sequence->fetch_add(1)) < todo.size();) run_sequence(todo[k], w);
+    });
+  } else {
+    parallel_for(todo.size(), workers, [&](std::size_t k, std::size_t w) { run_sequence(todo[k], w); });
+  }
   bar.finish();
   if (job) {
     // Every rank's episodes, on every rank; rank 0 records the other ranks' in sequence order.

@@ -129,12 +129,35 @@ class GlooCommunicator final : public Communicator {
 
   void barrier() override { complete(group_->barrier()); }
 
+  std::unique_ptr<SharedCounter> shared_counter() override {
+    return std::make_unique<StoreCounter>(*this, "opapack/counter/" + std::to_string(counters_++));
+  }
+
   void check() const override {
     const long dead = dead_rank_.load();
     if (dead >= 0) throw_unavailable(master(), lost_message(static_cast<std::size_t>(dead)));
   }
 
  private:
+  // A key of the store, added to under a lock: the workers of a rank share its connection.
+  class StoreCounter final : public SharedCounter {
+   public:
+    StoreCounter(GlooCommunicator& job, std::string key) : job_(job), key_(std::move(key)) {}
+    std::uint64_t fetch_add(std::uint64_t delta) override {
+      job_.check();
+      std::lock_guard lock(job_.store_mutex_);
+      try {
+        return static_cast<std::uint64_t>(job_.store_->add(key_, static_cast<std::int64_t>(delta))) - delta;
+      } catch (const std::exception& e) {
+        throw_unavailable(job_.master(), "rank " + std::to_string(job_.config_.rank) + " lost the job's store: " + first_line(e.what()));
+      }
+    }
+
+   private:
+    GlooCommunicator& job_;
+    std::string key_;
+  };
+
   static Clock::duration to_duration(double seconds) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   }
@@ -257,6 +280,8 @@ class GlooCommunicator final : public Communicator {
   Clock::duration timeout_;
   c10::intrusive_ptr<c10d::TCPStore> store_, watch_store_;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> group_;
+  std::mutex store_mutex_;  ///< store_ after the join: shared counters, then leave()
+  std::size_t counters_ = 0;
   std::atomic<long> dead_rank_{-1};
   std::mutex watch_mutex_;
   std::condition_variable watch_wake_;

@@ -1,38 +1,12 @@
 #include <gtest/gtest.h>
-#include <rapidcheck/gtest.h>
 
-#include <algorithm>
-#include <vector>
+#include <string>
 
 #include "opapack/core/distributed.hpp"
 #include "opapack/core/error.hpp"
 
 namespace opapack {
 namespace {
-
-RC_GTEST_PROP(Distributed, ShardsCoverEveryIndexExactlyOnceAndBalance, ()) {
-  const auto count = *rc::gen::inRange<std::size_t>(0, 400);
-  const auto world = *rc::gen::inRange<std::size_t>(1, 40);
-  std::vector<int> taken(count, 0);
-  std::size_t smallest = count, largest = 0;
-  for (std::size_t rank = 0; rank < world; ++rank) {
-    const auto mine = shard_indices(count, world, rank);
-    RC_ASSERT(std::is_sorted(mine.begin(), mine.end()));
-    smallest = std::min(smallest, mine.size());
-    largest = std::max(largest, mine.size());
-    for (const std::size_t i : mine) {
-      RC_ASSERT(i < count);
-      ++taken[i];
-    }
-  }
-  RC_ASSERT(std::all_of(taken.begin(), taken.end(), [](int n) { return n == 1; }));
-  RC_ASSERT(largest - smallest <= 1);
-}
-
-TEST(Distributed, ShardOfARankOutsideTheWorldIsAUsageError) {
-  EXPECT_THROW(shard_indices(10, 0, 0), Error);
-  EXPECT_THROW(shard_indices(10, 2, 2), Error);
-}
 
 TEST(Distributed, MasterIsHostColonPort) {
   DistConfig config;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <exception>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -66,6 +67,33 @@ TEST(Distributed, ThreeRanksGatherBroadcastAndSumOnLoopback) {
     EXPECT_EQ(gathered[r][2], std::string(10, 'c') + std::string("\0\xff", 2));
     EXPECT_EQ(broadcast[r], std::string(100000, 'b'));
     EXPECT_EQ(sums[r], (std::vector<float>{1.5f, 3.0f, -6.0f}));
+  }
+}
+
+// Work handed out from a shared counter by every worker of every rank: each item once, none lost,
+// for any world size and any number of workers.
+TEST(Distributed, ASharedCounterHandsOutEveryItemExactlyOnce) {
+  for (const std::size_t world : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
+    constexpr std::uint64_t kItems = 500;
+    std::mutex taken_mutex;
+    std::vector<int> taken(kItems, 0);
+    run_job(world, [&](std::size_t rank, Communicator& job) {
+      const auto counter = job.shared_counter();
+      const auto other = job.shared_counter();  // a second counter starts at 0 of its own
+      EXPECT_EQ(other->fetch_add(0), 0u);
+      std::vector<std::thread> workers;
+      for (std::size_t w = 0; w < rank + 1; ++w) {
+        workers.emplace_back([&] {
+          for (std::uint64_t k; (k = counter->fetch_add(1)) < kItems;) {
+            std::lock_guard lock(taken_mutex);
+            ++taken[k];
+          }
+        });
+      }
+      for (auto& t : workers) t.join();
+      job.barrier();
+    });
+    for (std::uint64_t k = 0; k < kItems; ++k) EXPECT_EQ(taken[k], 1) << "item " << k << ", world " << world;
   }
 }
 

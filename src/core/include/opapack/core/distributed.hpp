@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,10 +34,15 @@ struct DistConfig {
 /// @throws Error(kUsage) naming the text when it is not HOST:PORT.
 void parse_master(const std::string& host_port, DistConfig& config);
 
-/// The indices of [0, count) that `rank` of `world` takes: rank, rank + world, rank + 2 world...
-/// Round-robin, so that ranks get neighbouring (similar) items; every index goes to exactly one
-/// rank. @throws Error(kUsage) when world is 0 or rank >= world.
-std::vector<std::size_t> shard_indices(std::size_t count, std::size_t world, std::size_t rank);
+/// A count shared by every rank of a job (Communicator::shared_counter), for handing out work:
+/// each fetch_add() returns a value no other call of any rank got.
+class SharedCounter {
+ public:
+  virtual ~SharedCounter() = default;
+  /// Adds `delta` and returns the count before; thread-safe. @throws Error(kUnavailable) when
+  /// the job's master is gone.
+  virtual std::uint64_t fetch_add(std::uint64_t delta) = 0;
+};
 
 /// The messages of a job, between all of its ranks. Every rank calls the same collectives in the
 /// same order. A rank that dies or stops answering ends the job: the collectives and check()
@@ -57,6 +63,9 @@ class Communicator {
   virtual void all_reduce_sum(std::int64_t* values, std::size_t count) = 0;
   /// Returns when every rank has called it.
   virtual void barrier() = 0;
+  /// A new counter at 0, the same one on every rank: ranks create their counters in the same
+  /// order, as they call collectives.
+  virtual std::unique_ptr<SharedCounter> shared_counter() = 0;
   /// Cheap; callable from any thread between collectives. @throws Error(kUnavailable) naming
   /// the rank once one has been found dead.
   virtual void check() const = 0;

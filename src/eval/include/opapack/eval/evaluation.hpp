@@ -92,9 +92,9 @@ struct EvalConfig {
   /// search per such placement, outside the timed decisions.
   bool audit_avoidance = false;
   /// The job this evaluation is shared with (learning::join_job), or null for this process
-  /// alone. Every rank runs the same evaluation: each packs its shard of the sequences
-  /// (shard_indices over the sequences left to run) and every rank ends with the whole report,
-  /// the same as one process would give, timings aside. Not owned.
+  /// alone. Every rank runs the same evaluation: the workers of every rank take the sequences
+  /// left to run one at a time from a counter the job shares, and every rank ends with the whole
+  /// report, the same as one process would give, timings aside. Not owned.
   Communicator* communicator = nullptr;
 };
 
