@@ -2,7 +2,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
 
+#include "loopback_job.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/io.hpp"
 #include "opapack/eval/evaluation.hpp"
@@ -152,6 +158,53 @@ TEST(Evaluation, RejectsBadConfigurations) {
   c = small_config();
   c.run.physics = "mujoco";
   EXPECT_THROW(run_evaluation(builtin(), c), Error);
+}
+
+// An evaluation that two ranks of a job on loopback share.
+EvalConfig shared_config() {
+  EvalConfig c = small_config();
+  c.methods = {"firstfit", "hm"};
+  c.sequences = 7;  // not a multiple of the world
+  return c;
+}
+
+TEST(DistributedEvaluation, TwoRanksGiveTheReportOfOneProcessAndRankZerosHooksSeeEveryEpisode) {
+  const catalog::Catalog& catalog = builtin();
+  const EvalConfig config = shared_config();
+  const EvalReport alone = run_evaluation(catalog, config);
+
+  // Rank 0 already knows (hm, sequence 2) from an earlier run: no rank runs it again.
+  const packing::SequenceMetrics known = alone.methods[1].per_sequence[2];
+  std::set<std::pair<std::size_t, std::size_t>> finished;
+  std::mutex finished_mutex;
+  EvalHooks hooks;
+  hooks.known = [&](std::size_t m, std::size_t i) -> std::optional<packing::SequenceMetrics> {
+    if (m == 1 && i == 2) return known;
+    return std::nullopt;
+  };
+  hooks.finished = [&](std::size_t m, std::size_t i, const packing::SequenceMetrics&) {
+    std::lock_guard lock(finished_mutex);
+    EXPECT_TRUE(finished.emplace(m, i).second) << "finished twice: " << m << ", " << i;
+  };
+
+  std::vector<EvalReport> reports(2);
+  test::run_loopback_job(2, 60, [&](std::size_t rank, Communicator& job) {
+    EvalConfig shared = config;
+    shared.communicator = &job;
+    // Only rank 0's hooks may be called: rank 1's would fail the test.
+    EvalHooks rank_one;
+    rank_one.known = [](std::size_t, std::size_t) -> std::optional<packing::SequenceMetrics> {
+      ADD_FAILURE() << "rank 1's known hook was called";
+      return std::nullopt;
+    };
+    rank_one.finished = [](std::size_t, std::size_t, const packing::SequenceMetrics&) { ADD_FAILURE() << "rank 1's finished hook was called"; };
+    reports[rank] = run_evaluation(catalog, shared, rank == 0 ? hooks : rank_one);
+  });
+  const json expected = stable_part(report_json(alone));
+  EXPECT_EQ(stable_part(report_json(reports[0])), expected);
+  EXPECT_EQ(stable_part(report_json(reports[1])), expected);
+  EXPECT_EQ(finished.size(), config.methods.size() * config.sequences - 1);
+  EXPECT_EQ(finished.count({1, 2}), 0U);
 }
 
 }  // namespace

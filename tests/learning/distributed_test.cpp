@@ -1,52 +1,23 @@
 #include <gtest/gtest.h>
 
-#include <exception>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "loopback_job.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/learning/distributed.hpp"
-#include "test_support.hpp"
 
 namespace opapack::learning {
 namespace {
-
-// Runs `body(rank, communicator)` for every rank of a job on loopback, one thread per rank, and
-// rethrows the first failure.
-template <typename Body>
-void run_job(std::size_t world, Body body) {
-  DistConfig config;
-  config.world = world;
-  config.master_port = test::free_tcp_port();
-  config.peer_timeout_s = 20;
-  std::vector<std::exception_ptr> errors(world);
-  std::vector<std::thread> ranks;
-  for (std::size_t r = 0; r < world; ++r) {
-    ranks.emplace_back([&, r] {
-      try {
-        DistConfig mine = config;
-        mine.rank = r;
-        const auto job = join_job(mine);
-        body(r, *job);
-      } catch (...) {
-        errors[r] = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : ranks) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-}
 
 TEST(Distributed, ThreeRanksGatherBroadcastAndSumOnLoopback) {
   constexpr std::size_t kWorld = 3;
   std::vector<std::vector<std::string>> gathered(kWorld);
   std::vector<std::string> broadcast(kWorld);
   std::vector<std::vector<float>> sums(kWorld);
-  run_job(kWorld, [&](std::size_t rank, Communicator& job) {
+  test::run_loopback_job(kWorld, 20, [&](std::size_t rank, Communicator& job) {
     EXPECT_EQ(job.rank(), rank);
     EXPECT_EQ(job.world(), kWorld);
     // Different sizes per rank, one of them empty, and bytes that are not text.
@@ -77,7 +48,7 @@ TEST(Distributed, ASharedCounterHandsOutEveryItemExactlyOnce) {
     constexpr std::uint64_t kItems = 500;
     std::mutex taken_mutex;
     std::vector<int> taken(kItems, 0);
-    run_job(world, [&](std::size_t rank, Communicator& job) {
+    test::run_loopback_job(world, 20, [&](std::size_t rank, Communicator& job) {
       const auto counter = job.shared_counter();
       const auto other = job.shared_counter();  // a second counter starts at 0 of its own
       EXPECT_EQ(other->fetch_add(0), 0u);

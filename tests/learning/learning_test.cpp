@@ -7,15 +7,12 @@
 #include <torch/torch.h>
 
 #include <cmath>
-#include <exception>
 #include <map>
-#include <thread>
 
 #include "model_file.hpp"
 #include "opa_net.hpp"
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
-#include "opapack/learning/distributed.hpp"
 #include "opapack/learning/observation.hpp"
 #include "opapack/packing/property_maps.hpp"
 #include "opapack/learning/policy.hpp"
@@ -26,6 +23,7 @@
 #include "opapack/packing/runner.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
 #include "opapack/catalog/shapes.hpp"
+#include "loopback_job.hpp"
 #include "test_support.hpp"
 
 namespace opapack::learning {
@@ -811,32 +809,13 @@ TEST(Training, SameSeedSameModel) {
 // seed and world; the job's counts are the sum of its ranks'.
 TEST(Training, TwoRanksTrainOneModelTheSameForTheSameSeed) {
   const auto train_job = [](const std::filesystem::path& out0, const std::filesystem::path& out1) {
-    DistConfig dist;
-    dist.world = 2;
-    dist.master_port = test::free_tcp_port();
-    dist.peer_timeout_s = 60;
     std::vector<TrainSummary> summaries(2);
-    std::vector<std::exception_ptr> errors(2);
-    std::vector<std::thread> ranks;
-    for (std::size_t r = 0; r < 2; ++r) {
-      ranks.emplace_back([&, r] {
-        try {
-          TinyProblem tiny(r == 0 ? out0 : out1);
-          tiny.config.max_env_steps = 400;
-          DistConfig mine = dist;
-          mine.rank = r;
-          const auto job = join_job(mine);
-          tiny.config.communicator = job.get();
-          summaries[r] = train(tiny.catalog, tiny.config);
-        } catch (...) {
-          errors[r] = std::current_exception();
-        }
-      });
-    }
-    for (auto& t : ranks) t.join();
-    for (const auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
+    test::run_loopback_job(2, 60, [&](std::size_t rank, Communicator& job) {
+      TinyProblem tiny(rank == 0 ? out0 : out1);
+      tiny.config.max_env_steps = 400;
+      tiny.config.communicator = &job;
+      summaries[rank] = train(tiny.catalog, tiny.config);
+    });
     return summaries;
   };
   test::TempDir a0, a1, b0, b1;
