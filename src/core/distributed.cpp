@@ -1,7 +1,5 @@
 #include "opapack/core/distributed.hpp"
 
-#include <cmath>
-
 #include "opapack/core/error.hpp"
 
 namespace opapack {

@@ -286,9 +286,8 @@ namespace {
 // that every rank splits the same remaining work.
 using KnownRows = std::vector<std::vector<std::optional<packing::SequenceMetrics>>>;
 
-KnownRows known_rows(const EvalConfig& config, const EvalHooks& hooks) {
+KnownRows known_rows(const EvalConfig& config, const EvalHooks& hooks, Communicator* job) {
   KnownRows known(config.methods.size(), std::vector<std::optional<packing::SequenceMetrics>>(config.sequences));
-  Communicator* job = config.communicator;
   std::string message;
   if (!job || job->rank() == 0) {
     json rows = json::array();
@@ -324,7 +323,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   EvalReport report;
   report.config = config;
   for (std::size_t i = 0; i < config.sequences; ++i) report.sequence_seeds.push_back(sequence_seed(config.run.seed, i));
-  const KnownRows known = known_rows(config, hooks);
+  const KnownRows known = known_rows(config, hooks, job);
   // The sequences with an episode left to run. In a job, every rank's workers take the next of
   // them from one shared counter, so that no rank idles while another has several left.
   std::vector<std::size_t> todo;
@@ -405,6 +404,7 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
   bar.finish();
   if (job) {
     // Every rank's episodes, on every rank; rank 0 records the other ranks' in sequence order.
+    const bool records = job->rank() == 0 && hooks.finished;
     std::vector<std::pair<std::size_t, std::size_t>> gathered;
     const auto cbor = json::to_cbor(ran);
     const auto messages = job->all_gather(std::string(cbor.begin(), cbor.end()));
@@ -414,13 +414,11 @@ EvalReport run_evaluation(const catalog::Catalog& catalog, const EvalConfig& con
         const auto m = episode["method"].get<std::size_t>(), i = episode["sequence"].get<std::size_t>();
         rows[m][i] = metrics_from_json(episode["metrics"], source);
         if (physics) poses[m][i] = episode["poses"];
-        if (r != 0) gathered.emplace_back(i, m);
+        if (records && r != 0) gathered.emplace_back(i, m);
       }
     }
     std::sort(gathered.begin(), gathered.end());
-    for (const auto& [i, m] : gathered) {
-      if (job->rank() == 0 && hooks.finished) hooks.finished(m, i, rows[m][i]);
-    }
+    for (const auto& [i, m] : gathered) hooks.finished(m, i, rows[m][i]);
   }
   for (std::size_t m = 0; m < config.methods.size(); ++m) {
     report.methods.push_back(summarise_method(policies[0][m]->name(), std::move(rows[m])));

@@ -42,7 +42,6 @@ std::shared_ptr<::gloo::transport::Device> gloo_device(const std::string& master
 class GlooCommunicator final : public Communicator {
  public:
   explicit GlooCommunicator(const DistConfig& config) : config_(config), timeout_(to_duration(config.peer_timeout_s)) {
-    const std::string master = config.master_host + ":" + std::to_string(config.master_port);
     try {
       c10d::TCPStoreOptions options;
       options.port = config.master_port;
@@ -62,7 +61,7 @@ class GlooCommunicator final : public Communicator {
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
-      throw_unavailable(master, "rank " + std::to_string(config.rank) + " of " + std::to_string(config.world) +
+      throw_unavailable(master(), "rank " + std::to_string(config.rank) + " of " + std::to_string(config.world) +
                                     " could not join the job within " + std::to_string(static_cast<int>(config.peer_timeout_s)) +
                                     " s: " + first_line(e.what()));
     }

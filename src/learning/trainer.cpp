@@ -379,9 +379,12 @@ void start_environments(const TrainerSetup& m, TrainerState& s) {
   s.elapsed_at_start = s.summary.elapsed_s;
 }
 
-bool budget_left(const TrainerSetup& m, const TrainerState& s) {
-  return s.elapsed_total() < m.budget_s && (m.config.max_env_steps == 0 || s.summary.env_steps < m.config.max_env_steps);
+// Whether a run that has trained for `elapsed_s` in total may go on.
+bool within_budget(const TrainerSetup& m, const TrainerState& s, double elapsed_s) {
+  return elapsed_s < m.budget_s && (m.config.max_env_steps == 0 || s.summary.env_steps < m.config.max_env_steps);
 }
+
+bool budget_left(const TrainerSetup& m, const TrainerState& s) { return within_budget(m, s, s.elapsed_total()); }
 
 // Stage 1: the objects' Q-values, one batched forward over every environment.
 void score_objects(const TrainerSetup& m, TrainerState& s) {
@@ -510,9 +513,6 @@ void record_steps(const TrainerSetup& m, TrainerState& s) {
   }
 }
 
-// One double-DQN step on a prioritised batch: the online net picks the next object, the target
-// net values it; both the chosen object's and the chosen placement's Q-values regress to the
-// n-step target.
 // Replaces every parameter's gradient by the mean over the job's ranks: one all-reduce of all of
 // them. A parameter without a gradient counts as zero, so that every rank sends the same length.
 void average_gradients(Communicator& job, OpaNet& net) {
@@ -532,6 +532,9 @@ void average_gradients(Communicator& job, OpaNet& net) {
   }
 }
 
+// One double-DQN step on a prioritised batch: the online net picks the next object, the target
+// net values it; both the chosen object's and the chosen placement's Q-values regress to the
+// n-step target.
 void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   std::vector<std::size_t> slots;
   std::vector<double> weights;
@@ -783,9 +786,8 @@ void share_start(const TrainerSetup& m, TrainerState& s) {
                                   {"episodes", s.summary.episodes},
                                   {"next_episode", s.next_episode},
                                   {"elapsed_s", s.summary.elapsed_s},
-                                  // The run's clock starts after this: its budget is what is left of earlier runs'.
-                                  {"go_on", s.summary.elapsed_s < m.budget_s &&
-                                                (m.config.max_env_steps == 0 || s.summary.env_steps < m.config.max_env_steps)}};
+                                  // This run's clock starts later: what counts now is the earlier runs' time.
+                                  {"go_on", within_budget(m, s, s.summary.elapsed_s)}};
     const auto cbor = nlohmann::json::to_cbor(start);
     message.assign(cbor.begin(), cbor.end());
   }
