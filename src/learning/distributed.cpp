@@ -202,12 +202,15 @@ class GlooCommunicator final : public Communicator {
     }
   }
 
-  // Waits for a collective while watching for a dead peer. When Gloo fails first (a peer's
-  // socket closed), the watchdog gets the peer timeout to say which rank it was.
+  // Waits for a collective while watching for a dead peer. The pause between looks doubles from
+  // 50 us to 2 ms: a gradient all-reduce ends within a few milliseconds (a fixed 2 ms pause
+  // made it take 8.7 ms instead of about 2, bench_learning), and a long wait for a slow rank
+  // costs next to nothing. When Gloo fails first (a peer's socket closed), the watchdog gets
+  // the peer timeout to say which rank it was.
   void complete(const c10::intrusive_ptr<c10d::Work>& work) {
-    while (!work->isCompleted()) {
+    for (auto pause = std::chrono::microseconds(50); !work->isCompleted(); pause = std::min<std::chrono::microseconds>(2 * pause, 2ms)) {
       check();
-      std::this_thread::sleep_for(2ms);
+      std::this_thread::sleep_for(pause);
     }
     try {
       work->wait();
