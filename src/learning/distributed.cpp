@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <atomic>
@@ -39,16 +40,50 @@ std::shared_ptr<::gloo::transport::Device> gloo_device(const std::string& master
   return c10d::ProcessGroupGloo::createDefaultDevice();
 }
 
+// c10d logs every failed bind or connect through glog before it throws, and the exception says
+// the same: while a job is joined or left, glog keeps only FATAL, so that a failure is the one
+// line this rank makes of the exception. Counted, because the ranks of a test share a process.
+class QuietC10dLogs {
+ public:
+  QuietC10dLogs() {
+    const std::lock_guard lock(mutex_);
+    if (depth_++ == 0) {
+      saved_level_ = FLAGS_minloglevel;
+      FLAGS_minloglevel = google::GLOG_FATAL;
+    }
+  }
+  ~QuietC10dLogs() {
+    const std::lock_guard lock(mutex_);
+    if (--depth_ == 0) FLAGS_minloglevel = saved_level_;
+  }
+  QuietC10dLogs(const QuietC10dLogs&) = delete;
+  QuietC10dLogs& operator=(const QuietC10dLogs&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int depth_ = 0;
+  static inline int saved_level_ = 0;
+};
+
 class GlooCommunicator final : public Communicator {
  public:
   explicit GlooCommunicator(const DistConfig& config) : config_(config), timeout_(to_duration(config.peer_timeout_s)) {
+    const QuietC10dLogs quiet;
     try {
       c10d::TCPStoreOptions options;
       options.port = config.master_port;
       options.isServer = config.rank == 0;
       options.waitWorkers = false;  // wait_for_every_rank() does it, naming the ranks that are missing
       options.timeout = std::chrono::duration_cast<std::chrono::milliseconds>(timeout_);
-      store_ = c10::make_intrusive<c10d::TCPStore>(config.master_host, options);
+      try {
+        store_ = c10::make_intrusive<c10d::TCPStore>(config.master_host, options);
+      } catch (const std::exception& e) {
+        if (config.rank != 0) throw;
+        // Only rank 0 listens: its failure is the port, not the other ranks.
+        throw_unavailable(master(), "rank 0 of " + std::to_string(config.world) + " could not listen on port " +
+                                        std::to_string(config.master_port) + " (" + bind_failure(e.what()) +
+                                        "); give --dist-master a free port");
+      }
       c10d::TCPStoreOptions watch = options;
       watch.isServer = false;
       watch_store_ = c10::make_intrusive<c10d::TCPStore>(config.master_host, watch);
@@ -69,6 +104,7 @@ class GlooCommunicator final : public Communicator {
   }
 
   ~GlooCommunicator() override {
+    const QuietC10dLogs quiet;
     if (!failed()) {
       try {
         leave();
@@ -162,6 +198,15 @@ class GlooCommunicator final : public Communicator {
   }
 
   static std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+  // c10d's bind failure names the system's reason inside "(errno: 98 - Address already in use)".
+  static std::string bind_failure(const std::string& text) {
+    const std::size_t errno_at = text.find("(errno: ");
+    const std::size_t reason = errno_at == std::string::npos ? std::string::npos : text.find(" - ", errno_at);
+    const std::size_t end = reason == std::string::npos ? std::string::npos : text.find(')', reason);
+    if (end == std::string::npos) return first_line(text);
+    return text.substr(reason + 3, end - reason - 3);
+  }
 
   std::string master() const { return config_.master_host + ":" + std::to_string(config_.master_port); }
 

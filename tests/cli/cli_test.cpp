@@ -498,5 +498,15 @@ TEST_F(Cli, DistributedEvalStopsWithOneLineNamingAKilledRank) {
   EXPECT_FALSE(std::filesystem::exists(home / "report.json"));
 }
 
+// The master's port is held by another program: rank 0 stops at once with one line naming the
+// port and the reason, without c10d's own log lines.
+TEST_F(Cli, DistributedEvalOnATakenPortIsOneLineNamingThePort) {
+  const test::ListeningTcpPort taken;
+  ASSERT_NE(taken.port(), 0);
+  const std::string port = std::to_string(taken.port());
+  const auto r = run("eval --sequences 2 --dist-world 2 --dist-rank 0 --dist-timeout 5 --dist-master 127.0.0.1:" + port);
+  expect_one_line_error(r, 5, "could not listen on port " + port + " (Address already in use)");
+}
+
 }  // namespace
 }  // namespace opapack

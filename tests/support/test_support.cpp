@@ -72,21 +72,38 @@ CommandResult run_opapack(const std::string& args, const std::filesystem::path& 
   return r;
 }
 
-std::uint16_t free_tcp_port() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return 0;
+namespace {
+// Binds a socket to a port of the OS's choice on 127.0.0.1; the port, or 0.
+std::uint16_t bind_loopback(int fd) {
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   address.sin_port = 0;
   socklen_t length = sizeof address;
-  std::uint16_t port = 0;
-  if (bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
-      getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0) {
-    port = ntohs(address.sin_port);
+  if (bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
+      getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+    return 0;
   }
+  return ntohs(address.sin_port);
+}
+}  // namespace
+
+std::uint16_t free_tcp_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return 0;
+  const std::uint16_t port = bind_loopback(fd);
   close(fd);
   return port;
+}
+
+ListeningTcpPort::ListeningTcpPort() : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+  if (fd_ < 0) return;
+  const std::uint16_t port = bind_loopback(fd_);
+  if (port != 0 && listen(fd_, 1) == 0) port_ = port;
+}
+
+ListeningTcpPort::~ListeningTcpPort() {
+  if (fd_ >= 0) close(fd_);
 }
 
 std::filesystem::path ycb_dir() {

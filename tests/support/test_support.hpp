@@ -45,6 +45,21 @@ CommandResult run_opapack(const std::string& args, const std::filesystem::path& 
 /// distributed job; tests that run at once get different ones.
 std::uint16_t free_tcp_port();
 
+/// A TCP port on 127.0.0.1 that this object listens on until it is destroyed: a port that
+/// another program holds. port() is 0 when the OS gave none.
+class ListeningTcpPort {
+ public:
+  ListeningTcpPort();
+  ~ListeningTcpPort();
+  ListeningTcpPort(const ListeningTcpPort&) = delete;
+  ListeningTcpPort& operator=(const ListeningTcpPort&) = delete;
+  std::uint16_t port() const { return port_; }
+
+ private:
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+};
+
 /// The YCB folder, or empty when it is absent (tests then skip).
 std::filesystem::path ycb_dir();
 
