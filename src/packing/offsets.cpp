@@ -45,8 +45,13 @@ using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 // helpers are inlined so that they take each clone's instruction set.
 [[gnu::always_inline]] inline void load(const float* p, Lanes& v) { std::memcpy(&v, p, sizeof v); }
 
-// Stores lanes [from, kLanes) of `v` at out[0, kLanes).
+[[gnu::always_inline]] inline void store(const Lanes& v, float* out) { std::memcpy(out, &v, sizeof v); }
+
+// Stores lanes [from, kLanes) of `v` at out[0, kLanes). A whole block is one store: through a
+// local array it went via the stack, and the reload stalled on the store (perf: half of
+// update_offsets' cycles).
 [[gnu::always_inline]] inline void store(const Lanes& v, int from, float* out) {
+  if (from == 0) return store(v, out);
   float lanes[kLanes];
   std::memcpy(lanes, &v, sizeof lanes);
   std::copy(lanes + from, lanes + kLanes, out + from);
@@ -127,13 +132,13 @@ OPAPACK_WIDE_LOOPS void update_offsets(const std::vector<float>& hc, const std::
         load(src + y, h);
         const Lanes raised = h - b;
         height = height < raised ? raised : height;
-        store(height, 0, zrow + y);
+        store(height, zrow + y);
         if (!srow) continue;
         Lanes sum, added;
         load(srow + y, sum);
         load(up + y, added);
         sum += added;
-        store(sum, 0, srow + y);
+        store(sum, srow + y);
       }
     }
   }
@@ -190,27 +195,69 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
       entries_[found].serial = buffer[slot].serial;
     }
     slot_entry_[slot] = found;
-    if (fresh || !changed.empty()) refresh(model.object(buffer[slot].object), entries_[found], fresh, hc, changed, monotone);
+    if (fresh || !changed.empty()) {
+      refresh(model.object(buffer[slot].object), model.config().height_m, entries_[found], fresh, hc, changed, monotone);
+    }
   }
   std::copy(hc.begin(), hc.end(), seen_hc_.begin());
 }
 
-void BufferOffsetMaps::refresh(const ObjectModel& object, Entry& entry, bool fresh, const std::vector<float>& hc,
+namespace {
+
+// Whether every offset of row x (or column y) within `rect` is above `limit`.
+bool row_above(const float* z, int ny, int x, const CellRect& rect, float limit) {
+  const float* row = z + static_cast<std::ptrdiff_t>(x) * ny;
+  return std::all_of(row + rect.y0, row + rect.y1, [limit](float v) { return v > limit; });
+}
+bool column_above(const float* z, int ny, int y, const CellRect& rect, float limit) {
+  for (int x = rect.x0; x < rect.x1; ++x) {
+    if (z[static_cast<std::ptrdiff_t>(x) * ny + y] <= limit) return false;
+  }
+  return true;
+}
+
+// Shrinks `live` past its border rows and columns whose offsets are all above `limit`.
+void shrink_live(const float* z, int ny, float limit, CellRect& live) {
+  bool shrunk = true;
+  while (shrunk && !live.empty()) {
+    shrunk = false;
+    if (row_above(z, ny, live.x0, live, limit)) { ++live.x0; shrunk = true; }
+    if (!live.empty() && row_above(z, ny, live.x1 - 1, live, limit)) { --live.x1; shrunk = true; }
+    if (!live.empty() && column_above(z, ny, live.y0, live, limit)) { ++live.y0; shrunk = true; }
+    if (!live.empty() && column_above(z, ny, live.y1 - 1, live, limit)) { --live.y1; shrunk = true; }
+  }
+}
+
+}  // namespace
+
+void BufferOffsetMaps::refresh(const ObjectModel& object, double lid_m, Entry& entry, bool fresh, const std::vector<float>& hc,
                                const CellRect& changed, bool monotone) {
   for (std::size_t o = 0; o < object.orientations.size(); ++o) {
-    const CellRect all = offset_range(nx_, ny_, object.orientations[o].maps);
-    if (all.empty()) continue;
+    const auto& maps = object.orientations[o].maps;
+    const CellRect all = offset_range(nx_, ny_, maps);
+    CellRect& live = entry.live[o];
+    if (all.empty()) {
+      live = all;
+      continue;
+    }
     float* z = entry.z.data() + o * cells_;
     float* covered = with_covered_sum_ ? entry.covered_sum.data() + o * cells_ : nullptr;
     if (fresh) {
       evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
+      live = all;
     } else if (monotone) {
-      update_offsets(hc, rise_, ny_, object.footprints[o], all, changed, z, covered);
+      update_offsets(hc, rise_, ny_, object.footprints[o], live, changed, z, covered);
     } else {
-      // A settled scene can also lower cells: recompute the offsets that see the change.
-      const CellRect affected = affected_offsets(nx_, ny_, object.orientations[o].maps, changed);
+      // A settled scene can also lower cells: recompute the offsets that see the change, left
+      // out ones included, which may fit again.
+      const CellRect affected = affected_offsets(nx_, ny_, maps, changed);
       if (!affected.empty()) evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
+      live = all;
     }
+    // While cells only rise, an offset above the lid stays there: the rows and columns at the
+    // border that hold only such offsets are left out of later rises. Outside `live`, z may be
+    // lower than the truth but is above the lid; a drop evaluates them again.
+    shrink_live(z, ny_, z_limit(lid_m, maps), live);
   }
 }
 

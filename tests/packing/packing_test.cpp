@@ -370,6 +370,61 @@ TEST(Candidates, AfterAPlacementTheNookIsACandidate) {
   EXPECT_TRUE(has(0, 0, 0.02f));  // on top of it
 }
 
+// Across an episode, the kept offset maps of every buffered orientation equal a fresh evaluation
+// wherever the orientation fits under the lid, and stay above the lid where it does not; also
+// after cells drop, as a settled scene's do.
+RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (std::uint64_t seed)) {
+  const PackingModel& model = builtin_model();
+  const int ny = model.config().ny();
+  Rng rng(seed);
+  PackingState state(model, make_sequence(model.indices(), 40, rng));
+  auto policy = make_heuristic("hm");
+  policy->reset(model, state);
+  BufferOffsetMaps offsets(true);
+  offsets.reset(model, state);
+  const int steps = 1 + static_cast<int>(rng.uniform_index(25));
+  const bool drops = rng.uniform_index(2) == 0;
+  std::vector<float> z(state.heightmap().size()), sum(z.size());
+  for (int s = 0; s < steps && !state.buffer().empty(); ++s) {
+    offsets.update(model, state);
+    for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
+      const ObjectModel& om = model.object(state.buffer()[slot].object);
+      for (std::size_t o = 0; o < om.orientations.size(); ++o) {
+        const auto& maps = om.orientations[o].maps;
+        const CellRect range = offset_range(model.config().nx(), ny, maps);
+        const float limit = z_limit(model.config().height_m, maps);
+        evaluate_offsets(state.heightmap(), ny, om.footprints[o], range, z.data(), sum.data());
+        const float* kept = offsets.z(slot, o);
+        const float* kept_sum = offsets.covered_sum(slot, o);
+        for (int x = range.x0; x < range.x1; ++x) {
+          for (int y = range.y0; y < range.y1; ++y) {
+            const std::size_t k = static_cast<std::size_t>(x * ny + y);
+            if (z[k] > limit) {
+              RC_ASSERT(kept[k] > limit);
+              continue;
+            }
+            RC_ASSERT(kept[k] == z[k]);
+            RC_ASSERT(std::abs(kept_sum[k] - sum[k]) < 1e-4f + 1e-5f * sum[k]);  // float sums in another order
+          }
+        }
+      }
+    }
+    const Decision d = policy->decide(model, state);
+    if (d.status != DecisionStatus::kPlace) break;
+    state.apply(model, d.placement);
+    state.consume(d.buffer_slot);
+    if (drops && rng.uniform_index(3) == 0) {  // the scene settles: a random rectangle of cells drops
+      std::vector<float> settled = state.heightmap();
+      const int x0 = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(model.config().nx())));
+      const int y0 = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(ny)));
+      for (int x = x0; x < std::min(model.config().nx(), x0 + 8); ++x) {
+        for (int y = y0; y < std::min(ny, y0 + 8); ++y) settled[static_cast<std::size_t>(x * ny + y)] *= 0.3f;
+      }
+      state.set_heightmap(std::move(settled));
+    }
+  }
+}
+
 // On random states: every candidate is a valid placement at its exact height, on the boundary
 // of its level set, sorted by height, at most 500.
 // The cache traces only the level sets that changed; its placements must be a fresh trace's,

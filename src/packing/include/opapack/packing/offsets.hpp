@@ -7,6 +7,7 @@
 /// The loops run over the footprint's covered cells outside and the offsets' y inside, so the
 /// inner loop is an element-wise max/add over contiguous floats that the compiler vectorises.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -60,9 +61,14 @@ class BufferOffsetMaps {
   /// @throws Error(kInternal) when the buffer grew past its size at reset().
   void update(const PackingModel& model, const PackingState& state);
   /// Raw placement heights of buffer slot `slot`'s orientation `o`, metres, index x * ny + y;
-  /// valid after update() for offsets within offset_range().
+  /// valid after update() for offsets within offset_range() whose height is at most
+  /// z_limit(lid, maps). A height above that limit may be lower than the true one but is still
+  /// above the limit: while the heightmap only rises, offsets that cannot fit under the lid are
+  /// no longer updated once a whole border row or column of them is. Read z > limit as "does
+  /// not fit" and nothing more.
   const float* z(std::size_t slot, std::size_t o) const;
-  /// Covered-height sums, same layout; nullptr when built without them.
+  /// Covered-height sums, same layout, valid where z() is at most the limit; nullptr when built
+  /// without them.
   const float* covered_sum(std::size_t slot, std::size_t o) const;
 
  private:
@@ -70,9 +76,11 @@ class BufferOffsetMaps {
     bool in_use = false;
     std::uint64_t serial = 0;
     std::vector<float> z, covered_sum;
+    /// Per orientation, the offsets that rises still update: outside it, z is above the lid.
+    std::array<CellRect, kMaxOrientations> live{};
   };
-  void refresh(const ObjectModel& object, Entry& entry, bool fresh, const std::vector<float>& hc, const CellRect& changed,
-               bool monotone);
+  void refresh(const ObjectModel& object, double lid_m, Entry& entry, bool fresh, const std::vector<float>& hc,
+               const CellRect& changed, bool monotone);
 
   bool with_covered_sum_;
   int nx_ = 0, ny_ = 0;
