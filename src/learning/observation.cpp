@@ -217,11 +217,12 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
       const packing::FootprintCells& footprint = object.footprints[o];
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
-      const packing::CellRect all = packing::offset_range(nx, ny, maps);
-      const float* window = options_.clearance_summary && !all.empty() ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
+      const packing::CellRect& fitting = offsets_.fitting_range(slot, o);
+      const float* window =
+          options_.clearance_summary && !fitting.empty() ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
       bool fits = false;
-      for (int x = all.x0; x < all.x1; ++x) {
-        for (int y = all.y0; y < all.y1; ++y) {
+      for (int x = fitting.x0; x < fitting.x1; ++x) {
+        for (int y = fitting.y0; y < fitting.y1; ++y) {
           const std::size_t k = cell_index(x, y, ny);
           if (z[k] > limit) continue;
           fits = true;

@@ -49,6 +49,12 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
 
 namespace {
 
+// cell[k] = 1 where row[k] is `level`, else 0. Apart, because the grid's bytes may alias
+// anything: the restrict pointers and the count let the compiler vectorise it.
+void mark_level(const int* __restrict row, std::int8_t* __restrict cell, int count, int level) {
+  for (int k = 0; k < count; ++k) cell[k] = row[k] == level ? 1 : 0;
+}
+
 // Appends the candidates of `object` to `out` (unsorted) from each orientation's raw heights,
 // tracing only the level sets whose cells changed since `kept` was filled (all of them when it
 // is empty), and leaves in `kept` what this call traced.
@@ -120,9 +126,8 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         const int rows = b.x1 - b.x0 + 2, cols = b.y1 - b.y0 + 2;
         std::fill(grid.begin(), grid.begin() + static_cast<std::ptrdiff_t>(rows) * cols, std::int8_t{0});
         for (int x = b.x0; x < b.x1; ++x) {
-          const int* row = before.level.data() + index(x, 0);
-          std::int8_t* cell = grid.data() + static_cast<std::ptrdiff_t>(x - b.x0 + 1) * cols + 1 - b.y0;
-          for (int y = b.y0; y < b.y1; ++y) cell[y] = row[y] == static_cast<int>(lv) ? 1 : 0;
+          mark_level(before.level.data() + index(x, b.y0), grid.data() + static_cast<std::ptrdiff_t>(x - b.x0 + 1) * cols + 1,
+                     b.y1 - b.y0, static_cast<int>(lv));
         }
         trace_outer_borders(grid.data(), rows, cols, borders);
         for (std::size_t c = 0; c < borders.size(); ++c) {

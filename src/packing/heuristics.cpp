@@ -24,7 +24,6 @@ class HeuristicPolicy final : public Policy {
   std::string name() const override { return name_; }
 
   void reset(const PackingModel& model, const PackingState& state) override {
-    nx_ = model.config().nx();
     ny_ = model.config().ny();
     lid_m_ = model.config().height_m;
     offsets_.reset(model, state);
@@ -47,9 +46,9 @@ class HeuristicPolicy final : public Policy {
         const FootprintCells& footprint = object.footprints[o];
         const float* z = offsets_.z(slot, o);
         const float* covered = offsets_.covered_sum(slot, o);
-        const CellRect all = offset_range(nx_, ny_, maps);
-        for (int x = all.x0; x < all.x1; ++x) {
-          for (int y = all.y0; y < all.y1; ++y) {
+        const CellRect& fitting = offsets_.fitting_range(slot, o);
+        for (int x = fitting.x0; x < fitting.x1; ++x) {
+          for (int y = fitting.y0; y < fitting.y1; ++y) {
             const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(x) * ny_ + y;
             if (z[k] > limit) continue;
             const float increase = covered ? heightmap_increase(footprint, z[k], covered[k]) : 0.0f;
@@ -101,7 +100,7 @@ class HeuristicPolicy final : public Policy {
   std::vector<std::pair<Key, ScoredChoice>> ranked_;  // best first
   std::vector<ScoredChoice> decided_;
   BufferOffsetMaps offsets_;
-  int nx_ = 0, ny_ = 0;
+  int ny_ = 0;
   double lid_m_ = 0;
 };
 

@@ -265,6 +265,8 @@ const float* BufferOffsetMaps::z(std::size_t slot, std::size_t o) const {
   return entries_[slot_entry_[slot]].z.data() + o * cells_;
 }
 
+const CellRect& BufferOffsetMaps::fitting_range(std::size_t slot, std::size_t o) const { return entries_[slot_entry_[slot]].live[o]; }
+
 const float* BufferOffsetMaps::covered_sum(std::size_t slot, std::size_t o) const {
   if (!with_covered_sum_) return nullptr;
   return entries_[slot_entry_[slot]].covered_sum.data() + o * cells_;

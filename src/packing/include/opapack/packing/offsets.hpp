@@ -67,6 +67,9 @@ class BufferOffsetMaps {
   /// no longer updated once a whole border row or column of them is. Read z > limit as "does
   /// not fit" and nothing more.
   const float* z(std::size_t slot, std::size_t o) const;
+  /// A rectangle within offset_range() outside which no offset of slot `slot`'s orientation `o`
+  /// fits under the lid: scans may start and end there.
+  const CellRect& fitting_range(std::size_t slot, std::size_t o) const;
   /// Covered-height sums, same layout, valid where z() is at most the limit; nullptr when built
   /// without them.
   const float* covered_sum(std::size_t slot, std::size_t o) const;
