@@ -83,20 +83,25 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     // Quantise the offsets whose height changed since the last trace (all at the first), and
     // mark the levels they left or entered: the other level sets are the same, and so are their
     // contours. Each level keeps a window that holds its offsets; it grows as offsets enter and
-    // is not shrunk as they leave (a larger window traces the same contours).
+    // is not shrunk as they leave (a larger window traces the same contours) until none is left.
     const bool incremental = before.traced;
     if (!incremental) {
       before.level.assign(cells, -1);
       before.z.resize(cells);
       before.corners.clear();
       before.windows.clear();
+      before.members.clear();
     }
     changed.assign(before.corners.size(), 0);
     const auto enter = [&](int lv, int x, int y) {
       const auto l = static_cast<std::size_t>(lv);
       if (l >= changed.size()) changed.resize(l + 1, 0);
-      if (l >= before.windows.size()) before.windows.resize(l + 1, CellRect{nx, ny, 0, 0});
+      if (l >= before.windows.size()) {
+        before.windows.resize(l + 1, CellRect{nx, ny, 0, 0});
+        before.members.resize(l + 1, 0);
+      }
       changed[l] = 1;
+      ++before.members[l];
       CellRect& w = before.windows[l];
       w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
     };
@@ -111,7 +116,10 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         const int was = incremental ? before.level[k] : -1;
         if (is == was) continue;
         before.level[k] = is;
-        if (was >= 0) changed[static_cast<std::size_t>(was)] = 1;
+        if (was >= 0) {
+          changed[static_cast<std::size_t>(was)] = 1;
+          --before.members[static_cast<std::size_t>(was)];
+        }
         if (is >= 0) enter(is, x, y);
       }
     }
@@ -119,7 +127,11 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     if (before.corners.size() < changed.size()) before.corners.resize(changed.size());
     for (std::size_t lv = 0; lv < before.corners.size(); ++lv) {
       auto& corners = before.corners[lv];
-      if (lv < changed.size() && changed[lv]) {
+      if (lv < changed.size() && changed[lv] && before.members[lv] == 0) {
+        // Every offset left the level: no contour, and a window that starts afresh.
+        corners.clear();
+        before.windows[lv] = CellRect{nx, ny, 0, 0};
+      } else if (lv < changed.size() && changed[lv]) {
         corners.clear();
         const CellRect& b = before.windows[lv];
         // The window with a 1-cell zero frame; grid row r, column c hold offset (b.x0 + r - 1, b.y0 + c - 1).

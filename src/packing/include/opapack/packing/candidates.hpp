@@ -66,6 +66,7 @@ class CandidateCache {
     std::vector<float> z;
     std::vector<int> level;
     std::vector<CellRect> windows;
+    std::vector<int> members;  ///< offsets at each level
     std::vector<std::vector<std::array<int, 2>>> corners;
   };
 
