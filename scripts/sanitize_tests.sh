@@ -7,7 +7,8 @@
 # a killed rank (its 60 s bound is for an uninstrumented build; the collectives and the join
 # timeout run in the learning tests), the YCB imports, the install and embedding tests (they rebuild the project uninstrumented), repeated cell runs, the
 # candidate cache's comparison with fresh traces over random episodes (the environment tests
-# run the cache on boxes), the
+# run the cache on boxes) and the offset maps' (168 s instrumented; the environment and
+# observation tests run the maps), the
 # service's pack-equivalence tests (each builds models of the whole catalog), and the browser test
 # (chromium is not ours). Any sanitizer report fails its test.
 # Usage: scripts/sanitize_tests.sh [extra ctest arguments]
@@ -26,5 +27,5 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detec
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 cd build-sanitize
-left_out='^(Install\.|Browser\.|Training\.|Cli\.Training|All/HeuristicReference\.|HardSafety\.|Boxes\.|Metrics\.ClosePairsMatchBruteForce|Offsets\.MatchBruteForce|Candidates\.AreValid|CandidateCache\.|Heuristics\.FollowHeightmapsThatDrop|Builtin\.EveryObjectFits|Ycb\.|Cli\.Ycb|Evaluation\.|Report\.|SettleModes/|Pack\.SameSeed|Cli\.PackTwice|Cli\.PhysicsMode|Cli\.EvalWrites|Cli\.DistributedEval|Cli\.HelpAndVersion|CellPipeline\.TheSameSeed|CellRun\.Frames|Service\.ADecisionIsThePacksNextPlacement|Service\.TheSameRequestGetsTheSameDecision)'
+left_out='^(Install\.|Browser\.|Training\.|Cli\.Training|All/HeuristicReference\.|HardSafety\.|Boxes\.|Metrics\.ClosePairsMatchBruteForce|Offsets\.MatchBruteForce|Candidates\.AreValid|CandidateCache\.|BufferOffsetMaps\.|Heuristics\.FollowHeightmapsThatDrop|Builtin\.EveryObjectFits|Ycb\.|Cli\.Ycb|Evaluation\.|Report\.|SettleModes/|Pack\.SameSeed|Cli\.PackTwice|Cli\.PhysicsMode|Cli\.EvalWrites|Cli\.DistributedEval|Cli\.HelpAndVersion|CellPipeline\.TheSameSeed|CellRun\.Frames|Service\.ADecisionIsThePacksNextPlacement|Service\.TheSameRequestGetsTheSameDecision)'
 ctest --output-on-failure -j "$(nproc)" --timeout 900 -E "$left_out" "$@"
