@@ -3,6 +3,7 @@
 #include <map>
 #include <mutex>
 #include <tuple>
+#include <utility>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -205,6 +206,14 @@ PYBIND11_MODULE(_opapack, m) {
   using namespace opapack::python;
   m.doc() = "opapack's C++ core; import the opapack package, not this module.";
   register_error_translator();
+  // The exit code of each error kind, from core's table, for the classes of opapack._errors.
+  py::dict exit_codes;
+  for (const auto& [kind, name] : {std::pair{opapack::ErrorKind::kUsage, "usage"}, std::pair{opapack::ErrorKind::kInput, "input"},
+                                   std::pair{opapack::ErrorKind::kOutput, "output"}, std::pair{opapack::ErrorKind::kUnavailable, "unavailable"},
+                                   std::pair{opapack::ErrorKind::kInternal, "internal"}}) {
+    exit_codes[name] = opapack::exit_code(kind);
+  }
+  m.attr("exit_codes") = exit_codes;
   m.attr("__version__") = opapack::version();
   m.attr("commit") = opapack::git_commit();
   m.def(

@@ -47,6 +47,13 @@ def test_mesh_arrays_are_read_only_views_that_keep_the_catalog_alive():
     assert np.isfinite(vertices).all()  # still valid: the view owns a reference to its catalog
 
 
+def test_error_classes_exit_as_the_cli_does():
+    # docs/cli.md's exit codes, as the C++ library gives them to the classes.
+    expected = {"usage": 2, "input": 3, "output": 4, "unavailable": 5, "internal": 1}
+    classes = [opapack.UsageError, opapack.InputError, opapack.OutputError, opapack.UnavailableError, opapack.InternalError]
+    assert {c.kind: c.exit_code for c in classes} == expected
+
+
 def test_errors_carry_the_kind_and_name_the_value(tmp_path):
     with pytest.raises(opapack.UsageError, match="unknown method 'nope'") as e:
         opapack.pack("nope", subset="kitchen")
