@@ -127,12 +127,11 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     if (before.corners.size() < changed.size()) before.corners.resize(changed.size());
     for (std::size_t lv = 0; lv < before.corners.size(); ++lv) {
       auto& corners = before.corners[lv];
-      if (lv < changed.size() && changed[lv] && before.members[lv] == 0) {
-        // Every offset left the level: no contour, and a window that starts afresh.
-        corners.clear();
-        before.windows[lv] = CellRect{nx, ny, 0, 0};
-      } else if (lv < changed.size() && changed[lv]) {
-        corners.clear();
+      const bool retrace = lv < changed.size() && changed[lv];
+      if (retrace) corners.clear();
+      if (retrace && before.members[lv] == 0) {
+        before.windows[lv] = CellRect{nx, ny, 0, 0};  // every offset left: a window that starts afresh
+      } else if (retrace) {
         const CellRect& b = before.windows[lv];
         // The window with a 1-cell zero frame; grid row r, column c hold offset (b.x0 + r - 1, b.y0 + c - 1).
         const int rows = b.x1 - b.x0 + 2, cols = b.y1 - b.y0 + 2;
