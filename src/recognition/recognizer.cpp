@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <set>
 
@@ -134,7 +135,7 @@ const std::set<std::string>& medical_modifiers() {
                                               "hydrocortisone", "nasal", "eye", "throat", "cough", "medicated", "sterile",
                                               "surgical", "rehydration", "insulin", "glucose", "blood", "pregnancy", "lateral",
                                               "vapour", "vapor", "asthma", "paracetamol", "ibuprofen", "hay", "allergy",
-                                              "iron", "glucosamine", "multivitamin", "vitamin", "infant", "hypodermic", "first",
+                                              "iron", "glucosamine", "nicotine", "multivitamin", "vitamin", "infant", "hypodermic", "first",
                                               "medical", "cold", "flu", "pain", "fish", "zinc", "calcium"};
   return words;
 }
@@ -242,7 +243,9 @@ Domain domain_of(const NounSense& sense) {
       return std::any_of(words.begin(), words.end(), [&h](const char* w) { return h == w; });
     });
   };
-  if (has({"person", "organism", "abstraction", "event", "act", "psychological feature", "group", "location", "structure"})) {
+  // Boats and cars ("cutter", "runabout") are not packed into boxes.
+  if (has({"person", "organism", "abstraction", "event", "act", "psychological feature", "group", "location", "structure",
+           "vehicle"})) {
     return Domain::kOther;
   }
   if (has({"food", "nutriment", "foodstuff", "beverage", "edible fruit", "vegetable", "baked goods"})) return Domain::kFood;
@@ -278,6 +281,27 @@ Words gloss_words(const std::string& gloss) {
     }
   }
   return out;
+}
+
+// Whether a word's commonest sense is an ailment: a symptom or an illness.
+bool names_an_ailment(const std::string& word) {
+  if (word.size() < 3 || !WordNet::available()) return false;
+  const auto senses = WordNet::instance().senses(word);
+  if (senses.empty()) return false;
+  static const std::set<std::string> ailments = {"symptom", "disease", "illness", "ill health", "pathological state", "injury",
+                                                 "ailment", "disorder"};
+  return std::any_of(senses.front().hypernyms.begin(), senses.front().hypernyms.end(),
+                     [](const std::string& h) { return ailments.count(h) != 0; });
+}
+
+// The first material a gloss names ("a cylinder (usually of wood)", "a wire or plastic clip"):
+// what WordNet says the thing is made of.
+std::optional<std::string> gloss_material(const std::string& gloss) {
+  for (const auto& w : gloss_words(gloss)) {
+    if (w == "wire") return "steel";
+    if (auto m = material_word(w)) return m;
+  }
+  return std::nullopt;
 }
 
 // The object's head concept: the longest phrase ending in the head noun that WordNet knows
@@ -335,6 +359,28 @@ Concept head_concept(const ParsedName& parsed) {
       modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(n - len));
     }
   }
+  if (senses.empty() && n >= 1) {
+    // A closed compound WordNet lacks ("superglue", "dishcloth") is a kind of its last part, when
+    // both parts are nouns.
+    const std::string& word = parsed.head;
+    for (std::size_t cut = 3; cut + 4 <= word.size() && senses.empty(); ++cut) {
+      const std::string right = word.substr(cut);
+      if (wordnet.base_form(word.substr(0, cut)).empty()) continue;
+      senses = wordnet.senses(right);
+      if (!senses.empty()) c.phrase = right, modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
+    }
+    // A head noun WordNet does not know at all ("liquorice allsorts"): the nearest word before it
+    // that it knows says what the object is.
+    // Only a food word: an unknown name after one is a food product; an unknown name after
+    // "hand" is not a hand.
+    for (std::size_t i = n - 1; i-- > 0 && senses.empty();) {
+      auto before = wordnet.senses(parsed.subject[i]);
+      if (std::none_of(before.begin(), before.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
+      senses = std::move(before);
+      c.phrase = singular(parsed.subject[i]);
+      modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+  }
   double best = -1;
   for (std::size_t i = 0; i < senses.size(); ++i) {
     const NounSense& sense = senses[i];
@@ -361,8 +407,15 @@ Concept head_concept(const ParsedName& parsed) {
       c.domain = d;
       c.gloss = sense.gloss;
       c.chain = sense.synonyms;
-      c.chain.insert(c.chain.end(), sense.hypernyms.begin(), sense.hypernyms.end());
-      c.hypernym_count = sense.hypernyms.size();
+      // A compound hypernym is also a kind of its last word: a "power saw" is a saw, a
+      // "cruciferous vegetable" a vegetable.
+      c.hypernym_count = 0;
+      for (const auto& h : sense.hypernyms) {
+        if (std::find(c.chain.begin(), c.chain.end(), h) == c.chain.end()) c.chain.push_back(h), ++c.hypernym_count;
+        const auto space = h.rfind(' ');
+        const std::string last = space == std::string::npos ? std::string() : h.substr(space + 1);
+        if (!last.empty() && std::find(c.chain.begin(), c.chain.end(), last) == c.chain.end()) c.chain.push_back(last), ++c.hypernym_count;
+      }
     }
   }
   c.senses = static_cast<int>(senses.size());
@@ -409,9 +462,9 @@ const std::vector<std::tuple<std::string, std::string, std::string>>& concept_ma
       {"hosiery", "synthetic", "air"},      {"headdress", "synthetic", "air"},   {"cushion", "synthetic", "air"},
       {"bedclothes", "synthetic", "air"},   {"garment", "synthetic", "synthetic"}, {"clothing", "synthetic", "synthetic"},
       {"fabric", "synthetic", "synthetic"}, {"piece of cloth", "synthetic", "synthetic"}, {"ball", "synthetic", "air"},
-      {"toy", "plastic", "plastic"},        {"plaything", "plastic", "plastic"}, {"book", "paper", "paper"},
+      {"soft toy", "synthetic", "air"}, {"toy", "plastic", "plastic"},        {"plaything", "plastic", "plastic"}, {"book", "paper", "paper"},
       {"publication", "paper", "paper"},    {"paper", "paper", "paper"},         {"candle", "wax", "wax"},
-      {"tobacco", "paper", "paper"},        {"brush", "plastic", "synthetic"},   {"tool", "steel", "steel"},
+      {"tobacco", "paper", "paper"},        {"brush", "plastic", "synthetic"},   {"power tool", "plastic", "steel"}, {"tool", "steel", "steel"},
       {"glass", "glass", "air"},            {"stove", "steel", "air"},           {"lantern", "plastic", "air"},
       {"vessel", "plastic", "air"},         {"container", "plastic", "air"},     {"receptacle", "plastic", "air"},
   };
@@ -495,6 +548,10 @@ struct Reading {
   std::size_t own_names = 0;
   Words modifiers;    ///< every word before the head noun, material words included
   bool is_food = false, is_beverage = false;
+  /// A word WordNet does not know ("Duplo building brick"): a product line, which need not be
+  /// made of what the dictionary's thing is.
+  bool names_a_brand = false;
+  bool product_form = false;  ///< a product named with its form ("glue stick"): the form's gloss says nothing of it
   std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
 };
 
@@ -508,12 +565,39 @@ bool material_compound_of(const Reading& r) {
 Reading read_name(const std::string& name) {
   Reading r;
   r.parsed = parse_name(name);
+  if (WordNet::available()) {
+    r.names_a_brand = std::any_of(r.parsed.subject.begin(), r.parsed.subject.end(), [](const std::string& w) {
+      return w.size() >= 3 && std::all_of(w.begin(), w.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; }) &&
+             !WordNet::instance().knows(w);
+    });
+  }
+  // An aerosol is a can of what it sprays ("aerosol body spray").
+  if (r.parsed.container.empty() && any_in(r.parsed.tokens, {"aerosol"}) && r.parsed.head != "aerosol") r.parsed.container = "can";
   const ParsedName& parsed = r.parsed;
   r.words = phrases(parsed);
   r.concept_of = head_concept(parsed);
   // A compound with a material word ("steel wool") is a thing of its own: its head alone ("wool")
   // would name something else.
-  if (!parsed.head.empty() && !material_compound_of(r)) {
+  // So is an artifact compound whose kinds do not include its head ("rolling pin": a kitchen
+  // utensil, not a pin; "spirit level": an indicator). A food keeps its head's nature: an
+  // "easter egg" is candy, and hollow like an egg.
+  const Words& chain = r.concept_of.chain;
+  const std::string& phrase = r.concept_of.phrase;
+  const bool compound_of_head = phrase.size() > parsed.head.size() && phrase.ends_with(" " + parsed.head);
+  const auto shares_a_near_kind = [&] {
+    // A "power drill" is a power tool, and a drill is a tool: the head names the same kind of thing.
+    const auto kinds = chain.end() - static_cast<std::ptrdiff_t>(r.concept_of.hypernym_count);
+    const auto near_end = kinds + std::min<std::ptrdiff_t>(2, chain.end() - kinds);
+    for (const auto& sense : WordNet::instance().senses(parsed.head)) {
+      for (auto k = kinds; k != near_end; ++k) {
+        if (std::find(sense.hypernyms.begin(), sense.hypernyms.end(), *k) != sense.hypernyms.end()) return true;
+      }
+    }
+    return false;
+  };
+  const bool head_is_a_kind = !compound_of_head || r.concept_of.domain != Domain::kArtifact ||
+                              std::find(chain.begin(), chain.end(), parsed.head) != chain.end() || shares_a_near_kind();
+  if (!parsed.head.empty() && !material_compound_of(r) && head_is_a_kind) {
     r.concepts.push_back(parsed.head);
     if (parsed.subject.size() >= 2) r.concepts.push_back(parsed.subject[parsed.subject.size() - 2] + " " + parsed.head);
   }
@@ -530,14 +614,16 @@ Reading read_name(const std::string& name) {
     for (const Flag flag : {Flag::kHouseholdChemical, Flag::kMedicine, Flag::kFlammable}) {
       if (cues().at(flag).count(product) != 0) {
         r.concepts.push_back(product);
+        r.product_form = true;
         break;
       }
     }
   }
   // A toy of any kind is a toy: "soft toy rabbit" is no meat.
   if (any_in(parsed.tokens, {"toy", "plush", "stuffed", "cuddly", "teddy"})) {
-    r.concepts.push_back("toy");
+    // A soft toy first: it is fibre around air, not a plastic toy.
     if (any_in(parsed.tokens, {"soft", "plush", "stuffed", "cuddly", "teddy"})) r.concepts.push_back("soft toy");
+    r.concepts.push_back("toy");
     r.own_names = r.concepts.size();
   } else {
     r.concepts.insert(r.concepts.end(), r.concept_of.chain.begin(), r.concept_of.chain.end());
@@ -548,6 +634,17 @@ Reading read_name(const std::string& name) {
     if (singular(t) == parsed.head) break;
     r.modifiers.push_back(t);
   }
+  // A thing made of a confection is candy ("chocolate buttons", "sugar mice"), unless it is
+  // something that holds or handles food ("chocolate box", "sugar tongs").
+  static const std::set<std::string> confections = {"chocolate", "candy", "sugar", "marzipan", "jelly", "gummy", "fudge",
+                                                    "toffee", "caramel", "liquorice", "licorice", "gingerbread", "fondant"};
+  static const std::set<std::string> handles_food = {"container", "vessel", "utensil", "implement", "tool", "instrument",
+                                                     "appliance", "tableware", "crockery", "machine", "equipment"};
+  const bool food_concept = r.concept_of.domain == Domain::kFood || r.concept_of.domain == Domain::kDrug;
+  if (!food_concept && r.concept_of.sense != 0 && any_in(r.modifiers, confections) && !any_in(r.concepts, handles_food)) {
+    r.concepts.insert(r.concepts.begin() + static_cast<std::ptrdiff_t>(r.own_names), "candy");
+    r.is_food = true;
+  }
   for (const auto& word : r.concepts) {
     for (const auto& [kind, outer_of, inner_of] : concept_materials()) {
       if (word == kind) {
@@ -557,7 +654,7 @@ Reading read_name(const std::string& name) {
     }
     if (!r.kind.empty()) break;
   }
-  r.is_food = r.concept_of.domain == Domain::kFood || any_in(r.concepts, {"food", "foodstuff", "beverage", "edible fruit", "vegetable"});
+  r.is_food = r.is_food || r.concept_of.domain == Domain::kFood || any_in(r.concepts, {"food", "foodstuff", "beverage", "edible fruit", "vegetable"});
   r.is_beverage = any_in(r.concepts, {"beverage", "sauce", "condiment", "soup"});
   return r;
 }
@@ -573,6 +670,7 @@ std::string describe_concept(const Reading& r) {
 struct Materials {
   std::string outer, inner, outer_why;
   bool named_outside = false;  ///< a material word names the outside
+  bool glossed = false;        ///< WordNet's gloss named the material (a solid of it)
   bool guessed = false;        ///< the name left a material open (a default, an example's, an unknown filling)
 };
 
@@ -597,6 +695,8 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     m.outer = usual->second.first, m.outer_why = "usual for a " + parsed.head;
   } else if (!r.kind.empty()) {
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
+  } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : gloss_material(r.concept_of.gloss)) {
+    m.outer = *glossed, m.outer_why = "its gloss names " + *glossed, m.glossed = true;
   } else if (nearest != nullptr && similarity_to_nearest >= 0.2) {
     m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'", m.guessed = true;
   } else {
@@ -610,13 +710,23 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     // A material word is the contents' own only for things made of materials ("box of steel
     // screws"), not for substances it merely qualifies ("glass cleaner", "fabric conditioner").
     const bool made_of_materials = r.concept_of.domain == Domain::kArtifact || r.concept_of.sense == 0;
-    if (!parsed.materials.empty() && !parsed.material_on_container && made_of_materials) m.inner = parsed.materials.back();
+    // A compound named after a material ("paper clip", "wax crayon") is made of what its
+    // gloss says: wire, wax.
+    if (!parsed.materials.empty() && !parsed.material_on_container && made_of_materials) {
+      m.inner = material_compound_of(r) ? gloss_material(r.concept_of.gloss).value_or(parsed.materials.back()) : parsed.materials.back();
+    }
     if (m.inner.empty() && r.is_beverage) m.inner = "water";
     if (m.inner.empty() && fresh_containers.count(parsed.container) && r.kind_inner == "fruits") m.inner = "fruits";
-    if (m.inner.empty()) m.inner = contents_material(parsed.subject);
+    // The head says what fills the container before its modifiers do: "fruit pastilles" are
+    // candy, not fruit.
+    if (m.inner.empty()) m.inner = contents_material({parsed.head});
+    // Food sold in a can or a pouch is wet ("tin of cat food"); "food" alone reads as dry.
+    static const std::set<std::string> wet_containers = {"can", "tin", "pouch", "tray"};
+    if (m.inner == "biscuit" && parsed.head == "food" && wet_containers.count(parsed.container)) m.inner = "water";
     if (m.inner.empty() && !r.kind.empty()) m.inner = r.kind_inner == "air" ? r.kind_outer : r.kind_inner;
+    if (m.inner.empty()) m.inner = contents_material(parsed.subject);
     if (m.inner.empty()) m.inner = r.concept_of.domain == Domain::kArtifact ? m.outer : "water", m.guessed = true;
-  } else if (m.named_outside && !head_known && r.kind.empty()) {
+  } else if ((m.named_outside && !head_known && r.kind.empty()) || m.glossed) {
     m.inner = m.outer;
   } else if (head_known) {
     // A solid object made of the named material is that material through ("melamine plate").
@@ -727,6 +837,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
 
   // 3. The other properties from category cues on what the object is.
   std::set<Flag> vetoed;
+  std::map<Flag, std::string> cue_matched;  ///< the cue word each property was found by
   // Tableware and ornaments break when they are glass or ceramic: a named sturdy material decides.
   static const std::set<std::string> fragile_by_material = {"crockery", "glassware", "figurine", "mirror", "ornament", "bauble",
                                                             "vial", "ampoule", "lamp"};
@@ -734,14 +845,19 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   // Produce that a weight does not crush.
   static const std::set<std::string> sturdy_produce = {"root vegetable", "squash", "cucumber", "onion", "garlic", "potato",
                                                        "corn", "eggplant", "aubergine", "cabbage", "pumpkin", "turnip",
-                                                       "carrot", "sweet potato", "yam", "beet", "parsnip", "courgette", "zucchini"};
+                                                       "carrot", "sweet potato", "yam", "beet", "parsnip", "courgette", "zucchini",
+                                                       "leek", "celery", "celeriac", "swede", "radish", "ginger", "kohlrabi"};
   const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster"});
   for (auto flag : properties::kAllFlags) {
     const auto cue = cues().find(flag);
     const auto veto = vetoes().find(flag);
     std::string matched;
     bool own = false;
+    // A food's synonyms and kinds name foods: "spread" is also a "paste", a "pastille" a
+    // "lozenge", but neither is a chemical or a medicine. Only its own name can say so.
+    const bool food_kinds_only = r.concept_of.domain == Domain::kFood && (flag == Flag::kHouseholdChemical || flag == Flag::kMedicine);
     for (std::size_t i = 0; cue != cues().end() && i < concepts.size() && matched.empty(); ++i) {
+      if (food_kinds_only && concepts[i] != parsed.head && concepts[i] != r.concept_of.phrase) continue;
       const std::string one = singular(concepts[i]);
       const std::string hit = cue->second.count(concepts[i]) ? concepts[i] : cue->second.count(one) ? one : "";
       if (!hit.empty() && (i < r.own_names || !name_only_cues().count(hit))) matched = hit, own = i < r.own_names;
@@ -781,6 +897,10 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
         }
       }
     }
+    // Nuts, seeds and grains are fruit to a botanist, and hard.
+    if (flag == Flag::kSoft && value && !own && any_in(concepts, {"seed", "nut", "edible nut", "grain", "edible seed"})) {
+      value = false, why = "a hard " + std::string(any_in(concepts, {"grain"}) ? "grain" : "nut or seed");
+    }
     // Crisp things crush but do not give under a hand, unless in a bag ("bag of crisps").
     if (flag == Flag::kSoft && value && parsed.container != "bag" &&
         any_in(concepts, {"cracker", "crisp", "biscuit", "cookie", "wafer", "pretzel", "shortbread", "chip"})) {
@@ -788,16 +908,19 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     }
     p.set(flag, value);
     because[flag] = why;
+    if (value) cue_matched[flag] = matched;
   }
 
   // 4. Purpose words decide the kind of product whatever the head noun names.
   static const std::set<std::string> medical_forms = {"tablet", "pill", "capsule", "caplet", "cream", "gel", "spray", "drop",
                                                       "rub", "kit", "test", "strip", "monitor", "meter", "tape", "swab", "sachet",
                                                       "supplement", "gummy", "gummies", "syrup", "lozenge", "suspension", "solution",
-                                                      "ointment", "inhaler", "pen", "syringe", "bandage", "plaster", "dressing"};
+                                                      "ointment", "inhaler", "pen", "syringe", "bandage", "plaster", "dressing",
+                                                      "mixture", "patch", "wash", "liquid", "relief", "powder"};
   static const std::set<std::string> chemical_forms = {"liquid", "spray", "powder", "tablet", "pod", "paste", "gel", "shampoo",
                                                        "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
-                                                       "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish"};
+                                                       "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish",
+                                                       "capsule"};
   static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
                                                  "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
   const auto first_modifier = [&r](const std::set<std::string>& set) {
@@ -806,8 +929,20 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     }
     return std::string();
   };
-  if (const auto w = first_modifier(medical_modifiers()); !w.empty() && medical_forms.count(parsed.head) && !p.medicine) {
-    p.medicine = true, because[Flag::kMedicine] = "a " + w + " " + parsed.head;
+  // A purpose word: a listed one, or a symptom or an illness by WordNet ("heartburn", "migraine",
+  // "cold" and "flu" capsules).
+  std::string medical_purpose = first_modifier(medical_modifiers());
+  for (std::size_t i = 0; i < r.modifiers.size() && medical_purpose.empty(); ++i) {
+    if (names_an_ailment(r.modifiers[i])) medical_purpose = r.modifiers[i];
+  }
+  if (!medical_purpose.empty() && medical_forms.count(parsed.head) && !p.medicine) {
+    p.medicine = true, because[Flag::kMedicine] = parsed.head + " for " + medical_purpose;
+  }
+  // A cleaning product in a medicine's form ("laundry capsules", "toilet tablets") is the cleaning
+  // product.
+  if (const auto w = first_modifier(cleaning_modifiers());
+      !w.empty() && medical_purpose.empty() && p.medicine && cue_matched[Flag::kMedicine] == parsed.head && first_modifier(cosmetic).empty()) {
+    p.medicine = false, because[Flag::kMedicine] = "a " + w + " " + parsed.head + ", not a medicine";
   }
   if (const auto w = first_modifier(cleaning_modifiers());
       !w.empty() && chemical_forms.count(parsed.head) && first_modifier(cosmetic).empty() && !p.household_chemical) {

@@ -60,6 +60,15 @@ std::string WordNet::base_form(const std::string& noun) const {
   return in_wn(key.data(), NOUN) != 0 ? noun : std::string();
 }
 
+bool WordNet::knows(const std::string& word) const {
+  std::lock_guard<std::mutex> lock(library_mutex());
+  std::string key = to_key(word);
+  for (int pos = NOUN; pos <= ADV; ++pos) {
+    if (in_wn(key.data(), pos) != 0 || morphstr(key.data(), pos) != nullptr) return true;
+  }
+  return false;
+}
+
 std::vector<NounSense> WordNet::senses(const std::string& noun) const {
   std::lock_guard<std::mutex> lock(library_mutex());
   std::vector<NounSense> out;

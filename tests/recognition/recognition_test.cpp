@@ -245,6 +245,16 @@ TEST(NameParser, PrepositionsContainerAdjectivesAndHyphens) {
   EXPECT_EQ(parse_name("crystal wine glass 500 ml").head, "glass");
 }
 
+TEST(WordNet, KnowsWordsOfEveryPartOfSpeech) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const WordNet& wordnet = WordNet::instance();
+  EXPECT_TRUE(wordnet.knows("knives"));   // a noun, inflected
+  EXPECT_TRUE(wordnet.knows("salted"));   // a verb's participle
+  EXPECT_TRUE(wordnet.knows("chesty"));   // an adjective
+  EXPECT_FALSE(wordnet.knows("duplo"));   // a brand
+  EXPECT_FALSE(wordnet.knows("superglue"));
+}
+
 TEST(WordNet, SensesCarryTagCounts) {
   if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
   // "lager": the wagon camp is the tagged sense, the beer is untagged.
@@ -343,6 +353,67 @@ TEST_F(Recognise, CompoundsAndProductFormsNameTheProduct) {
   EXPECT_TRUE(spirit.household_chemical);
   EXPECT_TRUE(spirit.flammable);
   EXPECT_FALSE(spirit.edible);
+}
+
+// WordNet's structure beyond one lookup: compound hypernyms, compounds that are not their head,
+// closed compounds, unknown heads after a food word.
+TEST_F(Recognise, CompoundsAndUnknownHeadsAreReadByTheirParts) {
+  // A power saw is a saw (the last word of a compound hypernym), with a plastic body.
+  const auto jigsaw = labels("electric jigsaw");
+  EXPECT_TRUE(jigsaw.sharp) << why("electric jigsaw");
+  EXPECT_EQ(jigsaw.density_level, 2);
+  // A rolling pin is a kitchen utensil, not a pin; its gloss says "usually of wood".
+  const auto rolling_pin = labels("rolling pin");
+  EXPECT_FALSE(rolling_pin.sharp) << why("rolling pin");
+  EXPECT_EQ(rolling_pin.outer_material, "wood");
+  EXPECT_EQ(rolling_pin.density_level, 1);
+  // A power drill is a power tool, as a drill is a tool: it stays a drill.
+  EXPECT_TRUE(labels("cordless power drill").sharp) << why("cordless power drill");
+  // "superglue" is not in WordNet, "glue" is.
+  EXPECT_TRUE(labels("tube of superglue").household_chemical) << why("tube of superglue");
+  // An unknown head after a food word is a food product; after any other word it stays itself.
+  EXPECT_TRUE(labels("bag of liquorice allsorts").edible) << why("bag of liquorice allsorts");
+  const auto sanitiser = labels("bottle of hand sanitiser");
+  EXPECT_TRUE(sanitiser.medicine) << why("bottle of hand sanitiser");
+  EXPECT_TRUE(sanitiser.flammable);
+  // A compound named after a material is made of what its gloss says: paper clips are wire.
+  EXPECT_EQ(labels("box of paper clips").density_level, 5) << why("box of paper clips");
+  // A word WordNet lacks marks a product line: the dictionary's clay brick says nothing of it.
+  EXPECT_FALSE(labels("Duplo building brick").fragile) << why("Duplo building brick");
+  EXPECT_FALSE(labels("aerosol body spray").household_chemical);
+  EXPECT_EQ(labels("aerosol body spray").density_level, 2);  // a can of liquid, not a steel block
+  EXPECT_TRUE(labels("aerosol body spray").flammable);
+}
+
+// A food's synonyms and kinds do not make it a chemical or a medicine; the name's other words
+// (an ailment, a cleaning purpose, a confection) say what the head's form does not.
+TEST_F(Recognise, PurposeAndConfectionWordsDecideTheKindOfProduct) {
+  const auto spread = labels("jar of chocolate spread");  // "spread" is also a "paste"
+  EXPECT_TRUE(spread.edible) << why("jar of chocolate spread");
+  EXPECT_FALSE(spread.household_chemical);
+  const auto pastilles = labels("tube of fruit pastilles");  // a pastille is a kind of lozenge
+  EXPECT_TRUE(pastilles.edible) << why("tube of fruit pastilles");
+  EXPECT_FALSE(pastilles.medicine);
+  EXPECT_FALSE(pastilles.fragile);  // candy, not fruit
+  EXPECT_FALSE(labels("bag of mixed nuts").soft) << why("bag of mixed nuts");  // a nut is a fruit, and hard
+  // Ailments by WordNet, in no list: acne is a disease, sickness an illness.
+  EXPECT_TRUE(labels("tube of acne gel").medicine) << why("tube of acne gel");
+  EXPECT_TRUE(labels("packet of travel sickness patches").medicine) << why("packet of travel sickness patches");
+  EXPECT_FALSE(labels("tube of hair gel").medicine);
+  // A cleaning purpose outweighs a medicine's form.
+  const auto capsules = labels("tub of laundry capsules");
+  EXPECT_TRUE(capsules.household_chemical) << why("tub of laundry capsules");
+  EXPECT_FALSE(capsules.medicine);
+  EXPECT_TRUE(labels("box of paracetamol capsules").medicine);
+  // Made of chocolate: candy. Something that holds sugar is no food.
+  const auto buttons = labels("bag of chocolate buttons");
+  EXPECT_TRUE(buttons.edible) << why("bag of chocolate buttons");
+  EXPECT_EQ(buttons.density_level, 2);
+  EXPECT_FALSE(labels("sugar bowl").edible) << why("sugar bowl");
+  // Pet food in a tin is wet; a plush toy is fibre around air.
+  EXPECT_EQ(labels("tin of cat food").density_level, 2) << why("tin of cat food");
+  EXPECT_EQ(labels("bag of dry cat food").density_level, 1);
+  EXPECT_EQ(labels("plush unicorn").density_level, 1) << why("plush unicorn");
 }
 
 // Materials first: the named material decides fragility, the material with the mass the level.
@@ -469,13 +540,11 @@ TEST(Scoring, CountsConfusionsAndRanksTheWorst) {
   EXPECT_THROW(score_recognitions(truth, {cup_guess}), std::invalid_argument);
 }
 
-// The evaluation set: large, split, labelled in every column, disjoint from what the recogniser
+// The evaluation sets (eval_set.csv, and fresh_set.csv labelled before the recogniser read it):
+// large, split, labelled in every column, disjoint from each other, from what the recogniser
 // keeps (examples) and from the built-in catalog's names.
-TEST(LabelledSets, EvaluationSetIsSplitAndHeldOut) {
+TEST(LabelledSets, EvaluationSetsAreSplitAndHeldOut) {
   const std::string dir = std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/";
-  const auto table = CsvTable::read_file(dir + "eval_set.csv");
-  table.require_columns({"group", "split"});
-  EXPECT_GE(table.rows().size(), 300u);
   std::set<std::string> held_out;
   const std::vector<std::string> kept = {"examples.csv", "dev_set.csv"};
   for (const auto& file : kept) {
@@ -484,20 +553,26 @@ TEST(LabelledSets, EvaluationSetIsSplitAndHeldOut) {
   }
   const catalog::Catalog builtin = catalog::builtin_catalog();
   for (const auto& o : builtin.objects()) held_out.insert(o.name);
-  std::map<std::string, std::map<std::string, int>> positives;  // split -> property -> count
-  std::set<std::string> names;
-  for (const auto& row : table.rows()) {
-    const std::string name = row.required("name");
-    const std::string split = row.required("split");
-    EXPECT_TRUE(split == "dev" || split == "test") << row.where();
-    EXPECT_TRUE(names.insert(name).second) << row.where() << ": duplicate";
-    EXPECT_EQ(held_out.count(name), 0u) << row.where() << ": also an example, development or catalog name";
-    const auto p = properties::from_csv_row(row, true);
-    for (auto flag : properties::kAllFlags) positives[split][std::string(properties::flag_name(flag))] += p.get(flag) ? 1 : 0;
-  }
-  const std::vector<std::string> splits = {"dev", "test"};
-  for (const auto& split : splits) {
-    for (auto flag : properties::kAllFlags) EXPECT_GE(positives[split][std::string(properties::flag_name(flag))], 3) << split;
+  std::set<std::string> names;  // across both sets
+  for (const auto& [file, size] : {std::pair<std::string, std::size_t>{"eval_set.csv", 300}, {"fresh_set.csv", 150}}) {
+    SCOPED_TRACE(file);
+    const auto table = CsvTable::read_file(dir + file);
+    table.require_columns({"group", "split"});
+    EXPECT_GE(table.rows().size(), size);
+    std::map<std::string, std::map<std::string, int>> positives;  // split -> property -> count
+    for (const auto& row : table.rows()) {
+      const std::string name = row.required("name");
+      const std::string split = row.required("split");
+      EXPECT_TRUE(split == "dev" || split == "test") << row.where();
+      EXPECT_TRUE(names.insert(name).second) << row.where() << ": duplicate";
+      EXPECT_EQ(held_out.count(name), 0u) << row.where() << ": also an example, development or catalog name";
+      const auto p = properties::from_csv_row(row, true);
+      for (auto flag : properties::kAllFlags) positives[split][std::string(properties::flag_name(flag))] += p.get(flag) ? 1 : 0;
+    }
+    const std::vector<std::string> splits = {"dev", "test"};
+    for (const auto& split : splits) {
+      for (auto flag : properties::kAllFlags) EXPECT_GE(positives[split][std::string(properties::flag_name(flag))], 3) << split;
+    }
   }
 }
 

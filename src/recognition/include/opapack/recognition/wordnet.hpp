@@ -33,6 +33,10 @@ class WordNet {
   /// morphological entry; empty when WordNet does not know the noun at all.
   std::string base_form(const std::string& noun) const;
 
+  /// Whether WordNet knows the word as any part of speech, inflected forms included ("salted",
+  /// "knives"); false for names it lacks ("duplo").
+  bool knows(const std::string& word) const;
+
   /// Every sense of a noun in the database's order (its index lists tagged-frequent senses
   /// first); empty when unknown. Inflected forms are looked up by their base form ("grapes").
   /// Multi-word nouns use spaces.
