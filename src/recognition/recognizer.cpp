@@ -182,6 +182,12 @@ const std::map<std::string, std::pair<std::string, std::string>>& head_materials
   return table;
 }
 
+// Containers that hold fresh produce ("bulb of garlic", "punnet of figs").
+const std::set<std::string>& fresh_containers() {
+  static const std::set<std::string> words = {"punnet", "basket", "bunch", "sack", "head", "bulb", "crate", "net"};
+  return words;
+}
+
 // The material a container word implies for the outside.
 const std::map<std::string, std::string>& container_materials() {
   static const std::map<std::string, std::string> table = {
@@ -344,6 +350,16 @@ Concept head_concept(const ParsedName& parsed) {
     std::string phrase;
     for (std::size_t i = n - len; i < n; ++i) phrase += (phrase.empty() ? "" : " ") + (i + 1 == n ? parsed.head : parsed.subject[i]);
     senses = wordnet.senses(phrase);
+    // WordNet hyphenates or closes some compounds: "hot-water bottle", "toothbrush".
+    for (std::size_t gap = phrase.find(' '); senses.empty() && gap != std::string::npos; gap = phrase.find(' ', gap + 1)) {
+      for (const char* join : {"-", ""}) {
+        std::string variant = phrase.substr(0, gap) + join + phrase.substr(gap + 1);
+        if (senses = wordnet.senses(variant); !senses.empty()) {
+          phrase = std::move(variant);
+          break;
+        }
+      }
+    }
     if (senses.empty() && len == 1 && parsed.plural_head) {
       // Plural-only entries ("secateurs", "pliers").
       phrase = parsed.subject.back();
@@ -369,11 +385,11 @@ Concept head_concept(const ParsedName& parsed) {
       senses = wordnet.senses(right);
       if (!senses.empty()) c.phrase = right, modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
     }
-    // A head noun WordNet does not know at all ("liquorice allsorts"): the nearest word before it
-    // that it knows says what the object is.
-    // Only a food word: an unknown name after one is a food product; an unknown name after
-    // "hand" is not a hand.
-    for (std::size_t i = n - 1; i-- > 0 && senses.empty();) {
+    // A head noun WordNet does not know at all, after a food word, is a food product ("liquorice
+    // allsorts"). Not after another word ("hand sanitiser" is no hand), and not an agent noun
+    // ("milk frother" is no milk).
+    const bool agent_noun = word.ends_with("er") || word.ends_with("or");
+    for (std::size_t i = n - 1; i-- > 0 && senses.empty() && !agent_noun;) {
       auto before = wordnet.senses(parsed.subject[i]);
       if (std::none_of(before.begin(), before.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
       senses = std::move(before);
@@ -706,7 +722,6 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     // The contents: a material word among them ("box of steel screws"), a drink, fresh produce,
     // a known filling, the kind's usual material; else a liquid or paste, as most things sold in
     // containers are.
-    static const std::set<std::string> fresh_containers = {"punnet", "basket", "bunch", "sack", "head", "bulb", "crate", "net"};
     // A material word is the contents' own only for things made of materials ("box of steel
     // screws"), not for substances it merely qualifies ("glass cleaner", "fabric conditioner").
     const bool made_of_materials = r.concept_of.domain == Domain::kArtifact || r.concept_of.sense == 0;
@@ -716,7 +731,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
       m.inner = material_compound_of(r) ? gloss_material(r.concept_of.gloss).value_or(parsed.materials.back()) : parsed.materials.back();
     }
     if (m.inner.empty() && r.is_beverage) m.inner = "water";
-    if (m.inner.empty() && fresh_containers.count(parsed.container) && r.kind_inner == "fruits") m.inner = "fruits";
+    if (m.inner.empty() && fresh_containers().count(parsed.container) && r.kind_inner == "fruits") m.inner = "fruits";
     // The head says what fills the container before its modifiers do: "fruit pastilles" are
     // candy, not fruit.
     if (m.inner.empty()) m.inner = contents_material({parsed.head});
@@ -866,7 +881,8 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     std::string why = value ? (own ? "named '" + matched + "'" : "a kind of '" + matched + "'") : "";
     if (value && veto != vetoes().end()) {
       for (const auto& w : words) {
-        if (veto->second.count(w) != 0) {
+        // A word of the cue itself vetoes nothing ("hot-water bottle" is soft, though a bottle).
+        if (veto->second.count(w) != 0 && matched.find(w) == std::string::npos) {
           value = false, vetoed.insert(flag), why = "'" + matched + "' but '" + w + "'";
           break;
         }
@@ -896,6 +912,10 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
           break;
         }
       }
+    }
+    // Food in a produce container is fresh produce, which gives under a hand ("bulb of garlic").
+    if (flag == Flag::kSoft && !value && fresh_containers().count(parsed.container) && r.is_food) {
+      value = true, why = "fresh produce in a " + parsed.container;
     }
     // Nuts, seeds and grains are fruit to a botanist, and hard.
     if (flag == Flag::kSoft && value && !own && any_in(concepts, {"seed", "nut", "edible nut", "grain", "edible seed"})) {

@@ -376,6 +376,12 @@ TEST_F(Recognise, CompoundsAndUnknownHeadsAreReadByTheirParts) {
   const auto sanitiser = labels("bottle of hand sanitiser");
   EXPECT_TRUE(sanitiser.medicine) << why("bottle of hand sanitiser");
   EXPECT_TRUE(sanitiser.flammable);
+  EXPECT_FALSE(labels("milk frother").edible) << why("milk frother");  // an agent noun, not milk
+  // WordNet hyphenates "hot-water bottle"; the cue's own "bottle" vetoes nothing.
+  EXPECT_TRUE(labels("hot water bottle").soft) << why("hot water bottle");
+  EXPECT_FALSE(labels("bottle of apple juice").soft);
+  // Food in a produce container is fresh produce, though WordNet calls garlic a flavouring.
+  EXPECT_TRUE(labels("bulb of garlic").soft) << why("bulb of garlic");
   // A compound named after a material is made of what its gloss says: paper clips are wire.
   EXPECT_EQ(labels("box of paper clips").density_level, 5) << why("box of paper clips");
   // A word WordNet lacks marks a product line: the dictionary's clay brick says nothing of it.
