@@ -62,15 +62,17 @@ std::string WordNet::base_form(const std::string& noun) const {
 
 bool WordNet::knows(const std::string& word) const {
   std::lock_guard<std::mutex> lock(library_mutex());
+  if (const auto it = known_.find(word); it != known_.end()) return it->second;
   std::string key = to_key(word);
-  for (int pos = NOUN; pos <= ADV; ++pos) {
-    if (in_wn(key.data(), pos) != 0 || morphstr(key.data(), pos) != nullptr) return true;
-  }
-  return false;
+  bool known = false;
+  for (int pos = NOUN; pos <= ADV && !known; ++pos) known = in_wn(key.data(), pos) != 0 || morphstr(key.data(), pos) != nullptr;
+  known_.emplace(word, known);
+  return known;
 }
 
 std::vector<NounSense> WordNet::senses(const std::string& noun) const {
   std::lock_guard<std::mutex> lock(library_mutex());
+  if (const auto it = senses_.find(noun); it != senses_.end()) return it->second;
   std::vector<NounSense> out;
   std::string key = to_key(noun);
   SynsetPtr result = findtheinfo_ds(key.data(), NOUN, HYPERPTR, ALLSENSES);
@@ -115,6 +117,7 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
   }
   if (index != nullptr) free_index(index);
   if (result != nullptr) free_syns(result);
+  senses_.emplace(noun, out);
   return out;
 }
 

@@ -4,6 +4,7 @@
 /// hypernym chains. The C library keeps global state, so every call is serialised here.
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace opapack::recognition {
@@ -44,6 +45,10 @@ class WordNet {
 
  private:
   WordNet();
+  // Answers already read: WordNet's C library seeks and reads its files on every lookup, and a
+  // batch of names repeats the same words. Guarded by the library's mutex.
+  mutable std::unordered_map<std::string, std::vector<NounSense>> senses_;
+  mutable std::unordered_map<std::string, bool> known_;
 };
 
 }  // namespace opapack::recognition
