@@ -106,6 +106,11 @@ std::optional<std::string> material_word(const std::string& word) {
   return std::nullopt;
 }
 
+bool filler_or_quantity(const std::string& token) {
+  const bool has_digit = std::any_of(token.begin(), token.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+  return has_digit || filler_words().count(token) != 0 || units().count(token) != 0;
+}
+
 ParsedName parse_name(const std::string& name) {
   ParsedName out;
   std::string word;

@@ -42,7 +42,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
                      "garment", "clothing", "hosiery", "headdress", "neckwear", "cushion", "pillow", "bedclothes", "balloon",
                      "marshmallow", "diaper", "nappy", "sanitary napkin", "cotton wool", "sleeping bag", "hot-water bottle",
                      "hot water bottle", "mat", "yoga mat", "wool", "yarn", "bandage", "soft toy", "stuffed toy", "scarf",
-                     "sock", "hat", "cap", "dough", "mushroom", "onion", "pretzel", "popcorn"}},
+                     "sock", "hat", "cap", "dough", "mushroom", "onion", "pretzel", "popcorn", "linen", "soft goods"}},
       {Flag::kFragile, {"egg", "light bulb", "lamp", "chip", "crisp", "cracker", "biscuit", "cake", "croissant", "candle",
                         "tealight", "vial", "thermometer", "calculator", "charger", "electronics", "screen", "phone",
                         "crockery", "glassware", "electronic device", "electronic equipment", "computer", "camera",
@@ -178,6 +178,7 @@ const std::map<std::string, std::pair<std::string, std::string>>& head_materials
       {"car", {"steel", "plastic"}},    {"puzzle", {"cardboard", "paper"}}, {"toilet", {"paper", "air"}},
       {"tissue", {"cardboard", "paper"}}, {"kit", {"plastic", "synthetic"}}, {"container", {"plastic", "air"}},
       {"tape", {"plastic", "paper"}},   {"measure", {"plastic", "steel"}},  {"gum", {"paper", "biscuit"}},
+      {"mirror", {"glass", "glass"}},
   };
   return table;
 }
@@ -310,12 +311,7 @@ std::optional<std::string> gloss_material(const std::string& gloss) {
   return std::nullopt;
 }
 
-// The object's head concept: the longest phrase ending in the head noun that WordNet knows
-// ("alarm clock", "tea towel"), and its most plausible sense. Senses are ranked by their tag
-// counts and order, weighted by what a packed object usually is, by the name's context (the
-// contents of a container are usually substances or food; a material word points to an
-// artifact) and by modifiers that the sense's gloss or synonyms repeat ("metal hole punch" ->
-// the tool, not the drink).
+// What WordNet says the object is: the phrase read and its chosen sense.
 struct Concept {
   std::string phrase;      ///< the WordNet entry read, or the head noun when WordNet lacks it
   Words chain;             ///< the chosen sense's synonyms, then its hypernyms nearest first
@@ -323,8 +319,64 @@ struct Concept {
   Domain domain = Domain::kOther;
   int sense = 0, senses = 0;  ///< the chosen sense (1-based) and how many the phrase has
   std::size_t hypernym_count = 0;  ///< the last entries of `chain` that are hypernyms
+  std::string compound_left;       ///< "crisp" of "crispbread", read as "bread"
 };
 
+// The most plausible of a phrase's senses, into `c`. Senses are ranked by their tag counts and
+// order, weighted by what a packed object usually is, by the name's context (the contents of a
+// container are usually substances or food; a material word points to an artifact) and by
+// modifiers that the sense's gloss or hypernyms repeat ("metal hole punch" -> the tool, not the
+// drink).
+void choose_sense(Concept& c, const std::vector<NounSense>& senses, const ParsedName& parsed, const Words& modifiers) {
+  // A food word before the head favours the senses about food ("salad servers" serve food; they
+  // are no computers).
+  const bool food_modifier = std::any_of(modifiers.begin(), modifiers.end(), [](const std::string& m) {
+    const auto of_modifier = WordNet::instance().senses(m);
+    return !of_modifier.empty() && domain_of(of_modifier.front()) == Domain::kFood;
+  });
+  double best = -1;
+  for (std::size_t i = 0; i < senses.size(); ++i) {
+    const NounSense& sense = senses[i];
+    const Domain d = domain_of(sense);
+    double prior = d == Domain::kFood || d == Domain::kDrug ? 3.0 : d == Domain::kArtifact ? 2.0 : d == Domain::kSubstance ? 1.5
+                 : d == Domain::kPlantPart ? 0.5 : 0.05;
+    if (!parsed.container.empty()) prior *= d == Domain::kSubstance ? 2.0 : d == Domain::kArtifact ? 0.7 : 1.3;
+    if (!parsed.materials.empty()) prior *= d == Domain::kArtifact ? 2.0 : 0.5;
+    // "cherries" are fruit, not cherry wood: a plural counts things.
+    if (parsed.plural_head && d == Domain::kSubstance) prior *= 0.3;
+    // A head noun the lexicon knows as an object made of something ("lighter": plastic).
+    if (head_materials().count(parsed.head) && d == Domain::kArtifact) prior *= 2.5;
+    const Words gloss = gloss_words(sense.gloss);
+    if (food_modifier && (d == Domain::kFood || std::find(gloss.begin(), gloss.end(), "food") != gloss.end())) prior *= 3.0;
+    for (const auto& m : modifiers) {
+      const std::string word = singular(m);
+      const bool in_gloss = std::find(gloss.begin(), gloss.end(), word) != gloss.end();
+      const bool in_chain = std::find(sense.hypernyms.begin(), sense.hypernyms.end(), word) != sense.hypernyms.end();
+      if (word.size() > 2 && (in_gloss || in_chain)) prior *= 3.0;
+    }
+    const double score = prior * (sense.tag_count + 1.0) * std::pow(0.75, static_cast<double>(i));
+    if (score > best) {
+      best = score;
+      c.sense = static_cast<int>(i) + 1;
+      c.domain = d;
+      c.gloss = sense.gloss;
+      c.chain = sense.synonyms;
+      // A compound hypernym is also a kind of its last word: a "power saw" is a saw, a
+      // "cruciferous vegetable" a vegetable.
+      c.hypernym_count = 0;
+      for (const auto& h : sense.hypernyms) {
+        if (std::find(c.chain.begin(), c.chain.end(), h) == c.chain.end()) c.chain.push_back(h), ++c.hypernym_count;
+        const auto space = h.rfind(' ');
+        const std::string last = space == std::string::npos ? std::string() : h.substr(space + 1);
+        if (!last.empty() && std::find(c.chain.begin(), c.chain.end(), last) == c.chain.end()) c.chain.push_back(last), ++c.hypernym_count;
+      }
+    }
+  }
+  c.senses = static_cast<int>(senses.size());
+}
+
+// The object's head concept: the longest phrase ending in the head noun that WordNet knows
+// ("alarm clock", "tea towel"), and its most plausible sense.
 Concept head_concept(const ParsedName& parsed) {
   Concept c;
   c.phrase = parsed.head;
@@ -383,7 +435,11 @@ Concept head_concept(const ParsedName& parsed) {
       const std::string right = word.substr(cut);
       if (wordnet.base_form(word.substr(0, cut)).empty()) continue;
       senses = wordnet.senses(right);
-      if (!senses.empty()) c.phrase = right, modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
+      if (!senses.empty()) {
+        c.phrase = right, c.compound_left = word.substr(0, cut);
+        modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
+        modifiers.push_back(c.compound_left);
+      }
     }
     // A head noun WordNet does not know at all, after a food word, is a food product ("liquorice
     // allsorts"). Not after another word ("hand sanitiser" is no hand), and not an agent noun
@@ -397,44 +453,25 @@ Concept head_concept(const ParsedName& parsed) {
       modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(i));
     }
   }
-  double best = -1;
-  for (std::size_t i = 0; i < senses.size(); ++i) {
-    const NounSense& sense = senses[i];
-    const Domain d = domain_of(sense);
-    double prior = d == Domain::kFood || d == Domain::kDrug ? 3.0 : d == Domain::kArtifact ? 2.0 : d == Domain::kSubstance ? 1.5
-                 : d == Domain::kPlantPart ? 0.5 : 0.05;
-    if (!parsed.container.empty()) prior *= d == Domain::kSubstance ? 2.0 : d == Domain::kArtifact ? 0.7 : 1.3;
-    if (!parsed.materials.empty()) prior *= d == Domain::kArtifact ? 2.0 : 0.5;
-    // "cherries" are fruit, not cherry wood: a plural counts things.
-    if (parsed.plural_head && d == Domain::kSubstance) prior *= 0.3;
-    // A head noun the lexicon knows as an object made of something ("lighter": plastic).
-    if (head_materials().count(parsed.head) && d == Domain::kArtifact) prior *= 2.5;
-    const Words gloss = gloss_words(sense.gloss);
-    for (const auto& m : modifiers) {
-      const std::string word = singular(m);
-      const bool in_gloss = std::find(gloss.begin(), gloss.end(), word) != gloss.end();
-      const bool in_chain = std::find(sense.hypernyms.begin(), sense.hypernyms.end(), word) != sense.hypernyms.end();
-      if (word.size() > 2 && (in_gloss || in_chain)) prior *= 3.0;
-    }
-    const double score = prior * (sense.tag_count + 1.0) * std::pow(0.75, static_cast<double>(i));
-    if (score > best) {
-      best = score;
-      c.sense = static_cast<int>(i) + 1;
-      c.domain = d;
-      c.gloss = sense.gloss;
-      c.chain = sense.synonyms;
-      // A compound hypernym is also a kind of its last word: a "power saw" is a saw, a
-      // "cruciferous vegetable" a vegetable.
-      c.hypernym_count = 0;
-      for (const auto& h : sense.hypernyms) {
-        if (std::find(c.chain.begin(), c.chain.end(), h) == c.chain.end()) c.chain.push_back(h), ++c.hypernym_count;
-        const auto space = h.rfind(' ');
-        const std::string last = space == std::string::npos ? std::string() : h.substr(space + 1);
-        if (!last.empty() && std::find(c.chain.begin(), c.chain.end(), last) == c.chain.end()) c.chain.push_back(last), ++c.hypernym_count;
-      }
+  choose_sense(c, senses, parsed, modifiers);
+  // A portion or shape of a food is that food ("cheddar slices", "lasagne sheets", "fish
+  // fingers"): the modifier says what it is when the head alone names no food.
+  static const std::set<std::string> food_forms = {"slice", "sheet", "bar", "stick", "strip", "cube", "wedge", "chunk", "piece",
+                                                   "finger", "ball", "round", "portion", "fillet", "rasher", "block", "square",
+                                                   "bite", "nugget"};
+  if (c.domain != Domain::kFood && food_forms.count(parsed.head) && c.phrase == parsed.head) {
+    for (std::size_t i = modifiers.size(); i-- > 0;) {
+      const auto of_modifier = wordnet.senses(modifiers[i]);
+      if (std::none_of(of_modifier.begin(), of_modifier.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
+      Concept food;
+      food.phrase = singular(modifiers[i]);
+      choose_sense(food, of_modifier, parsed, Words(modifiers.begin(), modifiers.begin() + static_cast<std::ptrdiff_t>(i)));
+      // A drink has no slices or sticks: "cocktail sticks" are sticks.
+      const bool drink = std::find(food.chain.begin(), food.chain.end(), "beverage") != food.chain.end();
+      if (food.domain == Domain::kFood && !drink) c = std::move(food);
+      break;
     }
   }
-  c.senses = static_cast<int>(senses.size());
   return c;
 }
 
@@ -450,11 +487,16 @@ bool any_in(const Words& words, const std::set<std::string>& set) {
 }
 
 // Every lower-case phrase of one or two words of the name, singular, for the cue lists.
+// Fillers and quantities are left out: "a large pair of X" and "X 500 ml" read as X.
 Words phrases(const ParsedName& parsed) {
+  Words kept;
+  for (const auto& t : parsed.tokens) {
+    if (!filler_or_quantity(t)) kept.push_back(t);
+  }
   Words out;
-  for (std::size_t i = 0; i < parsed.tokens.size(); ++i) {
-    out.push_back(singular(parsed.tokens[i]));
-    if (i + 1 < parsed.tokens.size()) out.push_back(parsed.tokens[i] + " " + singular(parsed.tokens[i + 1]));
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    out.push_back(singular(kept[i]));
+    if (i + 1 < kept.size()) out.push_back(kept[i] + " " + singular(kept[i + 1]));
   }
   return out;
 }
@@ -474,7 +516,7 @@ const std::vector<std::tuple<std::string, std::string, std::string>>& concept_ma
       {"edge tool", "steel", "steel"},      {"hand tool", "steel", "steel"},     {"cooking utensil", "steel", "air"},
       {"fastener", "steel", "steel"},       {"hardware", "steel", "steel"},      {"lock", "steel", "steel"},
       {"weight", "steel", "steel"},         {"electronic device", "plastic", "plastic"},
-      {"electronic equipment", "plastic", "plastic"}, {"timepiece", "plastic", "plastic"},
+      {"electronic equipment", "plastic", "plastic"}, {"electrical device", "plastic", "plastic"}, {"timepiece", "plastic", "plastic"},
       {"hosiery", "synthetic", "air"},      {"headdress", "synthetic", "air"},   {"cushion", "synthetic", "air"},
       {"bedclothes", "synthetic", "air"},   {"garment", "synthetic", "synthetic"}, {"clothing", "synthetic", "synthetic"},
       {"fabric", "synthetic", "synthetic"}, {"piece of cloth", "synthetic", "synthetic"}, {"ball", "synthetic", "air"},
@@ -587,6 +629,8 @@ Reading read_name(const std::string& name) {
              !WordNet::instance().knows(w);
     });
   }
+  // A pair of things is the things ("pair of headphones"), not a container.
+  if (r.parsed.container == "pair") r.parsed.container.clear();
   // An aerosol is a can of what it sprays ("aerosol body spray").
   if (r.parsed.container.empty() && any_in(r.parsed.tokens, {"aerosol"}) && r.parsed.head != "aerosol") r.parsed.container = "can";
   const ParsedName& parsed = r.parsed;
@@ -703,7 +747,10 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   const bool head_known = usual != head_materials().end();
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
-  } else if (parsed.container == "bottle" && (any_in(parsed.subject, glass_bottled) || any_in(r.hypernyms, {"liquor", "wine"}))) {
+  } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || any_in(r.hypernyms, {"liquor", "wine"}) ||
+                                               (any_in(parsed.subject, glass_bottled) &&
+                                                cues().at(Flag::kHouseholdChemical).count(parsed.head) == 0))) {
+    // A bottled cleaner is plastic whatever it is made with ("white vinegar cleaner").
     m.outer = "glass", m.outer_why = "bottles of " + parsed.head + " are glass";
   } else if (!parsed.container.empty() && container_materials().count(parsed.container)) {
     m.outer = container_materials().at(parsed.container), m.outer_why = "a " + parsed.container;
@@ -773,7 +820,48 @@ std::string format_density(double mass_kg, double volume_cm3, double density_g_c
 
 }  // namespace
 
+namespace {
+
+// Two things joined by "and" ("box of wood screws and wall plugs", "mortar and pestle"): the
+// names of both, each with the container ("box of wood screws", "box of wall plugs"). A single
+// word joined to a longer name is a shared modifier instead ("salt and vinegar crisps", "cold
+// and flu capsules"): nothing to split.
+std::optional<std::pair<std::string, std::string>> conjoined_parts(const std::string& name) {
+  std::vector<std::string> words;
+  std::istringstream in(name);
+  for (std::string w; in >> w;) words.push_back(w);
+  const auto is_and = [](const std::string& w) { return w == "&" || ascii_lower(w) == "and"; };
+  const auto joint = std::find_if(words.begin(), words.end(), is_and);
+  if (joint == words.end() || joint == words.begin() || joint + 1 == words.end()) return std::nullopt;
+  auto left = words.begin();
+  for (auto w = words.begin(); w != joint; ++w) {
+    if (ascii_lower(*w) == "of") left = w + 1;
+  }
+  const auto left_words = joint - left, right_words = words.end() - (joint + 1);
+  if (left_words < 1 || (left_words == 1 && right_words > 1)) return std::nullopt;
+  std::string prefix, first, second;
+  for (auto w = words.begin(); w != left; ++w) prefix += *w + " ";
+  for (auto w = left; w != joint; ++w) first += (first.empty() ? "" : " ") + *w;
+  for (auto w = joint + 1; w != words.end(); ++w) second += (second.empty() ? "" : " ") + *w;
+  return std::pair{prefix + first, prefix + second};
+}
+
+}  // namespace
+
 Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const {
+  // Both things are in the object: each property is either's, the materials and the density
+  // the heavier's.
+  if (const auto parts = conjoined_parts(object.name)) {
+    ObjectDescription first = object, second = object;
+    first.name = parts->first, second.name = parts->second;
+    const Recognition a = recognize(first), b = recognize(second);
+    Recognition out = b.properties.density_level > a.properties.density_level ? b : a;
+    for (auto flag : properties::kAllFlags) out.properties.set(flag, a.properties.get(flag) || b.properties.get(flag));
+    out.confidence = std::min(a.confidence, b.confidence);
+    out.rationale = "two things, each property either's and the density the heavier's: '" + first.name + "': " + a.rationale +
+                    " | '" + second.name + "': " + b.rationale;
+    return out;
+  }
   const Reading r = read_name(object.name);
   const ParsedName& parsed = r.parsed;
   const Words& concepts = r.concepts;
@@ -922,10 +1010,12 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
       value = false, why = "a hard " + std::string(any_in(concepts, {"grain"}) ? "grain" : "nut or seed");
     }
     // Crisp things crush but do not give under a hand, unless in a bag ("bag of crisps").
-    if (flag == Flag::kSoft && value && parsed.container != "bag" &&
-        any_in(concepts, {"cracker", "crisp", "biscuit", "cookie", "wafer", "pretzel", "shortbread", "chip"})) {
+    static const std::set<std::string> crisp = {"cracker", "crisp", "biscuit", "cookie", "wafer", "pretzel", "shortbread", "chip"};
+    if (flag == Flag::kSoft && value && parsed.container != "bag" && (any_in(concepts, crisp) || crisp.count(r.concept_of.compound_left))) {
       value = false, why = "crisp, not soft";
     }
+    // Food in a box does not give under a hand: the box takes the pressure ("box of eclairs").
+    if (flag == Flag::kSoft && value && parsed.container == "box" && r.is_food) value = false, why = "food in a box";
     p.set(flag, value);
     because[flag] = why;
     if (value) cue_matched[flag] = matched;
@@ -940,7 +1030,8 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
   static const std::set<std::string> chemical_forms = {"liquid", "spray", "powder", "tablet", "pod", "paste", "gel", "shampoo",
                                                        "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
                                                        "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish",
-                                                       "capsule"};
+                                                       "capsule", "preserver", "treatment", "protector", "sealer", "stripper",
+                                                       "restorer"};
   static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
                                                  "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
   const auto first_modifier = [&r](const std::set<std::string>& set) {

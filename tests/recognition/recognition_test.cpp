@@ -416,10 +416,48 @@ TEST_F(Recognise, PurposeAndConfectionWordsDecideTheKindOfProduct) {
   EXPECT_TRUE(buttons.edible) << why("bag of chocolate buttons");
   EXPECT_EQ(buttons.density_level, 2);
   EXPECT_FALSE(labels("sugar bowl").edible) << why("sugar bowl");
+  // A portion or shape of a food is that food.
+  const auto slices = labels("pack of cheddar slices");  // not the spatula called a slice
+  EXPECT_TRUE(slices.edible) << why("pack of cheddar slices");
+  EXPECT_EQ(slices.density_level, 2);
+  EXPECT_TRUE(labels("box of lasagne sheets").edible) << why("box of lasagne sheets");
+  EXPECT_FALSE(labels("bar of soap").edible);
+  // Crispbread is crisp, not bread; food in a box does not give under a hand.
+  EXPECT_FALSE(labels("pack of crispbread").soft) << why("pack of crispbread");
+  EXPECT_FALSE(labels("box of chocolate eclairs").soft) << why("box of chocolate eclairs");
+  EXPECT_TRUE(labels("chocolate eclair").soft);
+  EXPECT_TRUE(labels("box of tissues").soft);  // no food: the tissues give
+  EXPECT_FALSE(labels("box of cocktail sticks").edible) << why("box of cocktail sticks");  // a drink has no sticks
+  // A food word favours the sense about food: salad servers are utensils, not computers.
+  EXPECT_FALSE(labels("wooden salad servers").fragile) << why("wooden salad servers");
+  // A pair of things is the things; a bottled cleaner is plastic whatever it is made with.
+  EXPECT_TRUE(labels("pair of headphones").fragile) << why("pair of headphones");
+  EXPECT_FALSE(labels("bottle of white vinegar cleaner").fragile) << why("bottle of white vinegar cleaner");
+  EXPECT_TRUE(labels("bottle of balsamic vinegar").fragile);
+  EXPECT_TRUE(labels("can of wood preserver").household_chemical) << why("can of wood preserver");
+  EXPECT_TRUE(labels("pack of baby bibs").soft) << why("pack of baby bibs");  // household linen
   // Pet food in a tin is wet; a plush toy is fibre around air.
   EXPECT_EQ(labels("tin of cat food").density_level, 2) << why("tin of cat food");
   EXPECT_EQ(labels("bag of dry cat food").density_level, 1);
   EXPECT_EQ(labels("plush unicorn").density_level, 1) << why("plush unicorn");
+}
+
+// Two things joined by "and" are both in the object; a word joined to a longer name is a shared
+// modifier.
+TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
+  const auto fixings = labels("box of wood screws and wall plugs");
+  EXPECT_TRUE(fixings.sharp) << why("box of wood screws and wall plugs");
+  EXPECT_EQ(fixings.density_level, 5);  // the heavier's
+  EXPECT_NE(why("box of wood screws and wall plugs").find("'box of wall plugs'"), std::string::npos);
+  const auto set = labels("bleach and bread");  // a careless name still gets both hazards
+  EXPECT_TRUE(set.household_chemical);
+  EXPECT_TRUE(set.edible);
+  // Shared modifiers: one object.
+  const auto crisps = labels("bag of salt and vinegar crisps");
+  EXPECT_TRUE(crisps.edible);
+  EXPECT_EQ(crisps.density_level, 1) << why("bag of salt and vinegar crisps");
+  EXPECT_EQ(why("bag of salt and vinegar crisps").find("two things"), std::string::npos);
+  EXPECT_TRUE(labels("box of cold and flu capsules").medicine);
 }
 
 // Materials first: the named material decides fragility, the material with the mass the level.

@@ -38,6 +38,10 @@ struct ParsedName {
 /// Parses a name. Never throws; an empty name gives an empty parse.
 ParsedName parse_name(const std::string& name);
 
+/// Whether a token says nothing of what the object is: an article or filler ("a", "large",
+/// "new", "of"), a number ("500", "330ml") or a unit ("ml", "kg").
+bool filler_or_quantity(const std::string& token);
+
 /// The singular of an English noun by common suffix rules ("boxes" -> "box", "knives" ->
 /// "knife", "batteries" -> "battery"), for words WordNet's morphology does not know.
 std::string singular(const std::string& word);
