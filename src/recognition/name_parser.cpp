@@ -36,7 +36,7 @@ const std::map<std::string, std::string>& container_adjectives() {
 
 // Container words that may also close a name: "cherry tomatoes punnet".
 const std::set<std::string>& trailing_container_words() {
-  static const std::set<std::string> words = {"punnet", "crate", "sack", "multipack"};
+  static const std::set<std::string> words = {"punnet", "crate", "sack", "multipack", "set"};
   return words;
 }
 

@@ -34,7 +34,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
                       "grater", "peeler", "cutter", "compass", "pencil", "tweezers", "clipper", "clippers", "staple", "edge tool",
                       "cutting implement", "secateurs", "pruning shears", "corkscrew", "can opener", "syringe", "peg", "tent peg",
                       "toothpick", "slicer", "mandoline", "multi-tool", "plane", "letter opener", "pitchfork", "garden fork",
-                      "spike", "knitting needle"}},
+                      "spike", "knitting needle", "dart"}},
       {Flag::kSoft, {"fruit", "vegetable", "produce", "edible fruit", "bread", "baked goods", "bun", "cake", "pastry",
                      "croissant", "bagel", "muffin", "sponge", "towel", "cloth", "piece of cloth", "fabric", "textile",
                      "glove", "plush", "teddy", "chip", "crisp", "candle", "tealight", "tissue", "cotton", "lettuce", "pea",
@@ -87,7 +87,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
                           "kerosene", "paraffin", "cigarette", "cigar", "tobacco", "incense", "firelighter", "sparkler",
                           "varnish", "nail polish", "nail varnish", "lacquer", "eau de toilette", "toilet water", "cologne",
                           "essential oil", "extract", "butane", "lighter gas", "diffuser", "isopropyl alcohol",
-                          "rubbing alcohol", "methylated spirit", "white spirit"}},
+                          "rubbing alcohol", "methylated spirit", "white spirit", "kindling", "tinder", "firewood"}},
   };
   return table;
 }
@@ -107,7 +107,7 @@ const std::set<std::string>& name_only_cues() {
 // toothpaste are no household chemicals; water is no flammable spirit.
 const std::map<Flag, std::set<std::string>>& vetoes() {
   static const std::map<Flag, std::set<std::string>> table = {
-      {Flag::kEdible, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "cleaner", "bleach", "detergent", "paint",
+      {Flag::kEdible, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "kitten", "puppy", "cleaner", "bleach", "detergent", "paint",
                        "remover", "fluid", "sanitiser", "sanitizer", "mouthwash", "toothpaste", "penetrating", "lamp", "motor",
                        "engine", "rubber", "toy", "squeaky", "plush", "micellar", "essential", "tomato seed", "seeds",
                        "lubricant", "massage", "baby oil", "candle", "polish", "wax", "soap", "shampoo", "wipes", "brake",
@@ -115,7 +115,7 @@ const std::map<Flag, std::set<std::string>>& vetoes() {
       {Flag::kHouseholdChemical, {"shampoo", "toothpaste", "conditioner", "lotion", "mouthwash", "hand", "body", "sanitiser",
                                   "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe",
                                   "nail polish", "nail varnish", "hair", "baby", "face", "lip", "micellar", "essential", "sesame", "vegetable", "fish",
-                                  "rabbit", "hydrocortisone", "antifungal", "gel"}},
+                                  "rabbit", "hydrocortisone", "antifungal", "gel", "makeup", "make-up", "facial", "cosmetic"}},
       {Flag::kFlammable, {"water", "spray-free", "glass cleaner", "cleaner", "disinfectant", "olive-free", "engine", "motor",
                           "fish", "ammonia", "antifreeze", "washing-up", "ink", "baby", "massage"}},
       {Flag::kSoft, {"can", "tin", "jar", "bottle", "cake mix", "dried", "boxed", "tube", "carton", "golf", "cricket", "bowling",
@@ -135,7 +135,7 @@ const std::set<std::string>& medical_modifiers() {
                                               "hydrocortisone", "nasal", "eye", "throat", "cough", "medicated", "sterile",
                                               "surgical", "rehydration", "insulin", "glucose", "blood", "pregnancy", "lateral",
                                               "vapour", "vapor", "asthma", "paracetamol", "ibuprofen", "hay", "allergy",
-                                              "iron", "glucosamine", "nicotine", "multivitamin", "vitamin", "infant", "hypodermic", "first",
+                                              "iron", "glucosamine", "nicotine", "muscle", "joint", "multivitamin", "vitamin", "infant", "hypodermic", "first",
                                               "medical", "cold", "flu", "pain", "fish", "zinc", "calcium"};
   return words;
 }
@@ -144,7 +144,7 @@ const std::set<std::string>& cleaning_modifiers() {
                                               "oven", "drain", "carpet", "car", "fabric", "furniture", "stain", "limescale",
                                               "mould", "mold", "floor", "bathroom", "window", "weed", "slug", "wasp", "fly", "ant",
                                               "insect", "engine", "motor", "brake", "wallpaper", "epoxy", "biological",
-                                              "disinfectant", "household", "pvc", "wood", "shoe", "metal", "silver"};
+                                              "disinfectant", "household", "pvc", "wood", "shoe", "metal", "silver", "scouring"};
   return words;
 }
 const std::set<std::string>& electronic_modifiers() {
@@ -161,7 +161,7 @@ const std::map<std::string, std::pair<std::string, std::string>>& head_materials
       {"tumbler", {"glass", "air"}},    {"bulb", {"glass", "air"}},        {"vase", {"glass", "air"}},
       {"knife", {"steel", "steel"}},    {"fork", {"steel", "steel"}},      {"spoon", {"steel", "steel"}},
       {"hammer", {"steel", "wood"}},    {"wrench", {"steel", "steel"}},    {"pliers", {"steel", "steel"}},
-      {"saw", {"steel", "wood"}},       {"chisel", {"steel", "wood"}},     {"screwdriver", {"steel", "plastic"}},
+      {"chisel", {"steel", "wood"}},     {"screwdriver", {"steel", "plastic"}},
       {"scissors", {"steel", "plastic"}}, {"razor", {"plastic", "steel"}}, {"compass", {"steel", "steel"}},
       {"stapler", {"steel", "steel"}},  {"pan", {"steel", "air"}},         {"saucepan", {"steel", "air"}},
       {"skillet", {"steel", "air"}},    {"pot", {"steel", "air"}},         {"grater", {"steel", "air"}},
@@ -219,7 +219,7 @@ std::string contents_material(const Words& words) {
                                                "pesto", "mayonnaise", "olive", "caper", "herring", "hummus", "margarine",
                                                "chickpea", "milk", "ham", "sausage", "bacon", "chicken", "salmon", "breast"};
   static const std::set<std::string> dry = {"cereal", "cracker", "chip", "coffee", "cookie", "biscuit", "crisp", "flake",
-                                            "muesli", "granola", "wafer", "pretzel", "popcorn", "oat", "noodle", "sheet", "food",
+                                            "muesli", "granola", "wafer", "pretzel", "popcorn", "oat", "noodle", "food",
                                             "shortbread", "macaron", "cake"};
   static const std::set<std::string> papery = {"rice", "pasta", "spaghetti", "penne", "sugar", "salt", "flour", "paper", "tissue",
                                                "tea", "gum", "mint", "powder", "seed", "pellet", "granule", "yeast"};
@@ -320,6 +320,7 @@ struct Concept {
   int sense = 0, senses = 0;  ///< the chosen sense (1-based) and how many the phrase has
   std::size_t hypernym_count = 0;  ///< the last entries of `chain` that are hypernyms
   std::string compound_left;       ///< "crisp" of "crispbread", read as "bread"
+  bool food_form = false;          ///< the head is a portion or form of the food read ("cheddar slices")
 };
 
 // The most plausible of a phrase's senses, into `c`. Senses are ranked by their tag counts and
@@ -458,7 +459,7 @@ Concept head_concept(const ParsedName& parsed) {
   // fingers"): the modifier says what it is when the head alone names no food.
   static const std::set<std::string> food_forms = {"slice", "sheet", "bar", "stick", "strip", "cube", "wedge", "chunk", "piece",
                                                    "finger", "ball", "round", "portion", "fillet", "rasher", "block", "square",
-                                                   "bite", "nugget"};
+                                                   "bite", "nugget", "paste", "powder", "salt", "spread", "puree", "seasoning"};
   if (c.domain != Domain::kFood && food_forms.count(parsed.head) && c.phrase == parsed.head) {
     for (std::size_t i = modifiers.size(); i-- > 0;) {
       const auto of_modifier = wordnet.senses(modifiers[i]);
@@ -468,7 +469,7 @@ Concept head_concept(const ParsedName& parsed) {
       choose_sense(food, of_modifier, parsed, Words(modifiers.begin(), modifiers.begin() + static_cast<std::ptrdiff_t>(i)));
       // A drink has no slices or sticks: "cocktail sticks" are sticks.
       const bool drink = std::find(food.chain.begin(), food.chain.end(), "beverage") != food.chain.end();
-      if (food.domain == Domain::kFood && !drink) c = std::move(food);
+      if (food.domain == Domain::kFood && !drink) c = std::move(food), c.food_form = true;
       break;
     }
   }
@@ -517,7 +518,7 @@ const std::vector<std::tuple<std::string, std::string, std::string>>& concept_ma
       {"fastener", "steel", "steel"},       {"hardware", "steel", "steel"},      {"lock", "steel", "steel"},
       {"weight", "steel", "steel"},         {"electronic device", "plastic", "plastic"},
       {"electronic equipment", "plastic", "plastic"}, {"electrical device", "plastic", "plastic"}, {"timepiece", "plastic", "plastic"},
-      {"hosiery", "synthetic", "air"},      {"headdress", "synthetic", "air"},   {"cushion", "synthetic", "air"},
+      {"hosiery", "synthetic", "air"},      {"footwear", "synthetic", "air"},      {"headdress", "synthetic", "air"},   {"cushion", "synthetic", "air"},
       {"bedclothes", "synthetic", "air"},   {"garment", "synthetic", "synthetic"}, {"clothing", "synthetic", "synthetic"},
       {"fabric", "synthetic", "synthetic"}, {"piece of cloth", "synthetic", "synthetic"}, {"ball", "synthetic", "air"},
       {"soft toy", "synthetic", "air"}, {"toy", "plastic", "plastic"},        {"plaything", "plastic", "plastic"}, {"book", "paper", "paper"},
@@ -609,7 +610,10 @@ struct Reading {
   /// A word WordNet does not know ("Duplo building brick"): a product line, which need not be
   /// made of what the dictionary's thing is.
   bool names_a_brand = false;
-  bool product_form = false;  ///< a product named with its form ("glue stick"): the form's gloss says nothing of it
+  bool product_form = false;
+  /// The head noun says what the object looks like, not what it is made of or for ("garlic
+  /// paste", "cheddar slices", "ginger beer"): it gives no edible, chemical, medicine or fire cue.
+  bool head_shape_only = false;  ///< a product named with its form ("glue stick"): the form's gloss says nothing of it
   std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
 };
 
@@ -630,7 +634,11 @@ Reading read_name(const std::string& name) {
     });
   }
   // A pair of things is the things ("pair of headphones"), not a container.
-  if (r.parsed.container == "pair") r.parsed.container.clear();
+  if (r.parsed.container == "pair") {
+    r.parsed.container.clear();
+    auto& tokens = r.parsed.tokens;
+    if (const auto pair = std::find(tokens.begin(), tokens.end(), "pair"); pair != tokens.end()) tokens.erase(pair);
+  }
   // An aerosol is a can of what it sprays ("aerosol body spray").
   if (r.parsed.container.empty() && any_in(r.parsed.tokens, {"aerosol"}) && r.parsed.head != "aerosol") r.parsed.container = "can";
   const ParsedName& parsed = r.parsed;
@@ -655,9 +663,12 @@ Reading read_name(const std::string& name) {
     }
     return false;
   };
-  const bool head_is_a_kind = !compound_of_head || r.concept_of.domain != Domain::kArtifact ||
-                              std::find(chain.begin(), chain.end(), parsed.head) != chain.end() || shares_a_near_kind();
-  if (!parsed.head.empty() && !material_compound_of(r) && head_is_a_kind) {
+  const bool head_is_a_kind = !compound_of_head || std::find(chain.begin(), chain.end(), parsed.head) != chain.end() ||
+                              (r.concept_of.domain == Domain::kArtifact && shares_a_near_kind());
+  // Nor is a drink its head's kind: "ginger beer" is a soft drink, no beer.
+  const bool drink = std::find(chain.begin(), chain.end(), "beverage") != chain.end();
+  r.head_shape_only = r.concept_of.food_form || (!head_is_a_kind && drink);
+  if (!parsed.head.empty() && !material_compound_of(r) && (head_is_a_kind || r.concept_of.domain != Domain::kArtifact)) {
     r.concepts.push_back(parsed.head);
     if (parsed.subject.size() >= 2) r.concepts.push_back(parsed.subject[parsed.subject.size() - 2] + " " + parsed.head);
   }
@@ -787,7 +798,13 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     if (m.inner == "biscuit" && parsed.head == "food" && wet_containers.count(parsed.container)) m.inner = "water";
     if (m.inner.empty() && !r.kind.empty()) m.inner = r.kind_inner == "air" ? r.kind_outer : r.kind_inner;
     if (m.inner.empty()) m.inner = contents_material(parsed.subject);
-    if (m.inner.empty()) m.inner = r.concept_of.domain == Domain::kArtifact ? m.outer : "water", m.guessed = true;
+    // What an artifact's box or pack holds is more of it; a can, bottle, tube or jar holds a liquid
+    // or a paste ("can of hair mousse").
+    static const std::set<std::string> liquid_containers = {"can", "bottle", "tube", "jar", "jerrycan", "spray", "canister"};
+    if (m.inner.empty()) {
+      m.inner = r.concept_of.domain == Domain::kArtifact && !liquid_containers.count(parsed.container) ? m.outer : "water";
+      m.guessed = true;
+    }
   } else if ((m.named_outside && !head_known && r.kind.empty()) || m.glossed) {
     m.inner = m.outer;
   } else if (head_known) {
@@ -893,6 +910,12 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     inner_why = " (a hollow shell: walls " + number(object.shape->wall_thickness_mm(), 1, true) + " mm, " +
                 number(100.0 * object.shape->solidity(), 0, true) + "% of its hull)";
   }
+  // An inflatable is a plastic skin around air, whatever it is shaped as ("inflatable pool ring").
+  const bool inflatable = any_in(parsed.tokens, {"inflatable", "inflated", "blow-up"});
+  if (inflatable) {
+    if (!m.named_outside) m.outer = "plastic", m.outer_why = "inflatable";
+    m.inner = "air";
+  }
   const std::string& outer = m.outer;
   const std::string& inner = m.inner;
   p.outer_material = outer;
@@ -950,7 +973,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
                                                        "corn", "eggplant", "aubergine", "cabbage", "pumpkin", "turnip",
                                                        "carrot", "sweet potato", "yam", "beet", "parsnip", "courgette", "zucchini",
                                                        "leek", "celery", "celeriac", "swede", "radish", "ginger", "kohlrabi"};
-  const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster"});
+  const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "kitten", "puppy"});
   for (auto flag : properties::kAllFlags) {
     const auto cue = cues().find(flag);
     const auto veto = vetoes().find(flag);
@@ -959,8 +982,10 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     // A food's synonyms and kinds name foods: "spread" is also a "paste", a "pastille" a
     // "lozenge", but neither is a chemical or a medicine. Only its own name can say so.
     const bool food_kinds_only = r.concept_of.domain == Domain::kFood && (flag == Flag::kHouseholdChemical || flag == Flag::kMedicine);
+    const bool shape_cue = flag == Flag::kSoft || flag == Flag::kSharp || flag == Flag::kFragile;
     for (std::size_t i = 0; cue != cues().end() && i < concepts.size() && matched.empty(); ++i) {
       if (food_kinds_only && concepts[i] != parsed.head && concepts[i] != r.concept_of.phrase) continue;
+      if (r.head_shape_only && !shape_cue && concepts[i] == parsed.head) continue;
       const std::string one = singular(concepts[i]);
       const std::string hit = cue->second.count(concepts[i]) ? concepts[i] : cue->second.count(one) ? one : "";
       if (!hit.empty() && (i < r.own_names || !name_only_cues().count(hit))) matched = hit, own = i < r.own_names;
@@ -1005,6 +1030,7 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
     if (flag == Flag::kSoft && !value && fresh_containers().count(parsed.container) && r.is_food) {
       value = true, why = "fresh produce in a " + parsed.container;
     }
+    if (flag == Flag::kSoft && !value && inflatable) value = true, why = "inflatable";
     // Nuts, seeds and grains are fruit to a botanist, and hard.
     if (flag == Flag::kSoft && value && !own && any_in(concepts, {"seed", "nut", "edible nut", "grain", "edible seed"})) {
       value = false, why = "a hard " + std::string(any_in(concepts, {"grain"}) ? "grain" : "nut or seed");

@@ -436,6 +436,21 @@ TEST_F(Recognise, PurposeAndConfectionWordsDecideTheKindOfProduct) {
   EXPECT_TRUE(labels("bottle of balsamic vinegar").fragile);
   EXPECT_TRUE(labels("can of wood preserver").household_chemical) << why("can of wood preserver");
   EXPECT_TRUE(labels("pack of baby bibs").soft) << why("pack of baby bibs");  // household linen
+  // A food's paste or powder is the food; a soft drink named after beer is no alcohol.
+  const auto garlic_paste = labels("tube of garlic paste");
+  EXPECT_TRUE(garlic_paste.edible) << why("tube of garlic paste");
+  EXPECT_FALSE(garlic_paste.household_chemical);
+  EXPECT_TRUE(labels("tub of wallpaper paste").household_chemical);
+  EXPECT_FALSE(labels("can of ginger beer").flammable) << why("can of ginger beer");
+  EXPECT_TRUE(labels("can of lager").flammable);
+  EXPECT_TRUE(labels("bottle of vanilla extract").flammable);
+  // An inflatable is a plastic skin around air; a can of a toiletry holds a liquid, not steel.
+  const auto ring = labels("inflatable pool ring");
+  EXPECT_TRUE(ring.soft) << why("inflatable pool ring");
+  EXPECT_EQ(ring.density_level, 1);
+  EXPECT_EQ(labels("can of hair mousse").density_level, 2) << why("can of hair mousse");
+  // "X set" is a set of X: a socket wrench set is wrenches.
+  EXPECT_EQ(labels("socket wrench set").density_level, 5) << why("socket wrench set");
   // Pet food in a tin is wet; a plush toy is fibre around air.
   EXPECT_EQ(labels("tin of cat food").density_level, 2) << why("tin of cat food");
   EXPECT_EQ(labels("bag of dry cat food").density_level, 1);
