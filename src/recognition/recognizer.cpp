@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <map>
 #include <optional>
@@ -19,6 +20,32 @@
 
 namespace opapack::recognition {
 namespace {
+
+// Words WordNet 3.0 (2006) lacks, each with the WordNet noun it means ("earbud" -> "earphone",
+// "halloumi" -> "cheese"): data/recognition/lexicon.csv, read once.
+const std::map<std::string, std::string>& lexicon() {
+  static const std::map<std::string, std::string> table = [] {
+    std::map<std::string, std::string> words;
+    const auto path = data_dir() / "recognition" / "lexicon.csv";
+    if (!std::filesystem::exists(path)) return words;
+    const CsvTable csv = CsvTable::read_file(path.string());
+    csv.require_columns({"word", "means"});
+    for (const auto& row : csv.rows()) words.emplace(ascii_lower(row.required("word")), ascii_lower(row.required("means")));
+    return words;
+  }();
+  return table;
+}
+
+// A noun's WordNet senses, or those of what the lexicon says it means.
+std::vector<NounSense> senses_of(const std::string& noun) {
+  auto senses = WordNet::instance().senses(noun);
+  if (!senses.empty()) return senses;
+  const auto& words = lexicon();
+  auto it = words.find(noun);
+  if (it == words.end()) it = words.find(singular(noun));
+  return it == words.end() ? senses : WordNet::instance().senses(it->second);
+}
+
 
 using properties::Flag;
 using Words = std::vector<std::string>;
@@ -293,7 +320,7 @@ Words gloss_words(const std::string& gloss) {
 // Whether a word's commonest sense is an ailment: a symptom or an illness.
 bool names_an_ailment(const std::string& word) {
   if (word.size() < 3 || !WordNet::available()) return false;
-  const auto senses = WordNet::instance().senses(word);
+  const auto senses = senses_of(word);
   if (senses.empty()) return false;
   static const std::set<std::string> ailments = {"symptom", "disease", "illness", "ill health", "pathological state", "injury",
                                                  "ailment", "disorder"};
@@ -332,7 +359,7 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
   // A food word before the head favours the senses about food ("salad servers" serve food; they
   // are no computers).
   const bool food_modifier = std::any_of(modifiers.begin(), modifiers.end(), [](const std::string& m) {
-    const auto of_modifier = WordNet::instance().senses(m);
+    const auto of_modifier = senses_of(m);
     return !of_modifier.empty() && domain_of(of_modifier.front()) == Domain::kFood;
   });
   double best = -1;
@@ -392,7 +419,7 @@ Concept head_concept(const ParsedName& parsed) {
     const auto head_at = std::find(parsed.tokens.rbegin(), parsed.tokens.rend(), parsed.subject.back());
     if (head_at != parsed.tokens.rend() && std::next(head_at) != parsed.tokens.rend() && material_word(*std::next(head_at))) {
       const std::string phrase = *std::next(head_at) + " " + parsed.head;
-      senses = wordnet.senses(phrase);
+      senses = senses_of(phrase);
       if (!senses.empty()) {
         c.phrase = phrase;
         modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
@@ -402,12 +429,12 @@ Concept head_concept(const ParsedName& parsed) {
   for (std::size_t len = std::min<std::size_t>(3, n); len >= 1 && senses.empty(); --len) {
     std::string phrase;
     for (std::size_t i = n - len; i < n; ++i) phrase += (phrase.empty() ? "" : " ") + (i + 1 == n ? parsed.head : parsed.subject[i]);
-    senses = wordnet.senses(phrase);
+    senses = senses_of(phrase);
     // WordNet hyphenates or closes some compounds: "hot-water bottle", "toothbrush".
     for (std::size_t gap = phrase.find(' '); senses.empty() && gap != std::string::npos; gap = phrase.find(' ', gap + 1)) {
       for (const char* join : {"-", ""}) {
         std::string variant = phrase.substr(0, gap) + join + phrase.substr(gap + 1);
-        if (senses = wordnet.senses(variant); !senses.empty()) {
+        if (senses = senses_of(variant); !senses.empty()) {
           phrase = std::move(variant);
           break;
         }
@@ -416,12 +443,12 @@ Concept head_concept(const ParsedName& parsed) {
     if (senses.empty() && len == 1 && parsed.plural_head) {
       // Plural-only entries ("secateurs", "pliers").
       phrase = parsed.subject.back();
-      senses = wordnet.senses(phrase);
+      senses = senses_of(phrase);
     }
     if (senses.empty() && len == 1 && phrase.find('-') != std::string::npos) {
       // "multi-tool", "e-reader": the part after the last dash.
       phrase = phrase.substr(phrase.rfind('-') + 1);
-      senses = wordnet.senses(phrase);
+      senses = senses_of(phrase);
     }
     if (!senses.empty()) {
       c.phrase = phrase;
@@ -435,7 +462,7 @@ Concept head_concept(const ParsedName& parsed) {
     for (std::size_t cut = 3; cut + 4 <= word.size() && senses.empty(); ++cut) {
       const std::string right = word.substr(cut);
       if (wordnet.base_form(word.substr(0, cut)).empty()) continue;
-      senses = wordnet.senses(right);
+      senses = senses_of(right);
       if (!senses.empty()) {
         c.phrase = right, c.compound_left = word.substr(0, cut);
         modifiers.assign(parsed.subject.begin(), parsed.subject.end() - 1);
@@ -447,7 +474,7 @@ Concept head_concept(const ParsedName& parsed) {
     // ("milk frother" is no milk).
     const bool agent_noun = word.ends_with("er") || word.ends_with("or");
     for (std::size_t i = n - 1; i-- > 0 && senses.empty() && !agent_noun;) {
-      auto before = wordnet.senses(parsed.subject[i]);
+      auto before = senses_of(parsed.subject[i]);
       if (std::none_of(before.begin(), before.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
       senses = std::move(before);
       c.phrase = singular(parsed.subject[i]);
@@ -462,7 +489,7 @@ Concept head_concept(const ParsedName& parsed) {
                                                    "bite", "nugget", "paste", "powder", "salt", "spread", "puree", "seasoning"};
   if (c.domain != Domain::kFood && food_forms.count(parsed.head) && c.phrase == parsed.head) {
     for (std::size_t i = modifiers.size(); i-- > 0;) {
-      const auto of_modifier = wordnet.senses(modifiers[i]);
+      const auto of_modifier = senses_of(modifiers[i]);
       if (std::none_of(of_modifier.begin(), of_modifier.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
       Concept food;
       food.phrase = singular(modifiers[i]);
@@ -585,6 +612,7 @@ std::filesystem::path default_examples() {
 }
 
 OfflineRecognizer::OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options) : options_(options) {
+  lexicon();  // read here, where a malformed file may throw, not in recognize()
   for (auto& e : examples) {
     const ParsedName parsed = parse_name(e.name);
     Example ex{std::move(e), phrases(parsed), concept_hypernyms(parsed)};
@@ -610,10 +638,10 @@ struct Reading {
   /// A word WordNet does not know ("Duplo building brick"): a product line, which need not be
   /// made of what the dictionary's thing is.
   bool names_a_brand = false;
-  bool product_form = false;
+  bool product_form = false;  ///< a product named with its form ("glue stick"): the form's gloss says nothing of it
   /// The head noun says what the object looks like, not what it is made of or for ("garlic
   /// paste", "cheddar slices", "ginger beer"): it gives no edible, chemical, medicine or fire cue.
-  bool head_shape_only = false;  ///< a product named with its form ("glue stick"): the form's gloss says nothing of it
+  bool head_shape_only = false;
   std::string kind_outer, kind_inner, kind;  ///< the nearest hypernym with a usual material
 };
 
@@ -630,7 +658,7 @@ Reading read_name(const std::string& name) {
   if (WordNet::available()) {
     r.names_a_brand = std::any_of(r.parsed.subject.begin(), r.parsed.subject.end(), [](const std::string& w) {
       return w.size() >= 3 && std::all_of(w.begin(), w.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; }) &&
-             !WordNet::instance().knows(w);
+             !WordNet::instance().knows(w) && lexicon().count(singular(w)) == 0;
     });
   }
   // A pair of things is the things ("pair of headphones"), not a container.
@@ -656,7 +684,7 @@ Reading read_name(const std::string& name) {
     // A "power drill" is a power tool, and a drill is a tool: the head names the same kind of thing.
     const auto kinds = chain.end() - static_cast<std::ptrdiff_t>(r.concept_of.hypernym_count);
     const auto near_end = kinds + std::min<std::ptrdiff_t>(2, chain.end() - kinds);
-    for (const auto& sense : WordNet::instance().senses(parsed.head)) {
+    for (const auto& sense : senses_of(parsed.head)) {
       for (auto k = kinds; k != near_end; ++k) {
         if (std::find(sense.hypernyms.begin(), sense.hypernyms.end(), *k) != sense.hypernyms.end()) return true;
       }
@@ -732,7 +760,11 @@ Reading read_name(const std::string& name) {
 
 std::string describe_concept(const Reading& r) {
   if (r.concept_of.sense == 0) return "'" + r.parsed.head + "' unknown to WordNet";
-  std::string out = "'" + r.concept_of.phrase + "' sense " + std::to_string(r.concept_of.sense) + "/" +
+  const std::string& phrase = r.concept_of.phrase;
+  const auto meant = lexicon().find(phrase);
+  const bool from_lexicon = meant != lexicon().end() && WordNet::instance().senses(phrase).empty();
+  std::string out = "'" + phrase + "'" + (from_lexicon ? " (lexicon: " + meant->second + ")" : "") + " sense " +
+                    std::to_string(r.concept_of.sense) + "/" +
                     std::to_string(r.concept_of.senses) + " (" + domain_name(r.concept_of.domain);
   for (std::size_t i = 0; i < std::min<std::size_t>(2, r.hypernyms.size()); ++i) out += (i == 0 ? ": " : " > ") + r.hypernyms[i];
   return out + ")";

@@ -457,6 +457,19 @@ TEST_F(Recognise, PurposeAndConfectionWordsDecideTheKindOfProduct) {
   EXPECT_EQ(labels("plush unicorn").density_level, 1) << why("plush unicorn");
 }
 
+// Words WordNet 3.0 lacks are read by what the lexicon says they mean.
+TEST_F(Recognise, TheLexiconCoversWordsWordNetLacks) {
+  EXPECT_TRUE(labels("pair of earbuds").fragile) << why("pair of earbuds");  // earphones
+  EXPECT_NE(why("pair of earbuds").find("'earbud' (lexicon: earphone)"), std::string::npos) << why("pair of earbuds");
+  EXPECT_TRUE(labels("bottle of calpol").medicine) << why("bottle of calpol");
+  const auto halloumi = labels("pack of halloumi");
+  EXPECT_TRUE(halloumi.edible) << why("pack of halloumi");
+  const auto ciabatta = labels("ciabatta");
+  EXPECT_TRUE(ciabatta.edible) << why("ciabatta");
+  EXPECT_TRUE(ciabatta.soft);
+  EXPECT_TRUE(labels("bottle of prosecco").flammable);
+}
+
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
 // modifier.
 TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {

@@ -83,6 +83,9 @@ struct OfflineOptions {
 
 class OfflineRecognizer final : public Recognizer {
  public:
+  /// Reads the lexicon of words WordNet lacks (`<data>/recognition/lexicon.csv`: `word,means`)
+  /// once per process; without the file, WordNet alone.
+  /// @throws Error(kInput) naming the lexicon's file, line and column when it is malformed.
   OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options = {});
   /// Deterministic: the same description gives the same answer. Never throws.
   Recognition recognize(const ObjectDescription& object) const override;
