@@ -486,8 +486,11 @@ Concept head_concept(const ParsedName& parsed) {
   // fingers"): the modifier says what it is when the head alone names no food.
   static const std::set<std::string> food_forms = {"slice", "sheet", "bar", "stick", "strip", "cube", "wedge", "chunk", "piece",
                                                    "finger", "ball", "round", "portion", "fillet", "rasher", "block", "square",
-                                                   "bite", "nugget", "paste", "powder", "salt", "spread", "puree", "seasoning"};
-  if (c.domain != Domain::kFood && food_forms.count(parsed.head) && c.phrase == parsed.head) {
+                                                   "bite", "nugget", "paste", "powder", "salt", "spread", "puree", "seasoning",
+                                                   "granule", "flake", "crumb", "mix", "straw"};
+  // So is a head that WordNet reads as no thing at all ("pork scratchings": a noise).
+  const bool no_thing = c.domain == Domain::kOther && c.sense != 0;
+  if (c.domain != Domain::kFood && (food_forms.count(parsed.head) || no_thing) && c.phrase == parsed.head) {
     for (std::size_t i = modifiers.size(); i-- > 0;) {
       const auto of_modifier = senses_of(modifiers[i]);
       if (std::none_of(of_modifier.begin(), of_modifier.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
@@ -791,10 +794,14 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
   } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || any_in(r.hypernyms, {"liquor", "wine"}) ||
+                                               any_in({r.concept_of.phrase}, {"nail polish", "nail varnish", "nail enamel"}) ||
                                                (any_in(parsed.subject, glass_bottled) &&
                                                 cues().at(Flag::kHouseholdChemical).count(parsed.head) == 0))) {
     // A bottled cleaner is plastic whatever it is made with ("white vinegar cleaner").
     m.outer = "glass", m.outer_why = "bottles of " + parsed.head + " are glass";
+  } else if (fresh_containers().count(parsed.container) && r.is_food && !container_materials().count(parsed.container)) {
+    // A bunch, head or bulb is the produce itself ("bunch of fresh coriander").
+    m.outer = "fruits", m.outer_why = "fresh produce in a " + parsed.container;
   } else if (!parsed.container.empty() && container_materials().count(parsed.container)) {
     m.outer = container_materials().at(parsed.container), m.outer_why = "a " + parsed.container;
   } else if (head_known) {
@@ -1040,6 +1047,24 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
       if (value && (!om.fragile || outer == "fruits") && (any_in(concepts, sturdy_produce) || pet)) {
         value = false, vetoed.insert(flag), why = pet ? "pet food" : "sturdy produce";
       }
+      // Dried fruit is leathery: it neither bruises nor breaks.
+      if (value && (outer == "fruits" || inner == "fruits") && any_in(r.modifiers, {"dried", "dehydrated", "freeze-dried"})) {
+        value = false, why = "dried";
+      }
+    }
+    // Food named after a plant or an animal feeds it ("rose food", "fish food"); after a person,
+    // it feeds people ("baby food").
+    if (flag == Flag::kEdible && value && (parsed.head == "food" || parsed.head == "feed")) {
+      for (const auto& eater : r.modifiers) {
+        const auto of_eater = senses_of(eater);
+        if (of_eater.empty()) continue;
+        const auto& kinds = of_eater.front().hypernyms;
+        const auto has = [&kinds](const char* k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
+        if (has("organism") && !has("person")) {
+          value = false, vetoed.insert(flag), why = "food for a " + eater;
+          break;
+        }
+      }
     }
     // Hard balls are balls that do not give (the veto words above qualify a ball; these are one).
     if (flag == Flag::kSoft && value &&
@@ -1127,7 +1152,9 @@ Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const 
       p.fragile = true, because[Flag::kFragile] = "plastic walls of " + number(object.shape->wall_thickness_mm(), 1, true) + " mm";
     }
   }
-  if (const auto w = first_modifier(electronic_modifiers()); !w.empty() && !is_tool && !p.sharp && !p.fragile) {
+  // Cables and leads are no small electronics ("usb charging cable").
+  const bool lead = any_in({parsed.head}, {"cable", "lead", "cord", "wire", "extension"});
+  if (const auto w = first_modifier(electronic_modifiers()); !w.empty() && !is_tool && !p.sharp && !p.fragile && !lead) {
     p.fragile = true, because[Flag::kFragile] = "small electronics ('" + w + "')";
   }
   // An aerosol can: a can of something that is neither food nor paint is sprayed from a

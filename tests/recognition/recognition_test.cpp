@@ -470,6 +470,24 @@ TEST_F(Recognise, TheLexiconCoversWordsWordNetLacks) {
   EXPECT_TRUE(labels("bottle of prosecco").flammable);
 }
 
+// Food named after its eater, forms of food that WordNet reads as no thing, produce in bunches.
+TEST_F(Recognise, EatersFormsAndBunchesOfFood) {
+  EXPECT_FALSE(labels("bottle of rose food").edible) << why("bottle of rose food");  // a rose is a plant
+  EXPECT_FALSE(labels("tub of fish food").edible) << why("tub of fish food");
+  EXPECT_TRUE(labels("jar of baby food").edible) << why("jar of baby food");  // a baby is a person
+  EXPECT_TRUE(labels("bag of pork scratchings").edible) << why("bag of pork scratchings");  // not a noise
+  EXPECT_TRUE(labels("tub of gravy granules").edible) << why("tub of gravy granules");
+  EXPECT_FALSE(labels("milk frother").edible) << why("milk frother");  // an unknown agent noun stays itself
+  const auto coriander = labels("bunch of fresh coriander");
+  EXPECT_EQ(coriander.outer_material, "fruits") << why("bunch of fresh coriander");
+  EXPECT_TRUE(coriander.fragile);
+  EXPECT_FALSE(labels("bunch of carrots").fragile);  // sturdy produce
+  EXPECT_FALSE(labels("bag of dried mango").fragile) << why("bag of dried mango");
+  EXPECT_FALSE(labels("usb charging cable").fragile) << why("usb charging cable");
+  EXPECT_TRUE(labels("usb flash drive").fragile);
+  EXPECT_EQ(labels("bottle of nail polish").outer_material, "glass") << why("bottle of nail polish");
+}
+
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
 // modifier.
 TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
