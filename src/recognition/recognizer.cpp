@@ -905,19 +905,37 @@ std::optional<std::pair<std::string, std::string>> conjoined_parts(const std::st
 }  // namespace
 
 Recognition OfflineRecognizer::recognize(const ObjectDescription& object) const {
-  // Both things are in the object: each property is either's, the materials and the density
-  // the heavier's.
-  if (const auto parts = conjoined_parts(object.name)) {
-    ObjectDescription first = object, second = object;
-    first.name = parts->first, second.name = parts->second;
-    const Recognition a = recognize(first), b = recognize(second);
-    Recognition out = b.properties.density_level > a.properties.density_level ? b : a;
-    for (auto flag : properties::kAllFlags) out.properties.set(flag, a.properties.get(flag) || b.properties.get(flag));
-    out.confidence = std::min(a.confidence, b.confidence);
-    out.rationale = "two things, each property either's and the density the heavier's: '" + first.name + "': " + a.rationale +
-                    " | '" + second.name + "': " + b.rationale;
-    return out;
+  // Every thing is in the object: each property is any one's, the materials and the density the
+  // heaviest's. The name is split in a loop, into at most 8 things, so that a name conjoining
+  // thousands costs neither stack nor time; the last part keeps what is left.
+  constexpr std::size_t kMaxThings = 8;
+  std::vector<std::string> things = {object.name};
+  for (std::size_t i = 0; i < things.size() && things.size() < kMaxThings;) {
+    if (auto parts = conjoined_parts(things[i])) {
+      things[i] = std::move(parts->first);
+      things.insert(things.begin() + static_cast<std::ptrdiff_t>(i) + 1, std::move(parts->second));
+    } else {
+      ++i;
+    }
   }
+  if (things.size() == 1) return recognize_thing(object);
+  Recognition out;
+  std::string rationale = std::to_string(things.size()) + " things, each property any one's and the density the heaviest's";
+  for (std::size_t i = 0; i < things.size(); ++i) {
+    ObjectDescription thing = object;
+    thing.name = things[i];
+    const Recognition one = recognize_thing(thing);
+    const properties::Properties so_far = out.properties;
+    if (i == 0 || one.properties.density_level > so_far.density_level) out.properties = one.properties;
+    for (auto flag : properties::kAllFlags) out.properties.set(flag, so_far.get(flag) || one.properties.get(flag));
+    out.confidence = i == 0 ? one.confidence : std::min(out.confidence, one.confidence);
+    rationale += (i == 0 ? ": '" : " | '") + thing.name + "': " + one.rationale;
+  }
+  out.rationale = std::move(rationale);
+  return out;
+}
+
+Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) const {
   const Reading r = read_name(object.name);
   const ParsedName& parsed = r.parsed;
   const Words& concepts = r.concepts;

@@ -502,8 +502,14 @@ TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
   const auto crisps = labels("bag of salt and vinegar crisps");
   EXPECT_TRUE(crisps.edible);
   EXPECT_EQ(crisps.density_level, 1) << why("bag of salt and vinegar crisps");
-  EXPECT_EQ(why("bag of salt and vinegar crisps").find("two things"), std::string::npos);
+  EXPECT_EQ(why("bag of salt and vinegar crisps").find("things, each property"), std::string::npos);
   EXPECT_TRUE(labels("box of cold and flu capsules").medicine);
+  // Thousands of conjoined things are read as at most 8, in a loop: no deep recursion.
+  std::string many = "box of";
+  for (int i = 0; i < 5000; ++i) many += " steel screws and";
+  many += " wall plugs";
+  EXPECT_TRUE(labels(many).sharp);
+  EXPECT_NE(why(many).find("8 things"), std::string::npos);
 }
 
 // Materials first: the named material decides fragility, the material with the mass the level.

@@ -91,6 +91,8 @@ class OfflineRecognizer final : public Recognizer {
   Recognition recognize(const ObjectDescription& object) const override;
 
  private:
+  /// One thing: recognize() splits names that join several ("box of screws and wall plugs").
+  Recognition recognize_thing(const ObjectDescription& object) const;
   struct Example {
     LabelledExample labels;
     std::vector<std::string> words;      ///< subject and container words
