@@ -138,7 +138,7 @@ const std::map<Flag, std::set<std::string>>& vetoes() {
                        "remover", "fluid", "sanitiser", "sanitizer", "mouthwash", "toothpaste", "penetrating", "lamp", "motor",
                        "engine", "rubber", "toy", "squeaky", "plush", "micellar", "essential", "tomato seed", "seeds",
                        "lubricant", "massage", "baby oil", "candle", "polish", "wax", "soap", "shampoo", "wipes", "brake",
-                       "antifreeze", "compost", "pellets", "slug", "killer"}},
+                       "antifreeze", "compost", "pellets", "slug", "killer", "perfume", "fragrance", "hair", "beard", "bath"}},
       {Flag::kHouseholdChemical, {"shampoo", "toothpaste", "conditioner", "lotion", "mouthwash", "hand", "body", "sanitiser",
                                   "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe",
                                   "nail polish", "nail varnish", "hair", "baby", "face", "lip", "micellar", "essential", "sesame", "vegetable", "fish",
@@ -149,7 +149,8 @@ const std::map<Flag, std::set<std::string>>& vetoes() {
                      "snooker", "billiard", "bouncy", "seed", "seeds", "candlestick", "snuffer", "holder", "baking",
                      "ice", "dog", "cat"}},
       {Flag::kSharp, {"case", "sharpener", "blunt", "holder"}},
-      {Flag::kMedicine, {"dishwasher", "computer", "stock", "seeds", "lip"}},
+      {Flag::kMedicine, {"dishwasher", "computer", "stock", "seeds", "lip", "meat", "oven", "kitchen", "cooking", "fridge",
+                         "freezer", "room", "porridge", "soup", "sugar", "coffee"}},
       {Flag::kIgnition, {"holder", "snuffer", "candlestick"}},
   };
   return table;
@@ -450,6 +451,14 @@ Concept head_concept(const ParsedName& parsed) {
       phrase = phrase.substr(phrase.rfind('-') + 1);
       senses = senses_of(phrase);
     }
+    // A compound that names no packable thing, only living things or ideas ("ground almond": a
+    // sedge; "chicken breast": a deformity), gives way to its head.
+    const auto no_object = [](const NounSense& sense) {
+      return std::any_of(sense.hypernyms.begin(), sense.hypernyms.end(), [](const std::string& h) {
+        return h == "organism" || h == "abstraction" || h == "psychological feature" || h == "event" || h == "act";
+      });
+    };
+    if (len >= 2 && std::all_of(senses.begin(), senses.end(), no_object)) senses.clear();
     if (!senses.empty()) {
       c.phrase = phrase;
       modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(n - len));
@@ -487,7 +496,9 @@ Concept head_concept(const ParsedName& parsed) {
   static const std::set<std::string> food_forms = {"slice", "sheet", "bar", "stick", "strip", "cube", "wedge", "chunk", "piece",
                                                    "finger", "ball", "round", "portion", "fillet", "rasher", "block", "square",
                                                    "bite", "nugget", "paste", "powder", "salt", "spread", "puree", "seasoning",
-                                                   "granule", "flake", "crumb", "mix", "straw"};
+                                                   "granule", "flake", "crumb", "mix", "straw", "sachet", "pod", "capsule"};
+  // Of a drink, only its servings: "coffee pods" are coffee, "cocktail sticks" are sticks.
+  static const std::set<std::string> drink_forms = {"sachet", "pod", "capsule"};
   // So is a head that WordNet reads as no thing at all ("pork scratchings": a noise).
   const bool no_thing = c.domain == Domain::kOther && c.sense != 0;
   if (c.domain != Domain::kFood && (food_forms.count(parsed.head) || no_thing) && c.phrase == parsed.head) {
@@ -497,9 +508,8 @@ Concept head_concept(const ParsedName& parsed) {
       Concept food;
       food.phrase = singular(modifiers[i]);
       choose_sense(food, of_modifier, parsed, Words(modifiers.begin(), modifiers.begin() + static_cast<std::ptrdiff_t>(i)));
-      // A drink has no slices or sticks: "cocktail sticks" are sticks.
       const bool drink = std::find(food.chain.begin(), food.chain.end(), "beverage") != food.chain.end();
-      if (food.domain == Domain::kFood && !drink) c = std::move(food), c.food_form = true;
+      if (food.domain == Domain::kFood && (!drink || drink_forms.count(parsed.head))) c = std::move(food), c.food_form = true;
       break;
     }
   }
@@ -675,6 +685,8 @@ Reading read_name(const std::string& name) {
   const ParsedName& parsed = r.parsed;
   r.words = phrases(parsed);
   r.concept_of = head_concept(parsed);
+  // The first part of a closed compound is a word of the name for vetoes ("hairspray": hair).
+  if (!r.concept_of.compound_left.empty()) r.words.push_back(r.concept_of.compound_left);
   // A compound with a material word ("steel wool") is a thing of its own: its head alone ("wool")
   // would name something else.
   // So is an artifact compound whose kinds do not include its head ("rolling pin": a kitchen
@@ -1062,7 +1074,10 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
       if (value && sturdy_material && fragile_by_material.count(matched)) value = false, why = "a " + matched + " of " + outer;
       if (value && !parsed.container.empty() && outer == "steel" && !om.fragile) value = false, why = "a steel " + parsed.container + " shields it";
       if (!value && p.fragile) value = true, why = because[Flag::kFragile];
-      if (value && (!om.fragile || outer == "fruits") && (any_in(concepts, sturdy_produce) || pet)) {
+      // Sturdy by its own name ("red onion") or as a root vegetable; popcorn is no corn.
+      const Words own_names(concepts.begin(), concepts.begin() + static_cast<std::ptrdiff_t>(std::min(r.own_names, concepts.size())));
+      const bool sturdy = any_in(own_names, sturdy_produce) || any_in(concepts, {"root vegetable", "squash"});
+      if (value && (!om.fragile || outer == "fruits") && (sturdy || pet)) {
         value = false, vetoed.insert(flag), why = pet ? "pet food" : "sturdy produce";
       }
       // Dried fruit is leathery: it neither bruises nor breaks.
@@ -1072,13 +1087,15 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
     }
     // Food named after a plant or an animal feeds it ("rose food", "fish food"); after a person,
     // it feeds people ("baby food").
-    if (flag == Flag::kEdible && value && (parsed.head == "food" || parsed.head == "feed")) {
+    if (flag == Flag::kEdible && value && any_in({parsed.head, r.concept_of.phrase}, {"food", "feed"})) {
       for (const auto& eater : r.modifiers) {
         const auto of_eater = senses_of(eater);
-        if (of_eater.empty()) continue;
-        const auto& kinds = of_eater.front().hypernyms;
-        const auto has = [&kinds](const char* k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
-        if (has("organism") && !has("person")) {
+        const auto is = [&of_eater](std::size_t i, const char* k) {
+          return i < of_eater.size() && std::find(of_eater[i].hypernyms.begin(), of_eater[i].hypernyms.end(), k) != of_eater[i].hypernyms.end();
+        };
+        // Its commonest senses, the first unless that is a person ("plant": a factory, then flora).
+        const bool fed = !is(0, "person") && ((is(0, "organism")) || (is(1, "organism") && !is(1, "person")));
+        if (fed) {
           value = false, vetoed.insert(flag), why = "food for a " + eater;
           break;
         }
@@ -1092,11 +1109,11 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
     }
     // Foam, sponge and fibre give under a hand whatever shape they are cut to ("foam brick").
     static const std::set<std::string> soft_materials = {"foam", "sponge", "plush", "fleece", "wool", "woollen", "felt",
-                                                         "memory foam", "down", "feather"};
+                                                         "memory foam", "down", "feather", "squeaky", "squishy", "squeezy"};
     if (flag == Flag::kSoft && !value && parsed.container.empty() && !material_compound_of(r)) {
       for (const auto& t : parsed.tokens) {
         if (soft_materials.count(t) != 0) {
-          value = true, why = "made of " + t;
+          value = true, why = t.starts_with("squ") ? t + ", so it gives" : "made of " + t;
           break;
         }
       }
@@ -1132,7 +1149,7 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                        "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
                                                        "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish",
                                                        "capsule", "preserver", "treatment", "protector", "sealer", "stripper",
-                                                       "restorer"};
+                                                       "restorer", "filler"};
   static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
                                                  "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
   const auto first_modifier = [&r](const std::set<std::string>& set) {

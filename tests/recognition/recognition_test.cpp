@@ -486,6 +486,23 @@ TEST_F(Recognise, EatersFormsAndBunchesOfFood) {
   EXPECT_FALSE(labels("usb charging cable").fragile) << why("usb charging cable");
   EXPECT_TRUE(labels("usb flash drive").fragile);
   EXPECT_EQ(labels("bottle of nail polish").outer_material, "glass") << why("bottle of nail polish");
+  EXPECT_FALSE(labels("bag of plant feed granules").edible) << why("bag of plant feed granules");  // food for plants
+  EXPECT_FALSE(labels("bottle of perfume oil").edible) << why("bottle of perfume oil");
+  EXPECT_TRUE(labels("box of porridge sachets").edible) << why("box of porridge sachets");  // a serving, no medicine
+  EXPECT_FALSE(labels("box of porridge sachets").medicine);
+  EXPECT_TRUE(labels("box of coffee pods").edible) << why("box of coffee pods");
+  EXPECT_FALSE(labels("meat thermometer").medicine) << why("meat thermometer");
+  EXPECT_TRUE(labels("digital thermometer").medicine);
+  // A compound naming only a plant or a condition gives way to its head: ground almonds are almonds.
+  EXPECT_TRUE(labels("bag of ground almonds").edible) << why("bag of ground almonds");
+  EXPECT_TRUE(labels("tray of chicken breasts").edible) << why("tray of chicken breasts");
+  EXPECT_TRUE(labels("bottle of rapeseed oil").edible) << why("bottle of rapeseed oil");  // a lipid, not a plant
+  // A closed compound's first part vetoes like any word: hairspray is a cosmetic.
+  EXPECT_FALSE(labels("bottle of hairspray").household_chemical) << why("bottle of hairspray");
+  EXPECT_TRUE(labels("tin of wood filler").household_chemical) << why("tin of wood filler");
+  EXPECT_TRUE(labels("squeaky rubber bone").soft) << why("squeaky rubber bone");
+  EXPECT_TRUE(labels("bag of toffee popcorn").fragile) << why("bag of toffee popcorn");  // popcorn is no corn
+  EXPECT_FALSE(labels("bag of potatoes").fragile);
 }
 
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
