@@ -46,7 +46,6 @@ std::vector<NounSense> senses_of(const std::string& noun) {
   return it == words.end() ? senses : WordNet::instance().senses(it->second);
 }
 
-
 using properties::Flag;
 using Words = std::vector<std::string>;
 
@@ -272,12 +271,15 @@ std::string contents_material(const Words& words) {
 // drugs, artifacts and substances far more often than structures, plants or ideas.
 enum class Domain { kFood, kDrug, kArtifact, kSubstance, kPlantPart, kOther };
 
+// Whether one of a sense's hypernyms is one of `kinds`.
+bool is_kind_of(const NounSense& sense, std::initializer_list<const char*> kinds) {
+  return std::any_of(sense.hypernyms.begin(), sense.hypernyms.end(), [&kinds](const std::string& h) {
+    return std::any_of(kinds.begin(), kinds.end(), [&h](const char* k) { return h == k; });
+  });
+}
+
 Domain domain_of(const NounSense& sense) {
-  const auto has = [&sense](std::initializer_list<const char*> words) {
-    return std::any_of(sense.hypernyms.begin(), sense.hypernyms.end(), [&words](const std::string& h) {
-      return std::any_of(words.begin(), words.end(), [&h](const char* w) { return h == w; });
-    });
-  };
+  const auto has = [&sense](std::initializer_list<const char*> kinds) { return is_kind_of(sense, kinds); };
   // Boats and cars ("cutter", "runabout") are not packed into boxes.
   if (has({"person", "organism", "abstraction", "event", "act", "psychological feature", "group", "location", "structure",
            "vehicle"})) {
@@ -289,6 +291,11 @@ Domain domain_of(const NounSense& sense) {
   if (has({"substance", "matter", "material"})) return Domain::kSubstance;
   if (has({"plant part", "natural object"})) return Domain::kPlantPart;
   return Domain::kOther;
+}
+
+// Whether any of a word's senses is a food ("lasagne", "chocolate").
+bool has_food_sense(const std::vector<NounSense>& senses) {
+  return std::any_of(senses.begin(), senses.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; });
 }
 
 const char* domain_name(Domain d) {
@@ -323,10 +330,8 @@ bool names_an_ailment(const std::string& word) {
   if (word.size() < 3 || !WordNet::available()) return false;
   const auto senses = senses_of(word);
   if (senses.empty()) return false;
-  static const std::set<std::string> ailments = {"symptom", "disease", "illness", "ill health", "pathological state", "injury",
-                                                 "ailment", "disorder"};
-  return std::any_of(senses.front().hypernyms.begin(), senses.front().hypernyms.end(),
-                     [](const std::string& h) { return ailments.count(h) != 0; });
+  return is_kind_of(senses.front(),
+                    {"symptom", "disease", "illness", "ill health", "pathological state", "injury", "ailment", "disorder"});
 }
 
 // The first material a gloss names ("a cylinder (usually of wood)", "a wire or plastic clip"):
@@ -454,9 +459,7 @@ Concept head_concept(const ParsedName& parsed) {
     // A compound that names no packable thing, only living things or ideas ("ground almond": a
     // sedge; "chicken breast": a deformity), gives way to its head.
     const auto no_object = [](const NounSense& sense) {
-      return std::any_of(sense.hypernyms.begin(), sense.hypernyms.end(), [](const std::string& h) {
-        return h == "organism" || h == "abstraction" || h == "psychological feature" || h == "event" || h == "act";
-      });
+      return is_kind_of(sense, {"organism", "abstraction", "psychological feature", "event", "act"});
     };
     if (len >= 2 && std::all_of(senses.begin(), senses.end(), no_object)) senses.clear();
     if (!senses.empty()) {
@@ -484,7 +487,7 @@ Concept head_concept(const ParsedName& parsed) {
     const bool agent_noun = word.ends_with("er") || word.ends_with("or");
     for (std::size_t i = n - 1; i-- > 0 && senses.empty() && !agent_noun;) {
       auto before = senses_of(parsed.subject[i]);
-      if (std::none_of(before.begin(), before.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
+      if (!has_food_sense(before)) continue;
       senses = std::move(before);
       c.phrase = singular(parsed.subject[i]);
       modifiers.assign(parsed.subject.begin(), parsed.subject.begin() + static_cast<std::ptrdiff_t>(i));
@@ -504,7 +507,7 @@ Concept head_concept(const ParsedName& parsed) {
   if (c.domain != Domain::kFood && (food_forms.count(parsed.head) || no_thing) && c.phrase == parsed.head) {
     for (std::size_t i = modifiers.size(); i-- > 0;) {
       const auto of_modifier = senses_of(modifiers[i]);
-      if (std::none_of(of_modifier.begin(), of_modifier.end(), [](const NounSense& s) { return domain_of(s) == Domain::kFood; })) continue;
+      if (!has_food_sense(of_modifier)) continue;
       Concept food;
       food.phrase = singular(modifiers[i]);
       choose_sense(food, of_modifier, parsed, Words(modifiers.begin(), modifiers.begin() + static_cast<std::ptrdiff_t>(i)));
@@ -620,12 +623,14 @@ std::vector<LabelledExample> load_examples(const std::filesystem::path& csv) {
   return out;
 }
 
+void load_lexicon() { lexicon(); }
+
 std::filesystem::path default_examples() {
   return data_dir() / "recognition" / "examples.csv";
 }
 
 OfflineRecognizer::OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options) : options_(options) {
-  lexicon();  // read here, where a malformed file may throw, not in recognize()
+  load_lexicon();  // here, where a malformed file may throw, not in recognize()
   for (auto& e : examples) {
     const ParsedName parsed = parse_name(e.name);
     Example ex{std::move(e), phrases(parsed), concept_hypernyms(parsed)};
@@ -886,10 +891,6 @@ std::string format_density(double mass_kg, double volume_cm3, double density_g_c
   return number(mass_kg, 3, false) + " kg over " + number(volume_cm3, 3, false) + " cm3 is " + number(density_g_cm3, 2, true) + " g/cm3";
 }
 
-}  // namespace
-
-namespace {
-
 // Two things joined by "and" ("box of wood screws and wall plugs", "mortar and pestle"): the
 // names of both, each with the container ("box of wood screws", "box of wall plugs"). A single
 // word joined to a longer name is a shared modifier instead ("salt and vinegar crisps", "cold
@@ -1090,9 +1091,7 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
     if (flag == Flag::kEdible && value && any_in({parsed.head, r.concept_of.phrase}, {"food", "feed"})) {
       for (const auto& eater : r.modifiers) {
         const auto of_eater = senses_of(eater);
-        const auto is = [&of_eater](std::size_t i, const char* k) {
-          return i < of_eater.size() && std::find(of_eater[i].hypernyms.begin(), of_eater[i].hypernyms.end(), k) != of_eater[i].hypernyms.end();
-        };
+        const auto is = [&of_eater](std::size_t i, const char* k) { return i < of_eater.size() && is_kind_of(of_eater[i], {k}); };
         // Its commonest senses, the first unless that is a person ("plant": a factory, then flora).
         const bool fed = !is(0, "person") && ((is(0, "organism")) || (is(1, "organism") && !is(1, "person")));
         if (fed) {
@@ -1167,15 +1166,14 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   if (!medical_purpose.empty() && medical_forms.count(parsed.head) && !p.medicine) {
     p.medicine = true, because[Flag::kMedicine] = parsed.head + " for " + medical_purpose;
   }
-  // A cleaning product in a medicine's form ("laundry capsules", "toilet tablets") is the cleaning
-  // product.
-  if (const auto w = first_modifier(cleaning_modifiers());
-      !w.empty() && medical_purpose.empty() && p.medicine && cue_matched[Flag::kMedicine] == parsed.head && first_modifier(cosmetic).empty()) {
-    p.medicine = false, because[Flag::kMedicine] = "a " + w + " " + parsed.head + ", not a medicine";
+  // A cleaning purpose, on anything but a cosmetic. A cleaning product in a medicine's form
+  // ("laundry capsules", "toilet tablets") is the cleaning product.
+  const std::string cleaning_purpose = first_modifier(cosmetic).empty() ? first_modifier(cleaning_modifiers()) : std::string();
+  if (!cleaning_purpose.empty() && medical_purpose.empty() && p.medicine && cue_matched[Flag::kMedicine] == parsed.head) {
+    p.medicine = false, because[Flag::kMedicine] = "a " + cleaning_purpose + " " + parsed.head + ", not a medicine";
   }
-  if (const auto w = first_modifier(cleaning_modifiers());
-      !w.empty() && chemical_forms.count(parsed.head) && first_modifier(cosmetic).empty() && !p.household_chemical) {
-    p.household_chemical = true, because[Flag::kHouseholdChemical] = "a " + w + " " + parsed.head;
+  if (!cleaning_purpose.empty() && chemical_forms.count(parsed.head) && !p.household_chemical) {
+    p.household_chemical = true, because[Flag::kHouseholdChemical] = "a " + cleaning_purpose + " " + parsed.head;
   }
   const bool is_tool = any_in(concepts, {"tool", "power tool", "edge tool"});
   // Thin-walled plastic cups crush (docs/properties.md): said by the name, or measured on the mesh.

@@ -62,6 +62,7 @@ void VlmConfig::validate() const {
 VlmRecognizer::VlmRecognizer(VlmConfig config, std::vector<LabelledExample> examples)
     : config_(std::move(config)), examples_(std::move(examples)) {
   config_.validate();
+  load_lexicon();
 }
 
 std::string VlmRecognizer::prompt(const ObjectDescription& object) const {

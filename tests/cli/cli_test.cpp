@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -113,6 +114,25 @@ TEST_F(Cli, RecognizeLabelsACsvAndABadRowLeavesTheEarlierOutputWhole) {
                         5, "http://127.0.0.1:9/v1: no answer");
   test::write_file(home / "nocols.csv", "name\nmug\n");
   expect_one_line_error(run("recognize --in '" + (home / "nocols.csv").string() + "' --out x.csv"), 3, "missing column(s) 'length_cm'");
+}
+
+// A malformed lexicon of words WordNet lacks stops the run before anything is written, naming
+// the file and the line.
+TEST_F(Cli, RecognizeWithAMalformedLexiconIsOneLineNamingIt) {
+  const auto data = home / "data";
+  std::filesystem::create_directories(data);
+  std::filesystem::copy(std::filesystem::path(OPAPACK_SOURCE_DIR) / "data" / "recognition", data / "recognition",
+                        std::filesystem::copy_options::recursive);
+  test::write_file(data / "recognition" / "lexicon.csv", "word,means\nearbud,earphone\nhalloumi\n");
+  test::write_file(home / "objects.csv", "name,length_cm,width_cm,height_cm\npair of earbuds,6,5,3\n");
+  const std::string out = (home / "labels.csv").string();
+  const char* saved = std::getenv("OPAPACK_DATA");
+  const std::string saved_value = saved ? saved : "";
+  ::setenv("OPAPACK_DATA", data.c_str(), 1);
+  const auto r = run("recognize --in '" + (home / "objects.csv").string() + "' --out '" + out + "'");
+  saved ? ::setenv("OPAPACK_DATA", saved_value.c_str(), 1) : ::unsetenv("OPAPACK_DATA");
+  expect_one_line_error(r, 3, "lexicon.csv:3: row has 1 cells, the header has 2");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST_F(Cli, RecognizeScoresOneSplitAgainstItsLabels) {

@@ -64,10 +64,17 @@ struct LabelledExample {
 /// The match is null when neither knows the name. Never throws.
 properties::MaterialMatch resolve_material_by_meaning(const std::string& name);
 
+/// Reads the lexicon of words WordNet 3.0 lacks (`<data>/recognition/lexicon.csv`: `word,means`,
+/// "earbud,earphone") once per process; later calls return at once. Without the file, WordNet
+/// alone. Both recognisers call it when they are made.
+/// @throws Error(kInput) naming the lexicon's file, line and column when it is malformed.
+void load_lexicon();
+
 /// What the offline chain reads from a name, as one line of evidence for other recognisers (the
 /// VLM prompt): the container and contents, the head concept's WordNet sense and hypernyms.
 /// "bottle of olive oil" -> "container bottle; contents olive oil; 'olive oil' sense 1/1 (food:
-/// vegetable oil > oil)". Never throws.
+/// vegetable oil > oil)". Never throws once load_lexicon() has returned (a recogniser's
+/// construction calls it); before, it may throw as load_lexicon() does.
 std::string name_evidence(const std::string& name);
 
 /// Reads labelled objects (data/recognition/examples.csv layout).
@@ -83,8 +90,7 @@ struct OfflineOptions {
 
 class OfflineRecognizer final : public Recognizer {
  public:
-  /// Reads the lexicon of words WordNet lacks (`<data>/recognition/lexicon.csv`: `word,means`)
-  /// once per process; without the file, WordNet alone.
+  /// Calls load_lexicon().
   /// @throws Error(kInput) naming the lexicon's file, line and column when it is malformed.
   OfflineRecognizer(std::vector<LabelledExample> examples, OfflineOptions options = {});
   /// Deterministic: the same description gives the same answer. Never throws.

@@ -27,7 +27,9 @@ struct VlmConfig {
 
 class VlmRecognizer final : public Recognizer {
  public:
-  /// `examples` are the labelled objects the prompt shows (the 3 nearest by name).
+  /// `examples` are the labelled objects the prompt shows (the 3 nearest by name). Calls
+  /// load_lexicon(), as the prompt carries the offline chain's reading of the name.
+  /// @throws Error(kUsage) as VlmConfig::validate() does; Error(kInput) for a malformed lexicon.
   VlmRecognizer(VlmConfig config, std::vector<LabelledExample> examples);
 
   /// @throws Error(kInput) "VLM answer for '<name>': ..." on a malformed or partial answer, and
