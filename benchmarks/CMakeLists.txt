@@ -20,6 +20,7 @@ opapack_benchmark(packing LIBS opapack::packing)
 opapack_benchmark(sim LIBS opapack::sim)
 opapack_benchmark(learning LIBS opapack::learning)
 opapack_benchmark(cell LIBS opapack::cell opapack::catalog)
+opapack_benchmark(recognition LIBS opapack::recognition)
 # The learning benchmarks time OPA-Net itself, through the module's internal header.
 find_package(Torch REQUIRED)
 target_include_directories(bench_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
