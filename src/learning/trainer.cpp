@@ -22,7 +22,9 @@
 #include "opapack/learning/replay.hpp"
 #include "opapack/learning/reward.hpp"
 #include "opapack/learning/training_log.hpp"
+#include "opapack/learning/policy.hpp"
 #include "opapack/packing/model.hpp"
+#include "opapack/packing/safety.hpp"
 #include "opapack/packing/simulator.hpp"
 #include "opapack/sim/bullet_simulator.hpp"
 
@@ -36,6 +38,7 @@ constexpr std::uint64_t kExploreStream = 0xe4bULL << 40;
 constexpr std::uint64_t kLearnerStream = 0x1ea7ULL << 40;
 constexpr std::uint64_t kPhysicsStream = 0xb17ULL << 40;
 constexpr std::uint64_t kRankStream = 0x4a4cULL << 40;  // a distributed job's ranks other than 0
+constexpr std::uint64_t kTeacherStream = 0x7eaULL << 40;
 constexpr std::size_t kRecentEpisodes = 100;
 
 /// A buffer observation kept in the replay memory: maps quantised to 16 bits of [0, 1].
@@ -79,6 +82,7 @@ struct Transition {
   bool terminal = true;
   std::uint64_t next_state = 0;
   double discount = 0;
+  bool expert = false;  // the teacher's choice
 };
 
 struct PendingStep {
@@ -86,6 +90,7 @@ struct PendingStep {
   std::size_t slot = 0, action = 0;
   CandidateObservation candidates;
   double reward = 0;
+  bool expert = false;
 };
 
 struct EpisodeStats {
@@ -108,6 +113,10 @@ struct Env {
   AvoidancePairs pairs;
   StepReward last_reward;
   bool done = false;
+  std::unique_ptr<packing::Policy> teacher;  ///< null without a teacher
+  bool taught = false;   ///< the teacher plays on in this episode
+  bool teacher_episode = false;  ///< the teacher played this episode from its start
+  bool expert = false;   ///< this step's choice is the teacher's
 };
 
 double epsilon_at(const TrainConfig& c, std::uint64_t steps) {
@@ -149,6 +158,9 @@ void TrainConfig::validate() const {
     throw_usage("train: epsilon start " + std::to_string(epsilon_start) + " and end " + std::to_string(epsilon_end) +
                 " must lie in [0, 1]");
   }
+  if (!(teacher_share >= 0 && teacher_share <= 1)) throw_usage("train: teacher share " + std::to_string(teacher_share) + " is outside [0, 1]");
+  if (!(expert_margin >= 0) || !std::isfinite(expert_margin)) throw_usage("train: expert margin " + std::to_string(expert_margin) + " must be 0 or more");
+  if (!(expert_weight >= 0) || !std::isfinite(expert_weight)) throw_usage("train: expert weight " + std::to_string(expert_weight) + " must be 0 or more");
   if (!init_from.empty() && resume) throw_usage("train: --init-from starts a run and --resume continues one; pass only one");
   if (!(checkpoint_minutes > 0)) throw_usage("train: checkpoint interval must be positive");
   if (!std::isfinite(metrics.close_distance_m) || metrics.close_distance_m <= 0) {
@@ -360,6 +372,10 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
     env.pairs.reset();
     env.pending.clear();
     env.done = !env.observation.any_fits();
+    // A stream of its own, so that a run without a teacher explores as before.
+    env.taught = env.teacher && Rng(Rng::derive_seed(config.seed, kTeacherStream + episode)).uniform01() < config.teacher_share;
+    env.teacher_episode = env.taught;
+    if (env.taught) env.teacher->reset(m.model, *env.state);
     if (!env.done) {
       env.state_id = store_state(m, s, env.observation);
       return;
@@ -368,9 +384,43 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
   throw_usage("train: no object of subset '" + config.subset + "' fits the container in 1000 sequences");
 }
 
+// The teacher: the model's policy under hard safety's one-step mask (the exact-distance check of
+// docs/metrics.md), planning on the scene as it is.
+std::unique_ptr<packing::Policy> make_teacher(const TrainConfig& config) {
+  packing::SafetyOptions safety;
+  safety.close_distance_m = config.metrics.close_distance_m;
+  safety.lookahead_depth = 1;
+  return std::make_unique<packing::HardSafetyPolicy>(load_policy(config.teacher, "teacher", config.metrics.close_distance_m), safety);
+}
+
+// The teacher's choice as the learner's object slot and candidate index. False, and the learner
+// plays the rest of the episode, when the teacher has no safe place or its placement is none of
+// the learner's candidates.
+bool take_teacher_choice(const TrainerSetup& m, Env& env) {
+  const packing::Decision d = env.teacher->decide(m.model, *env.state);
+  if (d.status == packing::DecisionStatus::kPlace) {
+    env.observer->observe_candidates(*env.state, env.observation, d.buffer_slot, env.candidates);
+    for (std::size_t i = 0; i < env.candidates.size(); ++i) {
+      const packing::Placement& p = env.candidates.placements[i];
+      if (p.orientation == d.placement.orientation && p.x == d.placement.x && p.y == d.placement.y) {
+        env.slot = d.buffer_slot;
+        env.action = i;
+        env.expert = true;
+        return true;
+      }
+    }
+  }
+  env.taught = false;
+  return false;
+}
+
 void start_environments(const TrainerSetup& m, TrainerState& s) {
   s.envs = std::vector<Env>(m.config.envs);
-  for (auto& env : s.envs) start_episode(m, s, env);
+  for (auto& env : s.envs) {
+    if (!m.config.teacher.empty()) env.teacher = make_teacher(m.config);
+    start_episode(m, s, env);
+  }
+  if (!m.config.teacher.empty()) set_compute_threads(static_cast<int>(m.workers));  // loading a policy holds torch to one thread
   s.observation_ptr.resize(s.envs.size());
   s.candidate_ptr.resize(s.envs.size());
   s.run_start = s.last_log = s.last_checkpoint = Clock::now();
@@ -402,6 +452,8 @@ void choose_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
   const float* all_q = s.object_q.data_ptr<float>();
   parallel_for(s.envs.size(), m.workers, [&](std::size_t e, std::size_t) {
     Env& env = s.envs[e];
+    env.expert = false;
+    if (env.taught && take_teacher_choice(m, env)) return;
     std::vector<float> q(all_q + static_cast<std::int64_t>(e) * k, all_q + static_cast<std::int64_t>(e + 1) * k);
     for (;;) {
       int slot = -1;
@@ -443,8 +495,10 @@ void place_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
   parallel_for(s.envs.size(), m.workers, [&](std::size_t e, std::size_t) {
     Env& env = s.envs[e];
     const float* q = all_q + static_cast<std::int64_t>(e) * n;
-    env.action = env.explore.uniform01() < epsilon ? env.explore.uniform_index(env.candidates.size())
-                                                   : static_cast<std::size_t>(argmax_valid(q, env.candidates.size()));
+    if (!env.expert) {
+      env.action = env.explore.uniform01() < epsilon ? env.explore.uniform_index(env.candidates.size())
+                                                     : static_cast<std::size_t>(argmax_valid(q, env.candidates.size()));
+    }
     const packing::Placement placement = env.candidates.placements[env.action];
     env.simulator->place(m.model, *env.state, placement);
     env.state->consume(env.slot);
@@ -467,6 +521,7 @@ void push_transition(TrainerState& s, const PendingStep& step, CandidateObservat
   t.terminal = terminal;
   t.next_state = next_state;
   t.discount = discount;
+  t.expert = step.expert;
 }
 
 // n-step bookkeeping after an environment's step landing in state `next` (terminal or not):
@@ -495,7 +550,7 @@ void record_step(const TrainerSetup& m, TrainerState& s, Env& env, PendingStep s
 void record_steps(const TrainerSetup& m, TrainerState& s) {
   for (auto& env : s.envs) {
     const std::uint64_t next = env.done ? 0 : store_state(m, s, env.observation);
-    PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total()};
+    PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total(), env.expert};
     env.candidates = {};
     record_step(m, s, env, std::move(step), next, env.done);
     env.stats.reward += env.last_reward.total();
@@ -506,8 +561,13 @@ void record_steps(const TrainerSetup& m, TrainerState& s) {
     s.summary.env_steps += m.world;  // every rank steps as many environments per iteration
     if (env.done) {
       ++s.episodes_this_iteration;
-      s.recent.push_back(env.stats);
-      if (s.recent.size() > kRecentEpisodes) s.recent.pop_front();
+      // The log's means are the learner's own episodes.
+      if (env.teacher_episode) {
+        ++s.summary.taught_episodes;
+      } else {
+        s.recent.push_back(env.stats);
+        if (s.recent.size() > kRecentEpisodes) s.recent.pop_front();
+      }
       start_episode(m, s, env);
     }
   }
@@ -543,9 +603,10 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   std::vector<const BufferObservation*> now_ptr, next_ptr;
   std::vector<const CandidateObservation*> candidate_ptr;
   std::vector<std::int64_t> slot_index, action_index, next_rows;
-  std::vector<float> rewards, discounts;
+  std::vector<float> rewards, discounts, experts;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     const Transition& t = s.transitions[slots[i]];
+    experts.push_back(t.expert ? 1.0f : 0.0f);
     if (s.states[t.state % m.state_capacity].id != t.state ||
         (!t.terminal && s.states[t.next_state % m.state_capacity].id != t.next_state)) {
       throw_internal("train: a replayed transition outlived its stored state");
@@ -577,14 +638,25 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   const auto slot_t = torch::tensor(slot_index, torch::kLong);
   const auto q_object = objects.q.gather(1, slot_t.unsqueeze(1)).squeeze(1);
   const auto token = objects.tokens.index({torch::arange(b), slot_t});
-  const auto q_place = s.online->placements(token, make_placement_batch(candidate_ptr))
-                           .q.gather(1, torch::tensor(action_index, torch::kLong).unsqueeze(1))
-                           .squeeze(1);
+  const auto action_t = torch::tensor(action_index, torch::kLong);
+  const auto q_places = s.online->placements(token, make_placement_batch(candidate_ptr)).q;
+  const auto q_place = q_places.gather(1, action_t.unsqueeze(1)).squeeze(1);
   const auto w = torch::tensor(std::vector<float>(weights.begin(), weights.end()));
   const auto huber = [&](const torch::Tensor& q) {
     return torch::nn::functional::huber_loss(q, y, torch::nn::functional::HuberLossFuncOptions().reduction(torch::kNone));
   };
-  const auto loss = (w * (huber(q_place) + huber(q_object))).mean();
+  auto loss = (w * (huber(q_place) + huber(q_object))).mean();
+  // DQfD's large-margin loss on the teacher's choices: max over a of Q(a) + margin [a != a_E],
+  // minus Q(a_E), for the object and the placement. Masked entries hold kMaskedQ and never win.
+  if (std::any_of(experts.begin(), experts.end(), [](float e) { return e > 0; })) {
+    const auto margin_loss = [&](const torch::Tensor& q_all, const torch::Tensor& chosen, const torch::Tensor& q_chosen) {
+      const auto others = torch::ones_like(q_all).scatter_(1, chosen.unsqueeze(1), 0.0) * m.config.expert_margin;
+      return std::get<0>((q_all + others).max(1)) - q_chosen;
+    };
+    const auto expert = torch::tensor(experts);
+    const auto j = margin_loss(objects.q, slot_t, q_object) + margin_loss(q_places, action_t, q_place);
+    loss = loss + m.config.expert_weight * (expert * j).sum() / static_cast<double>(b);
+  }
   s.optimizer.zero_grad();
   loss.backward();
   if (m.job) average_gradients(*m.job, s.online);
@@ -641,7 +713,11 @@ nlohmann::json hyperparameters(const TrainConfig& config) {
             {"restitution", {config.randomization.restitution_min, config.randomization.restitution_max}},
             {"mass_scale", {config.randomization.mass_scale_min, config.randomization.mass_scale_max}}}},
           {"hours", config.hours}, {"sequence_length", config.sequence_length},
-          {"buffer_size", config.buffer_size}};
+          {"buffer_size", config.buffer_size},
+          {"teacher", config.teacher.empty() ? nlohmann::json(nullptr)
+                                             : nlohmann::json{{"path", config.teacher.string()}, {"share", config.teacher_share},
+                                                              {"margin", config.expert_margin}, {"weight", config.expert_weight},
+                                                              {"safety", "hard, lookahead depth 1"}}}};
 }
 
 // The next episode number no rank has used: every rank's own count, the highest of them (a

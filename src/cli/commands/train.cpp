@@ -47,12 +47,13 @@ int run_train(const CommonOptions& common, TrainOptions options) {
     return 0;
   }
   std::printf("trained %s for %.1f min in total (this run %.1f min): %llu environment steps (%.1f/s), %llu learning steps "
-              "(%.2f/s), %llu episodes; last 100 episodes: return %.3f, compactness %.3f, avoidance ok %.1f%%\n",
+              "(%.2f/s), %llu episodes%s; last 100 of its own episodes: return %.3f, compactness %.3f, avoidance ok %.1f%%\n",
               config.method.c_str(), summary.elapsed_s / 60.0, summary.run_s / 60.0,
               static_cast<unsigned long long>(summary.env_steps), summary.env_steps_per_s,
               static_cast<unsigned long long>(summary.learn_steps), summary.learn_steps_per_s,
-              static_cast<unsigned long long>(summary.episodes), summary.recent_return, summary.recent_compactness,
-              100.0 * summary.recent_avoidance_ok);
+              static_cast<unsigned long long>(summary.episodes),
+              config.teacher.empty() ? "" : (" (" + std::to_string(summary.taught_episodes) + " played by the teacher this run)").c_str(),
+              summary.recent_return, summary.recent_compactness, 100.0 * summary.recent_avoidance_ok);
   std::printf("wrote %s\n", (config.out / "model.pt").string().c_str());
   return 0;
 }
@@ -89,6 +90,10 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   trainer->add_option("--out", config.out, "Output folder (model.pt, checkpoint.pt, metrics.csv, train.json)")->required();
   trainer->add_flag("--resume", config.resume, "Continue the run in --out from its last checkpoint");
   trainer->add_option("--init-from", config.init_from, "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
+  trainer->add_option("--teacher", config.teacher, "A model.pt whose policy, under hard safety, plays a share of the episodes as demonstrations (DQfD)");
+  trainer->add_option("--teacher-share", config.teacher_share, "Share of the episodes the teacher plays")->capture_default_str();
+  trainer->add_option("--expert-margin", config.expert_margin, "Margin of the expert loss, Q units")->capture_default_str();
+  trainer->add_option("--expert-weight", config.expert_weight, "Weight of the expert loss")->capture_default_str();
   trainer->add_option("--seed", config.seed, "Seed of sequences, exploration and initial weights")->check(whole_number())->capture_default_str();
   trainer->add_option("--physics", config.physics, "none (default, fast) or bullet")->capture_default_str();
   auto& dr = config.randomization;

@@ -35,6 +35,17 @@ struct TrainConfig {
   /// this method adds silenced (init_from in opa_net.hpp), e.g. `opa` from a trained `irbpp`.
   /// Recorded as init_from in train.json and the model. Empty: random weights.
   std::filesystem::path init_from;
+  /// Demonstrations, as in DQfD (Hester et al., 2018): a model file (model.pt of any learned
+  /// method) whose policy, under hard safety's one-step mask (docs/metrics.md, "Hard safety"),
+  /// plays `teacher_share` of the episodes. Its choices go into the replay memory marked as
+  /// expert, and the learner adds a large-margin loss that ranks each expert choice above every
+  /// other object and placement by `expert_margin`. The taught episodes are drawn per episode
+  /// from the seed; when the teacher finds no safe place while an object still fits, the learner
+  /// plays the rest of that episode. Empty: no teacher.
+  std::filesystem::path teacher;
+  double teacher_share = 0.5;   ///< share of episodes the teacher plays, 0..1
+  double expert_margin = 0.8;   ///< margin of the expert loss, in Q units (DQfD's 0.8)
+  double expert_weight = 1.0;   ///< weight of the expert loss beside the TD losses
   std::uint64_t seed = 0;
   double hours = 2.0;             ///< total training time over all resumed runs
   std::uint64_t max_env_steps = 0;  ///< stop after this many environment steps in total; 0: no limit
@@ -89,12 +100,13 @@ struct TrainSummary {
   double recent_return = 0;        ///< mean over the last 100 episodes
   double recent_compactness = 0;
   double recent_avoidance_ok = 0;  ///< share of the last 100 episodes with no avoidance penalty
+  std::uint64_t taught_episodes = 0;  ///< episodes the teacher played, this run (not in the means above)
 };
 
 /// Trains until the time budget or step limit is reached and writes the output directory.
 /// @throws Error(kUsage) for a bad config or an init_from model whose network is not a subset of
 /// this method's, Error(kInput) for a checkpoint that does not match it on resume or an
-/// init_from file that is not a model, Error(kOutput) when the output directory cannot be
+/// init_from or teacher file that is not a model, Error(kOutput) when the output directory cannot be
 /// written or `out` already holds a run and resume is off, Error(kUnavailable) naming the rank
 /// when a rank of the job is lost (the last checkpoint stays as it was).
 TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config);
