@@ -368,6 +368,8 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
     const auto of_modifier = senses_of(m);
     return !of_modifier.empty() && domain_of(of_modifier.front()) == Domain::kFood;
   });
+  const bool powered = std::any_of(modifiers.begin(), modifiers.end(),
+                                   [](const std::string& m) { return electronic_modifiers().count(m) != 0; });
   double best = -1;
   for (std::size_t i = 0; i < senses.size(); ++i) {
     const NounSense& sense = senses[i];
@@ -376,6 +378,8 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
                  : d == Domain::kPlantPart ? 0.5 : 0.05;
     if (!parsed.container.empty()) prior *= d == Domain::kSubstance ? 2.0 : d == Domain::kArtifact ? 0.7 : 1.3;
     if (!parsed.materials.empty()) prior *= d == Domain::kArtifact ? 2.0 : 0.5;
+    // What is electric or wireless is a device ("electric hand mixer" -> the machine, not the drink).
+    if (powered && d != Domain::kArtifact) prior *= 0.2;
     // "cherries" are fruit, not cherry wood: a plural counts things.
     if (parsed.plural_head && d == Domain::kSubstance) prior *= 0.3;
     // A head noun the lexicon knows as an object made of something ("lighter": plastic).

@@ -468,6 +468,28 @@ TEST_F(Recognise, TheLexiconCoversWordsWordNetLacks) {
   EXPECT_TRUE(ciabatta.edible) << why("ciabatta");
   EXPECT_TRUE(ciabatta.soft);
   EXPECT_TRUE(labels("bottle of prosecco").flammable);
+  EXPECT_TRUE(labels("pot of skyr").edible) << why("pot of skyr");  // yogurt
+  EXPECT_TRUE(labels("bag of doritos").edible) << why("bag of doritos");  // tortilla chips
+  const auto moisturiser = labels("tube of tinted moisturiser");
+  EXPECT_FALSE(moisturiser.medicine) << why("tube of tinted moisturiser");  // a cosmetic cream
+  EXPECT_FALSE(moisturiser.edible);
+  EXPECT_TRUE(labels("bottle of descaler").household_chemical) << why("bottle of descaler");
+}
+
+// The lexicon holds only words WordNet lacks, and each means a word WordNet knows: an entry for
+// a known word would never be read, and one that means an unknown word would read as nothing.
+TEST(Lexicon, HoldsOnlyWordsWordNetLacksEachMeaningAWordItKnows) {
+  if (!WordNet::available()) GTEST_SKIP() << "WordNet database not installed";
+  const auto table = CsvTable::read_file(std::string(OPAPACK_SOURCE_DIR) + "/data/recognition/lexicon.csv");
+  const WordNet& wn = WordNet::instance();
+  std::set<std::string> seen;
+  for (const auto& row : table.rows()) {
+    const std::string word = row.required("word"), means = row.required("means");
+    EXPECT_TRUE(wn.senses(word).empty()) << "'" << word << "' is in WordNet";
+    EXPECT_FALSE(wn.senses(means).empty()) << "'" << word << "' means '" << means << "', which WordNet lacks";
+    EXPECT_TRUE(seen.insert(word).second) << "'" << word << "' twice";
+  }
+  EXPECT_GE(seen.size(), 100u);
 }
 
 // Food named after its eater, forms of food that WordNet reads as no thing, produce in bunches.
@@ -488,6 +510,10 @@ TEST_F(Recognise, EatersFormsAndBunchesOfFood) {
   EXPECT_EQ(labels("bottle of nail polish").outer_material, "glass") << why("bottle of nail polish");
   EXPECT_FALSE(labels("bag of plant feed granules").edible) << why("bag of plant feed granules");  // food for plants
   EXPECT_FALSE(labels("bottle of perfume oil").edible) << why("bottle of perfume oil");
+  // Electric things are devices: the kitchen machine, not the drink it shares a name with.
+  EXPECT_FALSE(labels("electric hand mixer").edible) << why("electric hand mixer");
+  EXPECT_TRUE(labels("electric hand mixer").fragile);
+  EXPECT_TRUE(labels("bottle of tonic mixer").edible) << why("bottle of tonic mixer");
   EXPECT_TRUE(labels("box of porridge sachets").edible) << why("box of porridge sachets");  // a serving, no medicine
   EXPECT_FALSE(labels("box of porridge sachets").medicine);
   EXPECT_TRUE(labels("box of coffee pods").edible) << why("box of coffee pods");
