@@ -909,6 +909,54 @@ TEST(Training, InitFromStartsFromTheGivenModelAndRecordsIt) {
   EXPECT_FALSE(std::filesystem::exists(back_dir / "run"));  // a refused start leaves no folder
 }
 
+// Demonstrations (DQfD): a teacher that always packs the small cube, though the reward is the
+// packed volume, teaches a learner that sees only its episodes to pack the small cube too; the
+// same learner alone learns the big one. The taught episodes stay out of the log's means.
+TEST(Training, ATeacherIsImitatedAgainstTheReward) {
+  test::TempDir teacher_dir, taught_dir, again_dir;
+  TinyProblem contrary(teacher_dir.path());
+  contrary.config.reward.theta = -10;  // the smaller the packed volume, the better
+  train(contrary.catalog, contrary.config);
+  auto teacher = load_policy(teacher_dir / "model.pt", "irbpp");
+  ASSERT_EQ(big_cube_rate(contrary.catalog, contrary.config, *teacher), 0.0);
+
+  TinyProblem taught(taught_dir.path());
+  taught.config.teacher = teacher_dir / "model.pt";
+  taught.config.teacher_share = 1.0;
+  taught.config.expert_weight = 10.0;
+  const auto summary = train(taught.catalog, taught.config);
+  EXPECT_EQ(summary.taught_episodes, summary.episodes);
+  EXPECT_EQ(summary.recent_compactness, 0.0);  // no episode of its own to average
+  auto learner = load_policy(taught_dir / "model.pt", "irbpp");
+  EXPECT_EQ(big_cube_rate(taught.catalog, taught.config, *learner), 0.0);
+  const auto recorded = nlohmann::json::parse(test::read_file(taught_dir / "train.json"));
+  EXPECT_EQ(recorded["hyperparameters"]["teacher"]["share"], 1.0);
+  EXPECT_EQ(recorded["hyperparameters"]["teacher"]["path"], (teacher_dir / "model.pt").string());
+
+  // The taught episodes are drawn from the seed: the same run gives the same model.
+  TinyProblem again(again_dir.path());
+  again.config.teacher = taught.config.teacher;
+  again.config.teacher_share = 1.0;
+  again.config.expert_weight = 10.0;
+  train(again.catalog, again.config);
+  auto ma = load_model(taught_dir / "model.pt"), mb = load_model(again_dir / "model.pt");
+  const auto pa = ma.net->parameters(), pb = mb.net->parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
+
+  // A share outside [0, 1] is refused, naming it.
+  test::TempDir refused;
+  TinyProblem bad(refused.path() / "run");
+  bad.config.teacher = taught.config.teacher;
+  bad.config.teacher_share = 1.5;
+  try {
+    train(bad.catalog, bad.config);
+    ADD_FAILURE() << "a teacher share of 1.5 was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("teacher share 1.5"), std::string::npos) << e.what();
+  }
+}
+
 // A resume must train the same network on the same grid: another container or cell size is bad
 // input naming both, and a checkpoint whose metadata has the wrong JSON types is bad input too.
 TEST(Training, AResumeInAnotherContainerIsRefused) {
