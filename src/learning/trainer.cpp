@@ -158,6 +158,9 @@ void TrainConfig::validate() const {
     throw_usage("train: epsilon start " + std::to_string(epsilon_start) + " and end " + std::to_string(epsilon_end) +
                 " must lie in [0, 1]");
   }
+  if (!(teacher_margin_m >= 0 && teacher_margin_m <= 0.1)) {
+    throw_usage("train: teacher margin " + std::to_string(100 * teacher_margin_m) + " cm is outside 0..10 cm");
+  }
   if (!(teacher_share >= 0 && teacher_share <= 1)) throw_usage("train: teacher share " + std::to_string(teacher_share) + " is outside [0, 1]");
   if (!(expert_margin >= 0) || !std::isfinite(expert_margin)) throw_usage("train: expert margin " + std::to_string(expert_margin) + " must be 0 or more");
   if (!(expert_weight >= 0) || !std::isfinite(expert_weight)) throw_usage("train: expert weight " + std::to_string(expert_weight) + " must be 0 or more");
@@ -385,12 +388,18 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
 }
 
 // The teacher: the model's policy under hard safety's one-step mask (the exact-distance check of
-// docs/metrics.md), planning on the scene as it is.
+// docs/metrics.md) with a planning margin; in physics it predicts each choice's settling in a
+// default world of its own. Measured as an eval (irbpp, 20 sequences of each paper subset in
+// physics, seed 777): a 1 cm margin keeps 95.0% of sequences clear at 0.586 compactness, no
+// margin 86.7% at 0.588 (docs/learning.md).
 std::unique_ptr<packing::Policy> make_teacher(const TrainConfig& config) {
   packing::SafetyOptions safety;
   safety.close_distance_m = config.metrics.close_distance_m;
   safety.lookahead_depth = 1;
-  return std::make_unique<packing::HardSafetyPolicy>(load_policy(config.teacher, "teacher", config.metrics.close_distance_m), safety);
+  safety.margin_m = config.teacher_margin_m;
+  auto predictor = config.physics == "none" ? nullptr : sim::make_simulator(config.physics);
+  return std::make_unique<packing::HardSafetyPolicy>(load_policy(config.teacher, "teacher", config.metrics.close_distance_m), safety,
+                                                     std::move(predictor));
 }
 
 // The teacher's choice as the learner's object slot and candidate index. False, and the learner
@@ -717,7 +726,9 @@ nlohmann::json hyperparameters(const TrainConfig& config) {
           {"teacher", config.teacher.empty() ? nlohmann::json(nullptr)
                                              : nlohmann::json{{"path", config.teacher.string()}, {"share", config.teacher_share},
                                                               {"margin", config.expert_margin}, {"weight", config.expert_weight},
-                                                              {"safety", "hard, lookahead depth 1"}}}};
+                                                              {"safety", "hard, lookahead depth 1"},
+                                                              {"planning_margin_m", config.teacher_margin_m},
+                                                              {"predicts_settling", config.physics != "none"}}}};
 }
 
 // The next episode number no rank has used: every rank's own count, the highest of them (a

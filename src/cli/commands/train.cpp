@@ -92,6 +92,9 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   trainer->add_option("--init-from", config.init_from, "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
   trainer->add_option("--teacher", config.teacher, "A model.pt whose policy, under hard safety, plays a share of the episodes as demonstrations (DQfD)");
   trainer->add_option("--teacher-share", config.teacher_share, "Share of the episodes the teacher plays")->capture_default_str();
+  trainer->add_option("--teacher-margin-cm", config.teacher_margin_m, "The teacher's planning margin beyond d_close, in cm")
+      ->transform(centimetres_to_metres, "", "")
+      ->default_str("1");
   trainer->add_option("--expert-margin", config.expert_margin, "Margin of the expert loss, Q units")->capture_default_str();
   trainer->add_option("--expert-weight", config.expert_weight, "Weight of the expert loss")->capture_default_str();
   trainer->add_option("--seed", config.seed, "Seed of sequences, exploration and initial weights")->check(whole_number())->capture_default_str();

@@ -36,14 +36,16 @@ struct TrainConfig {
   /// Recorded as init_from in train.json and the model. Empty: random weights.
   std::filesystem::path init_from;
   /// Demonstrations, as in DQfD (Hester et al., 2018): a model file (model.pt of any learned
-  /// method) whose policy, under hard safety's one-step mask (docs/metrics.md, "Hard safety"),
-  /// plays `teacher_share` of the episodes. Its choices go into the replay memory marked as
+  /// method) whose policy, under hard safety's one-step mask (docs/metrics.md, "Hard safety";
+  /// planning `teacher_margin_m` beyond d_close and, in physics, predicting each choice's
+  /// settling), plays `teacher_share` of the episodes. Its choices go into the replay memory marked as
   /// expert, and the learner adds a large-margin loss that ranks each expert choice above every
   /// other object and placement by `expert_margin`. The taught episodes are drawn per episode
   /// from the seed; when the teacher finds no safe place while an object still fits, the learner
   /// plays the rest of that episode. Empty: no teacher.
   std::filesystem::path teacher;
   double teacher_share = 0.5;   ///< share of episodes the teacher plays, 0..1
+  double teacher_margin_m = 0.01;  ///< the teacher's planning margin beyond d_close, metres (0..0.1)
   double expert_margin = 0.8;   ///< margin of the expert loss, in Q units (DQfD's 0.8)
   double expert_weight = 1.0;   ///< weight of the expert loss beside the TD losses
   std::uint64_t seed = 0;
