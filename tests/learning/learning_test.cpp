@@ -955,6 +955,16 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
     EXPECT_NE(std::string(e.what()).find("teacher share 1.5"), std::string::npos) << e.what();
   }
+  bad.config.teacher_share = 0.5;
+  bad.config.teacher_margin_m = 0.2;
+  try {
+    train(bad.catalog, bad.config);
+    ADD_FAILURE() << "a teacher margin of 20 cm was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("teacher margin 20"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(refused / "run"));  // a refused start leaves no folder
 }
 
 // A resume must train the same network on the same grid: another container or cell size is bad
