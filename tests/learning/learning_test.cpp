@@ -943,27 +943,23 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   const auto pa = ma.net->parameters(), pb = mb.net->parameters();
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
 
-  // A share outside [0, 1] is refused, naming it.
+  // A share outside [0, 1] and a margin past 10 cm are refused, naming them.
   test::TempDir refused;
-  TinyProblem bad(refused.path() / "run");
-  bad.config.teacher = taught.config.teacher;
-  bad.config.teacher_share = 1.5;
-  try {
-    train(bad.catalog, bad.config);
-    ADD_FAILURE() << "a teacher share of 1.5 was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("teacher share 1.5"), std::string::npos) << e.what();
-  }
-  bad.config.teacher_share = 0.5;
-  bad.config.teacher_margin_m = 0.2;
-  try {
-    train(bad.catalog, bad.config);
-    ADD_FAILURE() << "a teacher margin of 20 cm was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("teacher margin 20"), std::string::npos) << e.what();
-  }
+  const auto expect_refused = [&](double share, double margin_m, const std::string& named) {
+    TinyProblem bad(refused.path() / "run");
+    bad.config.teacher = taught.config.teacher;
+    bad.config.teacher_share = share;
+    bad.config.teacher_margin_m = margin_m;
+    try {
+      train(bad.catalog, bad.config);
+      ADD_FAILURE() << named << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
+  };
+  expect_refused(1.5, 0.01, "teacher share 1.5");
+  expect_refused(0.5, 0.2, "teacher margin 20");
   EXPECT_FALSE(std::filesystem::exists(refused / "run"));  // a refused start leaves no folder
 }
 
