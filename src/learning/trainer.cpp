@@ -375,11 +375,11 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
     env.pairs.reset();
     env.pending.clear();
     env.done = !env.observation.any_fits();
-    // A stream of its own, so that a run without a teacher explores as before.
-    env.taught = env.teacher && Rng(Rng::derive_seed(config.seed, kTeacherStream + episode)).uniform01() < config.teacher_share;
-    env.teacher_episode = env.taught;
-    if (env.taught) env.teacher->reset(m.model, *env.state);
     if (!env.done) {
+      // A stream of its own, so that a run without a teacher explores as before.
+      env.taught = env.teacher && Rng(Rng::derive_seed(config.seed, kTeacherStream + episode)).uniform01() < config.teacher_share;
+      env.teacher_episode = env.taught;
+      if (env.taught) env.teacher->reset(m.model, *env.state);
       env.state_id = store_state(m, s, env.observation);
       return;
     }
