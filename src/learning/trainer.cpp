@@ -82,7 +82,9 @@ struct Transition {
   bool terminal = true;
   std::uint64_t next_state = 0;
   double discount = 0;
-  bool expert = false;  // the teacher's choice
+  // The teacher's choice in this state, for the large-margin loss: its object slot (-1: none) and
+  // its placement's index among `candidates` (-1: none, or the learner chose another object).
+  int expert_slot = -1, expert_action = -1;
 };
 
 struct PendingStep {
@@ -90,7 +92,7 @@ struct PendingStep {
   std::size_t slot = 0, action = 0;
   CandidateObservation candidates;
   double reward = 0;
-  bool expert = false;
+  int expert_slot = -1, expert_action = -1;  // as in Transition
 };
 
 struct EpisodeStats {
@@ -117,6 +119,10 @@ struct Env {
   bool taught = false;   ///< the teacher plays on in this episode
   bool teacher_episode = false;  ///< the teacher played this episode from its start
   bool expert = false;   ///< this step's choice is the teacher's
+  /// The teacher's choice where the learner plays and the teacher labels (DAgger): its slot
+  /// (-1: no label) and placement; its index among the learner's candidates, or -1.
+  int label_slot = -1, label_action = -1;
+  packing::Placement label_placement;
 };
 
 double epsilon_at(const TrainConfig& c, std::uint64_t steps) {
@@ -162,6 +168,7 @@ void TrainConfig::validate() const {
     throw_usage("train: teacher margin " + std::to_string(100 * teacher_margin_m) + " cm is outside 0..10 cm");
   }
   if (!(teacher_share >= 0 && teacher_share <= 1)) throw_usage("train: teacher share " + std::to_string(teacher_share) + " is outside [0, 1]");
+  if (teacher_labels && teacher.empty()) throw_usage("train: --teacher-labels needs a --teacher");
   if (!(expert_margin >= 0) || !std::isfinite(expert_margin)) throw_usage("train: expert margin " + std::to_string(expert_margin) + " must be 0 or more");
   if (!(expert_weight >= 0) || !std::isfinite(expert_weight)) throw_usage("train: expert weight " + std::to_string(expert_weight) + " must be 0 or more");
   if (!init_from.empty() && resume) throw_usage("train: --init-from starts a run and --resume continues one; pass only one");
@@ -379,7 +386,7 @@ void start_episode(const TrainerSetup& m, TrainerState& s, Env& env) {
       // A stream of its own, so that a run without a teacher explores as before.
       env.taught = env.teacher && Rng(Rng::derive_seed(config.seed, kTeacherStream + episode)).uniform01() < config.teacher_share;
       env.teacher_episode = env.taught;
-      if (env.taught) env.teacher->reset(m.model, *env.state);
+      if (env.taught || (env.teacher && config.teacher_labels)) env.teacher->reset(m.model, *env.state);
       env.state_id = store_state(m, s, env.observation);
       return;
     }
@@ -402,21 +409,29 @@ std::unique_ptr<packing::Policy> make_teacher(const TrainConfig& config) {
                                                      std::move(predictor));
 }
 
-// The teacher's choice as the learner's object slot and candidate index. False, and the learner
-// plays the rest of the episode, when the teacher has no safe place or its placement is none of
-// the learner's candidates.
-bool take_teacher_choice(const TrainerSetup& m, Env& env) {
-  const packing::Decision d = env.teacher->decide(m.model, *env.state);
+// The index of `placement` (its orientation and cell) among `candidates`, or -1.
+int candidate_index(const CandidateObservation& candidates, const packing::Placement& placement) {
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const packing::Placement& p = candidates.placements[i];
+    if (p.orientation == placement.orientation && p.x == placement.x && p.y == placement.y) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// The teacher's choice `d` as the learner's object slot and candidate index. False, and the
+// learner plays the rest of the episode, when the teacher has no safe place or its placement is
+// none of the learner's candidates.
+bool take_teacher_choice(Env& env, const packing::Decision& d) {
   if (d.status == packing::DecisionStatus::kPlace) {
     env.observer->observe_candidates(*env.state, env.observation, d.buffer_slot, env.candidates);
-    for (std::size_t i = 0; i < env.candidates.size(); ++i) {
-      const packing::Placement& p = env.candidates.placements[i];
-      if (p.orientation == d.placement.orientation && p.x == d.placement.x && p.y == d.placement.y) {
-        env.slot = d.buffer_slot;
-        env.action = i;
-        env.expert = true;
-        return true;
-      }
+    const int index = candidate_index(env.candidates, d.placement);
+    if (index >= 0) {
+      env.slot = d.buffer_slot;
+      env.action = static_cast<std::size_t>(index);
+      env.expert = true;
+      env.label_slot = static_cast<int>(d.buffer_slot);
+      env.label_action = index;
+      return true;
     }
   }
   env.taught = false;
@@ -462,7 +477,16 @@ void choose_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
   parallel_for(s.envs.size(), m.workers, [&](std::size_t e, std::size_t) {
     Env& env = s.envs[e];
     env.expert = false;
-    if (env.taught && take_teacher_choice(m, env)) return;
+    env.label_slot = env.label_action = -1;
+    if (env.taught || (env.teacher && m.config.teacher_labels)) {
+      const packing::Decision d = env.teacher->decide(m.model, *env.state);
+      if (env.taught) {
+        if (take_teacher_choice(env, d)) return;
+      } else if (d.status == packing::DecisionStatus::kPlace && env.observation.fits[d.buffer_slot] != 0) {
+        env.label_slot = static_cast<int>(d.buffer_slot);
+        env.label_placement = d.placement;
+      }
+    }
     std::vector<float> q(all_q + static_cast<std::int64_t>(e) * k, all_q + static_cast<std::int64_t>(e + 1) * k);
     for (;;) {
       int slot = -1;
@@ -479,6 +503,7 @@ void choose_objects(const TrainerSetup& m, TrainerState& s, double epsilon) {
       env.observer->observe_candidates(*env.state, env.observation, static_cast<std::size_t>(slot), env.candidates);
       if (env.candidates.size() > 0) {
         env.slot = static_cast<std::size_t>(slot);
+        if (env.label_slot == slot) env.label_action = candidate_index(env.candidates, env.label_placement);
         return;
       }
       q[static_cast<std::size_t>(slot)] = kMaskedQ;
@@ -530,7 +555,8 @@ void push_transition(TrainerState& s, const PendingStep& step, CandidateObservat
   t.terminal = terminal;
   t.next_state = next_state;
   t.discount = discount;
-  t.expert = step.expert;
+  t.expert_slot = step.expert_slot;
+  t.expert_action = step.expert_action;
 }
 
 // n-step bookkeeping after an environment's step landing in state `next` (terminal or not):
@@ -559,7 +585,7 @@ void record_step(const TrainerSetup& m, TrainerState& s, Env& env, PendingStep s
 void record_steps(const TrainerSetup& m, TrainerState& s) {
   for (auto& env : s.envs) {
     const std::uint64_t next = env.done ? 0 : store_state(m, s, env.observation);
-    PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total(), env.expert};
+    PendingStep step{env.state_id, env.slot, env.action, std::move(env.candidates), env.last_reward.total(), env.label_slot, env.label_action};
     env.candidates = {};
     record_step(m, s, env, std::move(step), next, env.done);
     env.stats.reward += env.last_reward.total();
@@ -611,11 +637,14 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   std::vector<BufferObservation> now(slots.size()), next(slots.size());
   std::vector<const BufferObservation*> now_ptr, next_ptr;
   std::vector<const CandidateObservation*> candidate_ptr;
-  std::vector<std::int64_t> slot_index, action_index, next_rows;
-  std::vector<float> rewards, discounts, experts;
+  std::vector<std::int64_t> slot_index, action_index, next_rows, expert_slots, expert_actions;
+  std::vector<float> rewards, discounts, object_labelled, placement_labelled;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     const Transition& t = s.transitions[slots[i]];
-    experts.push_back(t.expert ? 1.0f : 0.0f);
+    object_labelled.push_back(t.expert_slot >= 0 ? 1.0f : 0.0f);
+    placement_labelled.push_back(t.expert_action >= 0 ? 1.0f : 0.0f);
+    expert_slots.push_back(std::max(t.expert_slot, 0));
+    expert_actions.push_back(std::max(t.expert_action, 0));
     if (s.states[t.state % m.state_capacity].id != t.state ||
         (!t.terminal && s.states[t.next_state % m.state_capacity].id != t.next_state)) {
       throw_internal("train: a replayed transition outlived its stored state");
@@ -657,14 +686,16 @@ void learn_step(const TrainerSetup& m, TrainerState& s, double beta) {
   auto loss = (w * (huber(q_place) + huber(q_object))).mean();
   // DQfD's large-margin loss on the teacher's choices: max over a of Q(a) + margin [a != a_E],
   // minus Q(a_E), for the object and the placement. Masked entries hold kMaskedQ and never win.
-  if (std::any_of(experts.begin(), experts.end(), [](float e) { return e > 0; })) {
-    const auto margin_loss = [&](const torch::Tensor& q_all, const torch::Tensor& chosen, const torch::Tensor& q_chosen) {
-      const auto others = torch::ones_like(q_all).scatter_(1, chosen.unsqueeze(1), 0.0) * m.config.expert_margin;
-      return std::get<0>((q_all + others).max(1)) - q_chosen;
+  // a_E is the teacher's choice: the action taken when the teacher played, its label when the
+  // learner did (the placement only when both chose the same object).
+  if (std::any_of(object_labelled.begin(), object_labelled.end(), [](float e) { return e > 0; })) {
+    const auto margin_loss = [&](const torch::Tensor& q_all, const torch::Tensor& expert_choice) {
+      const auto others = torch::ones_like(q_all).scatter_(1, expert_choice.unsqueeze(1), 0.0) * m.config.expert_margin;
+      return std::get<0>((q_all + others).max(1)) - q_all.gather(1, expert_choice.unsqueeze(1)).squeeze(1);
     };
-    const auto expert = torch::tensor(experts);
-    const auto j = margin_loss(objects.q, slot_t, q_object) + margin_loss(q_places, action_t, q_place);
-    loss = loss + m.config.expert_weight * (expert * j).sum() / static_cast<double>(b);
+    const auto j = torch::tensor(object_labelled) * margin_loss(objects.q, torch::tensor(expert_slots, torch::kLong)) +
+                   torch::tensor(placement_labelled) * margin_loss(q_places, torch::tensor(expert_actions, torch::kLong));
+    loss = loss + m.config.expert_weight * j.sum() / static_cast<double>(b);
   }
   s.optimizer.zero_grad();
   loss.backward();
@@ -725,6 +756,7 @@ nlohmann::json hyperparameters(const TrainConfig& config) {
           {"buffer_size", config.buffer_size},
           {"teacher", config.teacher.empty() ? nlohmann::json(nullptr)
                                              : nlohmann::json{{"path", config.teacher.string()}, {"share", config.teacher_share},
+                                                              {"labels", config.teacher_labels},
                                                               {"margin", config.expert_margin}, {"weight", config.expert_weight},
                                                               {"safety", "hard, lookahead depth 1"},
                                                               {"planning_margin_m", config.teacher_margin_m},

@@ -943,6 +943,21 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   const auto pa = ma.net->parameters(), pb = mb.net->parameters();
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
 
+  // DAgger: the teacher plays no episode but labels every step of the learner's own, and the
+  // learner follows the labels against the reward (untaught, it packs the big cube: the test above).
+  test::TempDir labelled_dir;
+  TinyProblem labelled(labelled_dir.path());
+  labelled.config.teacher = teacher_dir / "model.pt";
+  labelled.config.teacher_share = 0.0;
+  labelled.config.teacher_labels = true;
+  labelled.config.expert_weight = 10.0;
+  const auto labelled_summary = train(labelled.catalog, labelled.config);
+  EXPECT_EQ(labelled_summary.taught_episodes, 0u);
+  EXPECT_GT(labelled_summary.recent_compactness, 0.0);  // its own episodes
+  auto corrected = load_policy(labelled_dir / "model.pt", "irbpp");
+  EXPECT_EQ(big_cube_rate(labelled.catalog, labelled.config, *corrected), 0.0);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(labelled_dir / "train.json"))["hyperparameters"]["teacher"]["labels"], true);
+
   // A share outside [0, 1] and a margin past 10 cm are refused, naming them.
   test::TempDir refused;
   const auto expect_refused = [&](double share, double margin_m, const std::string& named) {
@@ -960,6 +975,15 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   };
   expect_refused(1.5, 0.01, "teacher share 1.5");
   expect_refused(0.5, 0.2, "teacher margin 20");
+  TinyProblem unlabelled(refused.path() / "run");
+  unlabelled.config.teacher_labels = true;  // and no teacher
+  try {
+    train(unlabelled.catalog, unlabelled.config);
+    ADD_FAILURE() << "--teacher-labels without a teacher was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("--teacher-labels needs a --teacher"), std::string::npos) << e.what();
+  }
   EXPECT_FALSE(std::filesystem::exists(refused / "run"));  // a refused start leaves no folder
 }
 

@@ -45,6 +45,11 @@ struct TrainConfig {
   /// plays the rest of that episode. Empty: no teacher.
   std::filesystem::path teacher;
   double teacher_share = 0.5;   ///< share of episodes the teacher plays, 0..1
+  /// As in DAgger (Ross et al., 2011): the teacher also labels every step of the learner's own
+  /// episodes with the choice it would make there, and the large-margin loss ranks that choice
+  /// (its object; its placement too when the learner chose the same object) above the others,
+  /// so that the learner is corrected in the states its own choices lead to.
+  bool teacher_labels = false;
   double teacher_margin_m = 0.01;  ///< the teacher's planning margin beyond d_close, metres (0..0.1)
   double expert_margin = 0.8;   ///< margin of the expert loss, in Q units (DQfD's 0.8)
   double expert_weight = 1.0;   ///< weight of the expert loss beside the TD losses
