@@ -206,6 +206,11 @@ ParsedName parse_name(const std::string& name) {
       out.container = it->second;
       continue;
     }
+    // "steel wool" is steel: a fibre of the metal before it, not a woollen thing.
+    if (t == "wool" && !out.materials.empty() && out.materials.back() == "steel" && i > subject_begin && material_word(out.tokens[i - 1])) {
+      out.subject.push_back(t);
+      continue;
+    }
     if (const auto m = material_word(t)) {
       out.materials.push_back(*m);
       // A material word that is also the last word is the thing itself ("a pane of glass").

@@ -349,12 +349,28 @@ struct Concept {
   std::string phrase;      ///< the WordNet entry read, or the head noun when WordNet lacks it
   Words chain;             ///< the chosen sense's synonyms, then its hypernyms nearest first
   std::string gloss;
+  std::string parent_gloss;  ///< the nearest hypernym's gloss
   Domain domain = Domain::kOther;
   int sense = 0, senses = 0;  ///< the chosen sense (1-based) and how many the phrase has
   std::size_t hypernym_count = 0;  ///< the last entries of `chain` that are hypernyms
   std::string compound_left;       ///< "crisp" of "crispbread", read as "bread"
   bool food_form = false;          ///< the head is a portion or form of the food read ("cheddar slices")
 };
+
+// Whether the sense's own words (its synonyms, not its hypernyms) include one of `words`: the
+// lexicon's "parfum" is WordNet's "perfume".
+bool names_one_of(const Concept& c, const std::set<std::string>& words) {
+  const std::size_t own = c.chain.size() - c.hypernym_count;
+  return std::any_of(c.chain.begin(), c.chain.begin() + static_cast<std::ptrdiff_t>(own),
+                     [&words](const std::string& w) { return words.count(w) != 0; });
+}
+
+// The material the sense's gloss names, else its nearest hypernym's: a "sewing needle" is "a
+// needle used in sewing", and a needle "a sharp pointed implement (usually steel)".
+std::optional<std::string> glossed_material(const Concept& c) {
+  if (auto m = gloss_material(c.gloss)) return m;
+  return gloss_material(c.parent_gloss);
+}
 
 // The most plausible of a phrase's senses, into `c`. Senses are ranked by their tag counts and
 // order, weighted by what a packed object usually is, by the name's context (the contents of a
@@ -398,6 +414,7 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
       c.sense = static_cast<int>(i) + 1;
       c.domain = d;
       c.gloss = sense.gloss;
+      c.parent_gloss = sense.parent_gloss;
       c.chain = sense.synonyms;
       // A compound hypernym is also a kind of its last word: a "power saw" is a saw, a
       // "cruciferous vegetable" a vegetable.
@@ -808,13 +825,15 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
                                                       "gin", "rum", "liquor", "champagne", "prosecco", "sake", "port", "brandy",
                                                       "tequila", "absinthe", "kombucha", "tonic", "aftershave", "toilette",
                                                       "ink", "extract", "essential"};
+  // Essential oils ("eucalyptus oil") come in glass, as perfumes do.
   Materials m;
   m.named_outside = !parsed.materials.empty() && (parsed.container.empty() || parsed.material_on_container);
   const auto usual = head_materials().find(parsed.head);
   const bool head_known = usual != head_materials().end();
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
-  } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || any_in(r.hypernyms, {"liquor", "wine"}) ||
+  } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || names_one_of(r.concept_of, glass_bottled) ||
+                                               any_in(r.hypernyms, {"liquor", "wine", "essential oil"}) ||
                                                any_in({r.concept_of.phrase}, {"nail polish", "nail varnish", "nail enamel"}) ||
                                                (any_in(parsed.subject, glass_bottled) &&
                                                 cues().at(Flag::kHouseholdChemical).count(parsed.head) == 0))) {
@@ -829,7 +848,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     m.outer = usual->second.first, m.outer_why = "usual for a " + parsed.head;
   } else if (!r.kind.empty()) {
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
-  } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : gloss_material(r.concept_of.gloss)) {
+  } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : glossed_material(r.concept_of)) {
     m.outer = *glossed, m.outer_why = "its gloss names " + *glossed, m.glossed = true;
   } else if (nearest != nullptr && similarity_to_nearest >= 0.2) {
     m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'", m.guessed = true;
@@ -1104,6 +1123,11 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
         }
       }
     }
+    // Feed is what animals and plants are given ("lawn feed", "chicken feed": WordNet's "food for
+    // domestic livestock"), and an essential oil is a fragrance or a remedy, not a cooking oil.
+    if (flag == Flag::kEdible && value && (parsed.head == "feed" || any_in(concepts, {"essential oil"}))) {
+      value = false, vetoed.insert(flag), why = parsed.head == "feed" ? "feed is not for people" : "an essential oil";
+    }
     // Hard balls are balls that do not give (the veto words above qualify a ball; these are one).
     if (flag == Flag::kSoft && value &&
         std::set<std::string>{"baseball", "softball", "marble", "croquet ball", "hockey ball", "lacrosse ball"}.count(
@@ -1173,7 +1197,8 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   // A cleaning purpose, on anything but a cosmetic. A cleaning product in a medicine's form
   // ("laundry capsules", "toilet tablets") is the cleaning product.
   const std::string cleaning_purpose = first_modifier(cosmetic).empty() ? first_modifier(cleaning_modifiers()) : std::string();
-  if (!cleaning_purpose.empty() && medical_purpose.empty() && p.medicine && cue_matched[Flag::kMedicine] == parsed.head) {
+  if (!cleaning_purpose.empty() && medical_purpose.empty() && p.medicine && cue_matched[Flag::kMedicine] == parsed.head &&
+      chemical_forms.count(parsed.head)) {
     p.medicine = false, because[Flag::kMedicine] = "a " + cleaning_purpose + " " + parsed.head + ", not a medicine";
   }
   if (!cleaning_purpose.empty() && chemical_forms.count(parsed.head) && !p.household_chemical) {

@@ -30,6 +30,14 @@ std::string to_words(const char* s) {
   return out;
 }
 
+// WordNet wraps glosses in parentheses.
+std::string unwrapped_gloss(const char* defn) {
+  std::string gloss(defn);
+  if (!gloss.empty() && gloss.front() == '(') gloss.erase(0, 1);
+  if (!gloss.empty() && gloss.back() == ')') gloss.pop_back();
+  return gloss;
+}
+
 std::string to_key(const std::string& s) {
   std::string out = s;
   std::replace(out.begin(), out.end(), ' ', '_');
@@ -90,12 +98,7 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
     ++sense_number;
     if (index != nullptr) s.tag_count = GetTagcnt(index, sense_number);
     for (int w = 0; w < sense->wcount; ++w) s.synonyms.push_back(to_words(sense->words[w]));
-    if (sense->defn != nullptr) {
-      s.gloss = sense->defn;
-      // WordNet wraps glosses in parentheses.
-      if (!s.gloss.empty() && s.gloss.front() == '(') s.gloss.erase(0, 1);
-      if (!s.gloss.empty() && s.gloss.back() == ')') s.gloss.pop_back();
-    }
+    if (sense->defn != nullptr) s.gloss = unwrapped_gloss(sense->defn);
     // Climb the first hypernym of each synset to the root (at most 32 levels).
     SynsetPtr current = read_synset(NOUN, sense->hereiam, nullptr);
     for (int depth = 0; current != nullptr && depth < 32; ++depth) {
@@ -111,6 +114,7 @@ std::vector<NounSense> WordNet::senses(const std::string& noun) const {
       if (up < 0) break;
       current = read_synset(NOUN, up, nullptr);
       if (current != nullptr && current->wcount > 0) s.hypernyms.push_back(to_words(current->words[0]));
+      if (current != nullptr && depth == 0 && current->defn != nullptr) s.parent_gloss = unwrapped_gloss(current->defn);
     }
     if (current != nullptr) free_synset(current);
     out.push_back(std::move(s));

@@ -12,6 +12,7 @@ namespace opapack::recognition {
 struct NounSense {
   std::vector<std::string> synonyms;   ///< the synset's words, '_' turned into spaces
   std::string gloss;                   ///< the definition and examples
+  std::string parent_gloss;            ///< the nearest hypernym's gloss ("needle": "... (usually steel)")
   /// Hypernyms from the nearest up to the root ("edge tool", "cutter", "cutting implement", ...,
   /// "entity"), following the first hypernym (or instance hypernym) at each level; each entry is
   /// a synset's first word.
