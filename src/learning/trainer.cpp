@@ -169,6 +169,12 @@ void TrainConfig::validate() const {
   }
   if (!(teacher_share >= 0 && teacher_share <= 1)) throw_usage("train: teacher share " + std::to_string(teacher_share) + " is outside [0, 1]");
   if (teacher_labels && teacher.empty()) throw_usage("train: --teacher-labels needs a --teacher");
+  if (teacher_max_fragile_load_kg) {
+    if (teacher.empty()) throw_usage("train: --teacher-max-fragile-load-kg needs a --teacher");
+    if (!(*teacher_max_fragile_load_kg >= 0) || !std::isfinite(*teacher_max_fragile_load_kg)) {
+      throw_usage("train: teacher fragile load limit " + std::to_string(*teacher_max_fragile_load_kg) + " kg must be 0 or more");
+    }
+  }
   if (!(expert_margin >= 0) || !std::isfinite(expert_margin)) throw_usage("train: expert margin " + std::to_string(expert_margin) + " must be 0 or more");
   if (!(expert_weight >= 0) || !std::isfinite(expert_weight)) throw_usage("train: expert weight " + std::to_string(expert_weight) + " must be 0 or more");
   if (!init_from.empty() && resume) throw_usage("train: --init-from starts a run and --resume continues one; pass only one");
@@ -757,6 +763,9 @@ nlohmann::json hyperparameters(const TrainConfig& config) {
           {"teacher", config.teacher.empty() ? nlohmann::json(nullptr)
                                              : nlohmann::json{{"path", config.teacher.string()}, {"share", config.teacher_share},
                                                               {"labels", config.teacher_labels},
+                                                              {"max_fragile_load_kg", config.teacher_max_fragile_load_kg
+                                                                                          ? nlohmann::json(*config.teacher_max_fragile_load_kg)
+                                                                                          : nlohmann::json(nullptr)},
                                                               {"margin", config.expert_margin}, {"weight", config.expert_weight},
                                                               {"safety", "hard, lookahead depth 1"},
                                                               {"planning_margin_m", config.teacher_margin_m},
@@ -942,7 +951,11 @@ TrainSummary train(const catalog::Catalog& catalog, const TrainConfig& config) {
   keep_freed_memory();
 
   const auto pool = catalog.subset_indices(config.subset);
-  const packing::PackingModel model(catalog, config.container, pool, workers, config.cache_dir);
+  // The load limit is a rule only hard safety reads: the learner's reward and observation are
+  // those of the default rules.
+  packing::PackingRules rules = packing::default_rules();
+  rules.max_fragile_load_kg = config.teacher_max_fragile_load_kg;
+  const packing::PackingModel model(catalog, config.container, pool, workers, config.cache_dir, rules);
   const ObjectTable table = build_object_table(model, config.net.points);
   ObserverOptions observer_options;
   observer_options.close_distance_m = config.metrics.close_distance_m;

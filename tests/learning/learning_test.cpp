@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "model_file.hpp"
@@ -956,7 +957,9 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   EXPECT_GT(labelled_summary.recent_compactness, 0.0);  // its own episodes
   auto corrected = load_policy(labelled_dir / "model.pt", "irbpp");
   EXPECT_EQ(big_cube_rate(labelled.catalog, labelled.config, *corrected), 0.0);
-  EXPECT_EQ(nlohmann::json::parse(test::read_file(labelled_dir / "train.json"))["hyperparameters"]["teacher"]["labels"], true);
+  const auto labelled_record = nlohmann::json::parse(test::read_file(labelled_dir / "train.json"))["hyperparameters"]["teacher"];
+  EXPECT_EQ(labelled_record["labels"], true);
+  EXPECT_TRUE(labelled_record["max_fragile_load_kg"].is_null());
 
   // A share outside [0, 1] and a margin past 10 cm are refused, naming them.
   test::TempDir refused;
@@ -975,15 +978,26 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   };
   expect_refused(1.5, 0.01, "teacher share 1.5");
   expect_refused(0.5, 0.2, "teacher margin 20");
-  TinyProblem unlabelled(refused.path() / "run");
-  unlabelled.config.teacher_labels = true;  // and no teacher
-  try {
-    train(unlabelled.catalog, unlabelled.config);
-    ADD_FAILURE() << "--teacher-labels without a teacher was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("--teacher-labels needs a --teacher"), std::string::npos) << e.what();
-  }
+  // Options that shape a teacher need one, and a load limit must be a weight.
+  const auto expect_teacher_option_refused = [&](const std::function<void(TrainConfig&)>& set, const std::string& named) {
+    TinyProblem bad(refused.path() / "run");
+    set(bad.config);
+    try {
+      train(bad.catalog, bad.config);
+      ADD_FAILURE() << named << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
+  };
+  expect_teacher_option_refused([](TrainConfig& c) { c.teacher_labels = true; }, "--teacher-labels needs a --teacher");
+  expect_teacher_option_refused([](TrainConfig& c) { c.teacher_max_fragile_load_kg = 0.5; }, "--teacher-max-fragile-load-kg needs a --teacher");
+  expect_teacher_option_refused(
+      [&](TrainConfig& c) {
+        c.teacher = taught.config.teacher;
+        c.teacher_max_fragile_load_kg = -1.0;
+      },
+      "teacher fragile load limit -1.000000 kg");
   EXPECT_FALSE(std::filesystem::exists(refused / "run"));  // a refused start leaves no folder
 }
 

@@ -92,6 +92,9 @@ Command add_train_command(CLI::App& app, CommonOptions& common, int argc, char**
   trainer->add_option("--init-from", config.init_from, "Start from this model.pt (e.g. a trained irbpp for opa) instead of random weights");
   trainer->add_option("--teacher", config.teacher, "A model.pt whose policy, under hard safety, plays a share of the episodes as demonstrations (DQfD)");
   trainer->add_option("--teacher-share", config.teacher_share, "Share of the episodes the teacher plays")->capture_default_str();
+  trainer->add_option_function<double>(
+      "--teacher-max-fragile-load-kg", [&config](double kg) { config.teacher_max_fragile_load_kg = kg; },
+      "The teacher puts no more than this load on any fragile object (default: no limit)");
   trainer->add_flag("--teacher-labels", config.teacher_labels,
                     "The teacher also labels each step of the learner's own episodes with its choice (DAgger)");
   trainer->add_option("--teacher-margin-cm", config.teacher_margin_m, "The teacher's planning margin beyond d_close, in cm")

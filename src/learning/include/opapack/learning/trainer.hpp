@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "opapack/catalog/catalog.hpp"
@@ -50,6 +51,10 @@ struct TrainConfig {
   /// (its object; its placement too when the learner chose the same object) above the others,
   /// so that the learner is corrected in the states its own choices lead to.
   bool teacher_labels = false;
+  /// The teacher also puts no more than this load (kg) on any fragile object (the rules'
+  /// max_fragile_load_kg, docs/cli.md), so that it shows placements that spare fragile objects
+  /// as well as pairs; only the teacher's mask reads it. Unset: no limit.
+  std::optional<double> teacher_max_fragile_load_kg;
   double teacher_margin_m = 0.01;  ///< the teacher's planning margin beyond d_close, metres (0..0.1)
   double expert_margin = 0.8;   ///< margin of the expert loss, in Q units (DQfD's 0.8)
   double expert_weight = 1.0;   ///< weight of the expert loss beside the TD losses
