@@ -531,6 +531,24 @@ TEST_F(Recognise, EatersFormsAndBunchesOfFood) {
   EXPECT_FALSE(labels("bag of potatoes").fragile);
 }
 
+// Feed is never food for people; an essential oil is no cooking oil; a cleaning word vetoes a
+// medicine only in a form the two share; a material comes from the nearest hypernym's gloss when
+// the sense's own names none; steel wool is steel.
+TEST_F(Recognise, FeedOilsPlastersAndGlossesOfHypernyms) {
+  EXPECT_FALSE(labels("bottle of lawn feed").edible) << why("bottle of lawn feed");
+  EXPECT_FALSE(labels("sack of chicken feed").edible) << why("sack of chicken feed");
+  const auto eucalyptus = labels("bottle of eucalyptus oil");
+  EXPECT_FALSE(eucalyptus.edible) << why("bottle of eucalyptus oil");
+  EXPECT_TRUE(eucalyptus.flammable);
+  EXPECT_EQ(eucalyptus.outer_material, "glass");
+  EXPECT_TRUE(labels("bottle of olive oil").edible);  // a cooking oil stays food
+  EXPECT_TRUE(labels("pack of fabric plasters").medicine) << why("pack of fabric plasters");
+  EXPECT_FALSE(labels("box of laundry capsules").medicine) << why("box of laundry capsules");
+  EXPECT_EQ(labels("sewing needles").density_level, 5) << why("sewing needles");
+  EXPECT_EQ(labels("box of steel wool pads").density_level, 5) << why("box of steel wool pads");
+  EXPECT_EQ(labels("bottle of eau de parfum").outer_material, "glass") << why("bottle of eau de parfum");
+}
+
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
 // modifier.
 TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
