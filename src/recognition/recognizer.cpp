@@ -833,7 +833,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
   } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || names_one_of(r.concept_of, glass_bottled) ||
-                                               any_in(r.hypernyms, {"liquor", "wine", "essential oil"}) ||
+                                               any_in(r.hypernyms, {"liquor", "wine", "beer", "essential oil"}) ||
                                                any_in({r.concept_of.phrase}, {"nail polish", "nail varnish", "nail enamel"}) ||
                                                (any_in(parsed.subject, glass_bottled) &&
                                                 cues().at(Flag::kHouseholdChemical).count(parsed.head) == 0))) {

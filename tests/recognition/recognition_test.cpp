@@ -547,6 +547,7 @@ TEST_F(Recognise, FeedOilsPlastersAndGlossesOfHypernyms) {
   EXPECT_EQ(labels("sewing needles").density_level, 5) << why("sewing needles");
   EXPECT_EQ(labels("box of steel wool pads").density_level, 5) << why("box of steel wool pads");
   EXPECT_EQ(labels("bottle of eau de parfum").outer_material, "glass") << why("bottle of eau de parfum");
+  EXPECT_EQ(labels("bottle of pale ale").outer_material, "glass") << why("bottle of pale ale");  // a kind of beer
 }
 
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
