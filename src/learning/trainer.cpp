@@ -235,6 +235,7 @@ struct TrainerState {
   OpaNet online, target;
   torch::optim::Adam optimizer;
   TrainSummary summary;
+  std::uint64_t labelled_at_log = 0, object_agreements_at_log = 0;  ///< the counts at the last status line
   std::uint64_t next_episode = 0;
   nlohmann::json runs = nlohmann::json::array();  ///< every run that trained this model, resumed ones included
   nlohmann::json started_from;                     ///< the model a run started from (--init-from), else null
@@ -598,6 +599,13 @@ void record_steps(const TrainerSetup& m, TrainerState& s) {
     env.stats.compactness += env.last_reward.compactness / m.config.reward.theta;
     env.stats.avoidance_ok = env.stats.avoidance_ok && !env.last_reward.avoidance_broken;
     env.stats.fragile_loaded += env.last_reward.fragile_loaded;
+    if (!env.expert && env.label_slot >= 0) {  // how far the learner already chooses as its teacher would
+      ++s.summary.labelled_steps;
+      if (static_cast<int>(env.slot) == env.label_slot) {
+        ++s.summary.label_object_agreements;
+        if (env.label_action == static_cast<int>(env.action)) ++s.summary.label_placement_agreements;
+      }
+    }
     env.state_id = next;
     s.summary.env_steps += m.world;  // every rank steps as many environments per iteration
     if (env.done) {
@@ -843,9 +851,16 @@ void log_metrics(const TrainerSetup& m, TrainerState& s) {
                                           static_cast<std::size_t>(std::max(1.0, m.budget_s - s.elapsed_at_start)), run_s)
               << " | env " << summary.env_steps << " (" << static_cast<int>(summary.env_steps_per_s) << "/s) learn "
               << summary.learn_steps << " | return " << summary.recent_return << " compactness " << summary.recent_compactness
-              << " avoid-ok " << summary.recent_avoidance_ok << " eps " << epsilon_at(config, summary.env_steps)
-              << " | left " << format_duration(m.budget_s - s.elapsed_total()) << "\n";
+              << " avoid-ok " << summary.recent_avoidance_ok << " eps " << epsilon_at(config, summary.env_steps);
+    if (config.teacher_labels && summary.labelled_steps > s.labelled_at_log) {
+      const auto agreed = static_cast<double>(summary.label_object_agreements - s.object_agreements_at_log);
+      const auto labelled = static_cast<double>(summary.labelled_steps - s.labelled_at_log);
+      std::cerr << " | the teacher's object " << static_cast<int>(100.0 * agreed / labelled) << "% of labelled steps";
+    }
+    std::cerr << " | left " << format_duration(m.budget_s - s.elapsed_total()) << "\n";
   }
+  s.labelled_at_log = summary.labelled_steps;
+  s.object_agreements_at_log = summary.label_object_agreements;
 }
 
 bool log_due(const TrainerSetup& m, const TrainerState& s, Clock::time_point now) {

@@ -955,6 +955,9 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   const auto labelled_summary = train(labelled.catalog, labelled.config);
   EXPECT_EQ(labelled_summary.taught_episodes, 0u);
   EXPECT_GT(labelled_summary.recent_compactness, 0.0);  // its own episodes
+  EXPECT_EQ(labelled_summary.labelled_steps, labelled_summary.env_steps);  // the teacher has a place at every step here
+  EXPECT_LE(labelled_summary.label_placement_agreements, labelled_summary.label_object_agreements);
+  EXPECT_GT(static_cast<double>(labelled_summary.label_object_agreements), 0.5 * static_cast<double>(labelled_summary.labelled_steps));
   auto corrected = load_policy(labelled_dir / "model.pt", "irbpp");
   EXPECT_EQ(big_cube_rate(labelled.catalog, labelled.config, *corrected), 0.0);
   const auto labelled_record = nlohmann::json::parse(test::read_file(labelled_dir / "train.json"))["hyperparameters"]["teacher"];

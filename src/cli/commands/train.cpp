@@ -54,6 +54,12 @@ int run_train(const CommonOptions& common, TrainOptions options) {
               static_cast<unsigned long long>(summary.episodes),
               config.teacher.empty() ? "" : (" (" + std::to_string(summary.taught_episodes) + " played by the teacher this run)").c_str(),
               summary.recent_return, summary.recent_compactness, 100.0 * summary.recent_avoidance_ok);
+  if (config.teacher_labels && summary.labelled_steps > 0) {
+    const auto share = [&summary](std::uint64_t n) { return 100.0 * static_cast<double>(n) / static_cast<double>(summary.labelled_steps); };
+    std::printf("the teacher labelled %llu of the learner's steps: it chose the teacher's object in %.1f%% of them, and its placement too in %.1f%%\n",
+                static_cast<unsigned long long>(summary.labelled_steps), share(summary.label_object_agreements),
+                share(summary.label_placement_agreements));
+  }
   std::printf("wrote %s\n", (config.out / "model.pt").string().c_str());
   return 0;
 }

@@ -113,6 +113,9 @@ struct TrainSummary {
   double recent_compactness = 0;
   double recent_avoidance_ok = 0;  ///< share of the last 100 episodes with no avoidance penalty
   std::uint64_t taught_episodes = 0;  ///< episodes the teacher played, this run (not in the means above)
+  /// With teacher labels, this run: the learner's steps the teacher labelled, those where the
+  /// learner chose the teacher's object, and those where it chose its placement too.
+  std::uint64_t labelled_steps = 0, label_object_agreements = 0, label_placement_agreements = 0;
 };
 
 /// Trains until the time budget or step limit is reached and writes the output directory.
