@@ -964,24 +964,9 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
   EXPECT_EQ(labelled_record["labels"], true);
   EXPECT_TRUE(labelled_record["max_fragile_load_kg"].is_null());
 
-  // A share outside [0, 1] and a margin past 10 cm are refused, naming them.
+  // A share outside [0, 1], a margin past 10 cm and a negative load limit are refused, naming
+  // them; options that shape a teacher need one.
   test::TempDir refused;
-  const auto expect_refused = [&](double share, double margin_m, const std::string& named) {
-    TinyProblem bad(refused.path() / "run");
-    bad.config.teacher = taught.config.teacher;
-    bad.config.teacher_share = share;
-    bad.config.teacher_margin_m = margin_m;
-    try {
-      train(bad.catalog, bad.config);
-      ADD_FAILURE() << named << " was accepted";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
-    }
-  };
-  expect_refused(1.5, 0.01, "teacher share 1.5");
-  expect_refused(0.5, 0.2, "teacher margin 20");
-  // Options that shape a teacher need one, and a load limit must be a weight.
   const auto expect_teacher_option_refused = [&](const std::function<void(TrainConfig&)>& set, const std::string& named) {
     TinyProblem bad(refused.path() / "run");
     set(bad.config);
@@ -993,14 +978,18 @@ TEST(Training, ATeacherIsImitatedAgainstTheReward) {
       EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
     }
   };
+  const auto with_teacher = [&](const std::function<void(TrainConfig&)>& set) {
+    return [&, set](TrainConfig& c) {
+      c.teacher = taught.config.teacher;
+      set(c);
+    };
+  };
+  expect_teacher_option_refused(with_teacher([](TrainConfig& c) { c.teacher_share = 1.5; }), "teacher share 1.5");
+  expect_teacher_option_refused(with_teacher([](TrainConfig& c) { c.teacher_margin_m = 0.2; }), "teacher margin 20");
   expect_teacher_option_refused([](TrainConfig& c) { c.teacher_labels = true; }, "--teacher-labels needs a --teacher");
   expect_teacher_option_refused([](TrainConfig& c) { c.teacher_max_fragile_load_kg = 0.5; }, "--teacher-max-fragile-load-kg needs a --teacher");
-  expect_teacher_option_refused(
-      [&](TrainConfig& c) {
-        c.teacher = taught.config.teacher;
-        c.teacher_max_fragile_load_kg = -1.0;
-      },
-      "teacher fragile load limit -1.000000 kg");
+  expect_teacher_option_refused(with_teacher([](TrainConfig& c) { c.teacher_max_fragile_load_kg = -1.0; }),
+                                "teacher fragile load limit -1.000000 kg");
   EXPECT_FALSE(std::filesystem::exists(refused / "run"));  // a refused start leaves no folder
 }
 
