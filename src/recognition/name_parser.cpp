@@ -207,7 +207,7 @@ ParsedName parse_name(const std::string& name) {
       continue;
     }
     // "steel wool" is steel: a fibre of the metal before it, not a woollen thing.
-    if (t == "wool" && !out.materials.empty() && out.materials.back() == "steel" && i > subject_begin && material_word(out.tokens[i - 1])) {
+    if (t == "wool" && i > subject_begin && !used[i - 1] && material_word(out.tokens[i - 1]) == "steel") {
       out.subject.push_back(t);
       continue;
     }

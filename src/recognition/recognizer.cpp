@@ -825,7 +825,6 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
                                                       "gin", "rum", "liquor", "champagne", "prosecco", "sake", "port", "brandy",
                                                       "tequila", "absinthe", "kombucha", "tonic", "aftershave", "toilette",
                                                       "ink", "extract", "essential"};
-  // Essential oils ("eucalyptus oil") come in glass, as perfumes do.
   Materials m;
   m.named_outside = !parsed.materials.empty() && (parsed.container.empty() || parsed.material_on_container);
   const auto usual = head_materials().find(parsed.head);
@@ -833,6 +832,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
   } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || names_one_of(r.concept_of, glass_bottled) ||
+                                               // Essential oils ("eucalyptus oil") come in glass, as perfumes do.
                                                any_in(r.hypernyms, {"liquor", "wine", "beer", "essential oil"}) ||
                                                any_in({r.concept_of.phrase}, {"nail polish", "nail varnish", "nail enamel"}) ||
                                                (any_in(parsed.subject, glass_bottled) &&
