@@ -76,6 +76,7 @@ PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfi
     if (m.orientations.size() > static_cast<std::size_t>(kMaxOrientations)) m.orientations.resize(kMaxOrientations);
     for (const auto& o : m.orientations) {
       FootprintCells f;
+      f.ny = o.maps.ny;
       for (int i = 0; i < o.maps.nx; ++i) {
         for (int j = 0; j < o.maps.ny; ++j) {
           if (!o.maps.covers(i, j)) continue;

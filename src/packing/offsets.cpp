@@ -35,9 +35,7 @@ namespace {
 
 // evaluate_offsets does offsets kLanes at a time, each block's heights and sums held in vector
 // registers while every covered cell is folded in, in the footprint's cell order (so each sum
-// adds its terms in the same order as one offset at a time would); a row's last, partial block
-// is the block that ends at the row's end, and only its lanes that no earlier block did are
-// stored. update_offsets instead widens each cell's rows to whole blocks.
+// adds its terms in the same order as one offset at a time would).
 constexpr int kLanes = 8;
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 
@@ -45,16 +43,45 @@ using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 // helpers are inlined so that they take each clone's instruction set.
 [[gnu::always_inline]] inline void load(const float* p, Lanes& v) { std::memcpy(&v, p, sizeof v); }
 
-[[gnu::always_inline]] inline void store(const Lanes& v, float* out) { std::memcpy(out, &v, sizeof v); }
-
-// Stores lanes [from, kLanes) of `v` at out[0, kLanes). A whole block is one store: through a
-// local array it went via the stack, and the reload stalled on the store (perf: half of
-// update_offsets' cycles).
-[[gnu::always_inline]] inline void store(const Lanes& v, int from, float* out) {
-  if (from == 0) return store(v, out);
+// Stores lanes [from, to) of `v` at out[from, to). A whole block is one store: through a local
+// array it goes via the stack.
+[[gnu::always_inline]] inline void store(const Lanes& v, int from, int to, float* out) {
+  if (from == 0 && to == kLanes) {
+    std::memcpy(out, &v, sizeof v);
+    return;
+  }
   float lanes[kLanes];
   std::memcpy(lanes, &v, sizeof lanes);
-  std::copy(lanes + from, lanes + kLanes, out + from);
+  std::copy(lanes + from, lanes + to, out + from);
+}
+
+// Rows [x, x + Rows) of evaluate_offsets, in blocks from offsets.y0. A block may start left of
+// offsets.y0 or end right of offsets.y1, within offsets [0, y_end) whose cells lie in their own
+// row; only its lanes inside `offsets` are stored. Rows go together because each block's max and
+// sum wait on the previous cell's: one block alone waits on the latency of the adds (perf), and
+// four fill the pipeline.
+template <std::size_t Rows>
+[[gnu::always_inline]] inline void evaluate_rows(const float* hc, int ny, const std::vector<FootprintCell>& cells, const CellRect& offsets,
+                                                 int y_end, int x, float* z, float* covered_sum) {
+  for (int next = offsets.y0; next < offsets.y1; next += kLanes) {
+    const int y = std::min(next, y_end - kLanes), from = next - y, to = std::min(kLanes, offsets.y1 - y);
+    Lanes height[Rows]{}, sum[Rows]{};
+    for (const FootprintCell& c : cells) {
+      const float* src = hc + static_cast<std::ptrdiff_t>(x + c.i) * ny + y + c.j;
+      for (std::size_t r = 0; r < Rows; ++r) {
+        Lanes h;
+        load(src + static_cast<std::ptrdiff_t>(r) * ny, h);
+        const Lanes raised = h - c.bottom;
+        height[r] = height[r] < raised ? raised : height[r];  // std::max, lane by lane
+        sum[r] += h;
+      }
+    }
+    for (std::size_t r = 0; r < Rows; ++r) {
+      const std::ptrdiff_t row = (x + static_cast<std::ptrdiff_t>(r)) * ny + y;
+      store(height[r], from, to, z + row);
+      if (covered_sum) store(sum[r], from, to, covered_sum + row);
+    }
+  }
 }
 
 }  // namespace
@@ -63,10 +90,9 @@ OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, c
                                          float* z, float* covered_sum) {
   if (offsets.empty()) return;
   const auto& cells = footprint.cells;
-  for (int x = offsets.x0; x < offsets.x1; ++x) {
-    float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny;
-    float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny : nullptr;
-    if (offsets.y1 - offsets.y0 < kLanes) {  // a footprint nearly as wide as the box: one offset at a time
+  const int y_end = ny - footprint.ny + 1;
+  if (y_end < kLanes) {  // a footprint nearly as wide as the box: one offset at a time
+    for (int x = offsets.x0; x < offsets.x1; ++x) {
       for (int y = offsets.y0; y < offsets.y1; ++y) {
         float height = 0.0f, sum = 0.0f;
         for (const FootprintCell& c : cells) {
@@ -74,73 +100,20 @@ OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, c
           height = std::max(height, h - c.bottom);
           sum += h;
         }
-        zrow[y] = height;
-        if (srow) srow[y] = sum;
+        const std::size_t k = static_cast<std::size_t>(x * ny + y);
+        z[k] = height;
+        if (covered_sum) covered_sum[k] = sum;
       }
-      continue;
     }
-    // Blocks from y0; the last one ends at y1 and stores only its lanes from `from` on.
-    for (int next = offsets.y0; next < offsets.y1; next += kLanes) {
-      const int y = std::min(next, offsets.y1 - kLanes), from = next - y;
-      Lanes height{}, sum{};
-      for (const FootprintCell& c : cells) {
-        Lanes h;
-        load(hc.data() + static_cast<std::ptrdiff_t>(x + c.i) * ny + y + c.j, h);
-        const Lanes raised = h - c.bottom;
-        height = height < raised ? raised : height;  // std::max, lane by lane
-        sum += h;
-      }
-      store(height, from, zrow + y);
-      if (srow) store(sum, from, srow + y);
-    }
+    return;
   }
-}
-
-OPAPACK_WIDE_LOOPS void update_offsets(const std::vector<float>& hc, const std::vector<float>& rise, int ny, const FootprintCells& footprint,
-                                       const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum) {
-  const int width = offsets.y1 - offsets.y0;
-  for (const FootprintCell& c : footprint.cells) {
-    // Offsets whose covered cell (i, j) falls inside the changed rectangle.
-    const int x0 = std::max(offsets.x0, changed.x0 - c.i), x1 = std::min(offsets.x1, changed.x1 - c.i);
-    int y0 = std::max(offsets.y0, changed.y0 - c.j), y1 = std::min(offsets.y1, changed.y1 - c.j);
-    if (x0 >= x1 || y0 >= y1) continue;
-    // Widened to whole blocks within the offsets: there the cell did not change, so it gives
-    // max(z, hc - bottom) = z and a rise of +0, and no row needs a scalar tail.
-    const int blocks = (y1 - y0 + kLanes - 1) / kLanes;
-    const bool whole = blocks * kLanes <= width;
-    if (whole) {
-      y0 = std::min(y0, offsets.y1 - blocks * kLanes);
-      y1 = y0 + blocks * kLanes;
-    }
-    const float b = c.bottom;
-    for (int x = x0; x < x1; ++x) {
-      const std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(x + c.i) * ny + c.j;
-      const float* src = hc.data() + cell;
-      const float* up = rise.data() + cell;
-      float* zrow = z + static_cast<std::ptrdiff_t>(x) * ny;
-      float* srow = covered_sum ? covered_sum + static_cast<std::ptrdiff_t>(x) * ny : nullptr;
-      if (!whole) {
-        for (int y = y0; y < y1; ++y) zrow[y] = std::max(zrow[y], src[y] - b);
-        if (srow) {
-          for (int y = y0; y < y1; ++y) srow[y] += up[y];
-        }
-        continue;
-      }
-      for (int y = y0; y < y1; y += kLanes) {
-        Lanes height, h;
-        load(zrow + y, height);
-        load(src + y, h);
-        const Lanes raised = h - b;
-        height = height < raised ? raised : height;
-        store(height, zrow + y);
-        if (!srow) continue;
-        Lanes sum, added;
-        load(srow + y, sum);
-        load(up + y, added);
-        sum += added;
-        store(sum, srow + y);
-      }
-    }
+  int x = offsets.x0;
+  for (; x + 4 <= offsets.x1; x += 4) evaluate_rows<4>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
+  switch (offsets.x1 - x) {
+    case 3: return evaluate_rows<3>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
+    case 2: return evaluate_rows<2>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
+    case 1: return evaluate_rows<1>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
+    default: return;
   }
 }
 
@@ -157,7 +130,6 @@ void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& stat
   }
   slot_entry_.assign(state.buffer().size(), 0);
   seen_hc_ = state.heightmap();
-  rise_.assign(cells_, 0.0f);
 }
 
 void BufferOffsetMaps::update(const PackingModel& model, const PackingState& state) {
@@ -170,7 +142,6 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
   for (int x = 0; x < nx_; ++x) {
     for (int y = 0; y < ny_; ++y) {
       const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y);
-      rise_[k] = hc[k] - seen_hc_[k];
       if (hc[k] == seen_hc_[k]) continue;
       monotone = monotone && hc[k] > seen_hc_[k];
       changed = {std::min(changed.x0, x), std::min(changed.y0, y), std::max(changed.x1, x + 1), std::max(changed.y1, y + 1)};
@@ -245,14 +216,18 @@ void BufferOffsetMaps::refresh(const ObjectModel& object, double lid_m, Entry& e
     if (fresh) {
       evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
       live = all;
-    } else if (monotone) {
-      update_offsets(hc, rise_, ny_, object.footprints[o], live, changed, z, covered);
     } else {
-      // A settled scene can also lower cells: recompute the offsets that see the change, left
-      // out ones included, which may fit again.
-      const CellRect affected = affected_offsets(nx_, ny_, maps, changed);
-      if (!affected.empty()) evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
-      live = all;
+      // Only the offsets that see a changed cell are evaluated again. While cells only rise,
+      // that is within `live`; a settled scene can also lower cells, and then the left-out
+      // offsets that see them may fit again.
+      CellRect affected = affected_offsets(nx_, ny_, maps, changed);
+      if (monotone) {
+        affected = {std::max(affected.x0, live.x0), std::max(affected.y0, live.y0), std::min(affected.x1, live.x1),
+                    std::min(affected.y1, live.y1)};
+      } else {
+        live = all;
+      }
+      evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
     }
     // While cells only rise, an offset above the lid stays there: the rows and columns at the
     // border that hold only such offsets are left out of later rises. Outside `live`, z may be

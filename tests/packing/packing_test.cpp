@@ -118,31 +118,24 @@ RC_GTEST_PROP(Offsets, MatchBruteForce, (std::uint64_t seed)) {
       }
     }
   }
-  // An incremental update after a rise inside a rectangle equals a fresh evaluation.
-  std::vector<float> risen = hc;
-  const CellRect changed{static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(nx))), static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(ny))), 0, 0};
-  CellRect rect{changed.x0, changed.y0, std::min(nx, changed.x0 + 1 + static_cast<int>(rng.uniform_index(10))),
-                std::min(ny, changed.y0 + 1 + static_cast<int>(rng.uniform_index(10)))};
-  for (int x = rect.x0; x < rect.x1; ++x) {
-    for (int y = rect.y0; y < rect.y1; ++y) risen[static_cast<std::size_t>(x * ny + y)] += static_cast<float>(rng.uniform(0, 0.05));
-  }
-  std::vector<float> z2(hc.size()), sum2(hc.size()), rise(hc.size());
-  for (std::size_t k = 0; k < hc.size(); ++k) rise[k] = risen[k] - hc[k];
-  evaluate_offsets(risen, ny, om.footprints[o], range, z2.data(), sum2.data());
-  const std::vector<float> sum_before = sum;
-  update_offsets(risen, rise, ny, om.footprints[o], range, rect, z.data(), sum.data());
-  for (int x = range.x0; x < range.x1; ++x) {
-    for (int y = range.y0; y < range.y1; ++y) {
+  // Any rectangle of offsets gets the same values as the whole range, whatever blocks its rows
+  // take, and the offsets outside it are left as they were.
+  const auto pick = [&](int lo, int hi) {
+    const int a = lo + static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(hi - lo)));
+    const int b = lo + static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(hi - lo)));
+    return std::pair{std::min(a, b), std::max(a, b) + 1};
+  };
+  const auto [x0, x1] = pick(range.x0, range.x1);
+  const auto [y0, y1] = pick(range.y0, range.y1);
+  const float untouched = -1.0f;
+  std::vector<float> part_z(hc.size(), untouched), part_sum(hc.size(), untouched);
+  evaluate_offsets(hc, ny, om.footprints[o], CellRect{x0, y0, x1, y1}, part_z.data(), part_sum.data());
+  for (int x = 0; x < nx; ++x) {
+    for (int y = 0; y < ny; ++y) {
       const std::size_t k = static_cast<std::size_t>(x * ny + y);
-      RC_ASSERT(z[k] == z2[k]);
-      RC_ASSERT(std::abs(sum[k] - sum2[k]) < 1e-4f);
-      // Each sum adds the rises of its changed cells in cell order.
-      float in_order = sum_before[k];
-      for (const FootprintCell& c : om.footprints[o].cells) {
-        const int u = x + c.i, v = y + c.j;
-        if (u >= rect.x0 && u < rect.x1 && v >= rect.y0 && v < rect.y1) in_order += rise[static_cast<std::size_t>(u * ny + v)];
-      }
-      RC_ASSERT(sum[k] == in_order);
+      const bool inside = x >= x0 && x < x1 && y >= y0 && y < y1;
+      RC_ASSERT(part_z[k] == (inside ? z[k] : untouched));
+      RC_ASSERT(part_sum[k] == (inside ? sum[k] : untouched));
     }
   }
 }
@@ -404,7 +397,7 @@ RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (st
               continue;
             }
             RC_ASSERT(kept[k] == z[k]);
-            RC_ASSERT(std::abs(kept_sum[k] - sum[k]) < 1e-4f + 1e-5f * sum[k]);  // float sums in another order
+            RC_ASSERT(kept_sum[k] == sum[k]);
           }
         }
       }

@@ -30,6 +30,7 @@ struct FootprintCell {
 struct FootprintCells {
   std::vector<FootprintCell> cells;
   float sum_top = 0;  ///< sum of top over the covered cells, metres
+  int ny = 0;         ///< the footprint's extent in j, cells: every covered cell has j < ny
 };
 
 struct ObjectModel {

@@ -4,8 +4,8 @@
 /// inner loops shared by the heuristics and the candidate generator. Output arrays are
 /// nx x ny (the container grid); the value for offset (x, y) is at x * ny + y.
 ///
-/// The loops run over the footprint's covered cells outside and the offsets' y inside, so the
-/// inner loop is an element-wise max/add over contiguous floats that the compiler vectorises.
+/// The loops run over blocks of offsets along y outside and the footprint's covered cells
+/// inside, each block's heights and sums held in vector registers.
 
 #include <array>
 #include <cstdint>
@@ -36,21 +36,16 @@ inline float heightmap_increase(const FootprintCells& footprint, float z, float 
 /// Fills z[x * ny + y] with the raw placement height max(hc - bottom) for every offset in
 /// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells, from
 /// which heightmap_increase() gives the hm score (every covered cell ends at z + top >= hc); each
-/// sum adds its cells in the footprint's cell order. Allocates nothing.
+/// sum adds its cells in the footprint's cell order, so any rectangle of offsets gives the same
+/// values as the whole offset_range(). Offsets outside `offsets` are left as they are.
+/// Allocates nothing.
 void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum);
 
-/// Brings z and covered_sum up to date after the heightmap rose to `hc` by `rise` (hc minus the
-/// heightmap before, per cell, >= 0) inside `changed` only (rise is 0 elsewhere). Each sum adds
-/// its cells' rises in the footprint's cell order. Work is |changed| x covered cells rather than
-/// offsets x covered cells. Allocates nothing.
-void update_offsets(const std::vector<float>& hc, const std::vector<float>& rise, int ny, const FootprintCells& footprint,
-                    const CellRect& offsets, const CellRect& changed, float* z, float* covered_sum);
-
 /// The offset maps of every buffered object (placement height z and, optionally, the covered-height
 /// sum, per orientation, nx x ny each), kept across the decisions of one episode: after a
-/// placement only the cells that rose are folded in (update_offsets); when cells also dropped (a
-/// settled physics scene) only the offsets that see them are recomputed. Shared by the heuristics
+/// placement only the offsets whose footprint sees a changed cell are evaluated again, so the
+/// maps equal a fresh evaluation wherever an orientation fits. Shared by the heuristics
 /// and the learned policies' object features. All memory is allocated in reset(), none in update().
 class BufferOffsetMaps {
  public:
@@ -91,7 +86,6 @@ class BufferOffsetMaps {
   std::vector<Entry> entries_;
   std::vector<std::size_t> slot_entry_;  ///< buffer slot -> entry, after update()
   std::vector<float> seen_hc_;
-  std::vector<float> rise_;  ///< hc - seen_hc_ at the last update()
 };
 
 }  // namespace opapack::packing
