@@ -42,45 +42,62 @@ int close_grow_cells(double close_distance_m, double cell_m) {
   return static_cast<int>(std::ceil(close_distance_m / cell_m - 1e-9));
 }
 
-/// Sliding maximum along one line of `n` values `stride` apart: out[i * out_stride] = max of
-/// the `w` values from i, for i in [0, n - w]. Prefix and suffix maxima within blocks of w
-/// (van Herk / Gil-Werman) make it O(n) whatever w. `scratch` holds 2n floats.
-void sliding_max(const float* in, std::ptrdiff_t stride, int n, int w, float* out, std::ptrdiff_t out_stride, float* scratch) {
-  float* prefix = scratch;
-  float* suffix = scratch + n;
-  // Block by block rather than i % w: the division was the hottest instruction of observe().
-  for (int start = 0; start < n; start += w) {
-    const int end = std::min(n, start + w);
-    prefix[start] = in[start * stride];
-    for (int i = start + 1; i < end; ++i) prefix[i] = std::max(prefix[i - 1], in[i * stride]);
-    suffix[end - 1] = in[(end - 1) * stride];
-    for (int i = end - 2; i >= start; --i) suffix[i] = std::max(suffix[i + 1], in[i * stride]);
-  }
-  for (int i = 0; i + w <= n; ++i) out[i * out_stride] = std::max(suffix[i], prefix[i + w - 1]);
+/// out[k] = max(out[k], in[k]) for k < n, as std::max. The restrict pointers let the compiler
+/// vectorise it (the maps are heights: no NaN).
+void max_into(float* __restrict out, const float* __restrict in, int n) {
+  for (int k = 0; k < n; ++k) out[k] = out[k] < in[k] ? in[k] : out[k];
 }
 
-/// out = max of `in` (nx x ny) over [x - r, x + r] x [y - r, y + r], clipped to the grid.
+/// out = max of `in` (nx x ny, values >= 0) over [x - r, x + r] x [y - r, y + r], clipped to the
+/// grid.
 void dilate(const float* in, int nx, int ny, int r, float* rows, float* out) {
   for (int x = 0; x < nx; ++x) {
-    for (int y = 0; y < ny; ++y) {
-      float m = 0.0f;
-      for (int v = std::max(0, y - r); v <= std::min(ny - 1, y + r); ++v) m = std::max(m, in[cell_index(x, v, ny)]);
-      rows[cell_index(x, y, ny)] = m;
+    const float* line = in + cell_index(x, 0, ny);
+    float* row = rows + cell_index(x, 0, ny);
+    std::copy(line, line + ny, row);
+    for (int v = 1; v <= r && v < ny; ++v) {
+      max_into(row, line + v, ny - v);
+      max_into(row + v, line, ny - v);
     }
   }
   for (int x = 0; x < nx; ++x) {
-    for (int y = 0; y < ny; ++y) {
-      float m = 0.0f;
-      for (int u = std::max(0, x - r); u <= std::min(nx - 1, x + r); ++u) m = std::max(m, rows[cell_index(u, y, ny)]);
-      out[cell_index(x, y, ny)] = m;
-    }
+    float* line = out + cell_index(x, 0, ny);
+    std::copy(rows + cell_index(x, 0, ny), rows + cell_index(x + 1, 0, ny), line);
+    for (int u = std::max(0, x - r); u <= std::min(nx - 1, x + r); ++u) max_into(line, rows + cell_index(u, 0, ny), ny);
   }
+}
+
+/// out[k] = max(a[k], b[k]) for k < n, as std::max; `a` and `b` may overlap each other.
+void max_of(float* __restrict out, const float* a, const float* b, int n) {
+  for (int k = 0; k < n; ++k) out[k] = a[k] < b[k] ? b[k] : a[k];
+}
+
+/// Sliding maximum over windows of w items of `count` items, each `len` floats `stride` apart
+/// (single values along a row, or whole rows): out item i = max of items [i, i + w), for
+/// i <= count - w. Windows double from 1 while they fit in w, and two overlapping ones of the
+/// largest size make up w, so it takes log2(w) + 1 passes of contiguous, vectorised maxima.
+/// `a` and `b` are scratch of count x stride floats.
+void sliding_max(const float* in, int count, int len, int stride, int w, float* a, float* b, float* out) {
+  const auto item = [stride](auto* base, int i) { return base + static_cast<std::ptrdiff_t>(i) * stride; };
+  const float* current = in;
+  int size = 1;
+  for (; 2 * size <= w; size *= 2) {
+    float* next = current == a ? b : a;
+    for (int i = 0; i + 2 * size <= count; ++i) max_of(item(next, i), item(current, i), item(current, i + size), len);
+    current = next;
+  }
+  for (int i = 0; i + w <= count; ++i) max_of(item(out, i), item(current, i), item(current, i + w - size), len);
 }
 
 /// out[x, y] = max of `in` over the fx x fy window from (x, y), for x <= nx - fx, y <= ny - fy.
-void window_max(const float* in, int nx, int ny, int fx, int fy, float* scratch, float* rows, float* out) {
-  for (int x = 0; x < nx; ++x) sliding_max(in + cell_index(x, 0, ny), 1, ny, fy, rows + cell_index(x, 0, ny), 1, scratch);
-  for (int y = 0; y + fy <= ny; ++y) sliding_max(rows + y, ny, nx, fx, out + y, ny, scratch);
+/// Along y within each row, then along x over whole rows. `a`, `b` and `rows` hold nx x ny
+/// floats each.
+void window_max(const float* in, int nx, int ny, int fx, int fy, float* a, float* b, float* rows, float* out) {
+  for (int x = 0; x < nx; ++x) {
+    const std::size_t row = cell_index(x, 0, ny);
+    sliding_max(in + row, ny, 1, 1, fy, a + row, b + row, rows + row);
+  }
+  sliding_max(rows, nx, ny - fy + 1, ny, fx, a, b, out);
 }
 
 /// The partner classes of ObjectTable row `row` as a bit set (bit f: kPartnerFlags[f]).
@@ -96,16 +113,10 @@ std::uint32_t partner_mask(const ObjectTable& table, int row) {
 /// partner maps (`maps` as in BufferObservation). Returns whether any cell is above 0.
 bool avoidance_map(std::uint32_t partners, const std::vector<float>& maps, std::size_t cells, float* out) {
   std::fill(out, out + cells, 0.0f);
-  bool any = false;
   for (int f = 0; f < kPartnerFlagCount; ++f) {
-    if ((partners & (1u << f)) == 0) continue;
-    const float* map = maps.data() + (2 + static_cast<std::size_t>(f)) * cells;
-    for (std::size_t k = 0; k < cells; ++k) {
-      out[k] = std::max(out[k], map[k]);
-      any = any || map[k] > 0.0f;
-    }
+    if ((partners & (1u << f)) != 0) max_into(out, maps.data() + (2 + static_cast<std::size_t>(f)) * cells, static_cast<int>(cells));
   }
-  return any;
+  return std::any_of(out, out + cells, [](float v) { return v > 0.0f; });
 }
 
 }  // namespace
@@ -267,7 +278,7 @@ const float* Observer::clearance_window(std::uint32_t partners, int fx, int fy, 
     if (key.partners == partners && key.fx == fx && key.fy == fy) return windows_.data() + w * cells;
   }
   window_rows_.resize(cells);
-  line_scratch_.resize(2 * static_cast<std::size_t>(std::max(nx, ny)));
+  window_scratch_.resize(2 * cells);
   auto dilated = std::find(dilated_keys_.begin(), dilated_keys_.end(), partners);
   if (dilated == dilated_keys_.end()) {
     avoid_.resize(cells);
@@ -286,7 +297,7 @@ const float* Observer::clearance_window(std::uint32_t partners, int fx, int fy, 
   window_keys_.push_back({partners, fx, fy});
   windows_.resize(window_keys_.size() * cells);
   float* window = windows_.data() + (window_keys_.size() - 1) * cells;
-  window_max(source, nx, ny, fx, fy, line_scratch_.data(), window_rows_.data(), window);
+  window_max(source, nx, ny, fx, fy, window_scratch_.data(), window_scratch_.data() + cells, window_rows_.data(), window);
   return window;
 }
 

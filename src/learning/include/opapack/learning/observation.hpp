@@ -146,7 +146,7 @@ class Observer {
   std::vector<WindowKey> window_keys_;
   std::vector<float> windows_;         ///< [window_keys_, nx, ny]
   std::vector<float> windows_source_;  ///< the partner maps the keys above were made from
-  std::vector<float> avoid_, window_rows_, line_scratch_;
+  std::vector<float> avoid_, window_rows_, window_scratch_;
   mutable std::vector<float> candidate_avoid_;  ///< observe_candidates' H_D^b, kept to allocate once
   mutable packing::CandidateCache candidates_;  ///< level sets traced at earlier steps of the episode
 };
