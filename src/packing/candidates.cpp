@@ -157,14 +157,30 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
   }
 }
 
-void sort_and_cut(std::vector<Placement>& out, const CandidateOptions& options) {
-  std::sort(out.begin(), out.end(), [](const Placement& a, const Placement& b) {
-    if (a.z_m != b.z_m) return a.z_m < b.z_m;
-    if (a.orientation != b.orientation) return a.orientation < b.orientation;
-    return a.x != b.x ? a.x < b.x : a.y < b.y;
-  });
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  if (out.size() > options.max_candidates) out.resize(options.max_candidates);
+// Sorts one object's candidates by (z, orientation, x, y), drops repeats and keeps the lowest
+// max_candidates. They differ in those four only, so each is sorted as one 64-bit key: z's bits
+// (z >= 0, whose bits order as the floats do), then the orientation (< kMaxOrientations = 32) and
+// x and y (grids of at most 1024 cells a side), which sorts several times faster than comparing
+// the fields.
+void sort_and_cut(std::vector<Placement>& out, const CandidateOptions& options, std::vector<std::uint64_t>& keys) {
+  if (out.empty()) return;
+  const std::size_t object = out.front().object;
+  keys.clear();
+  for (const Placement& p : out) {
+    std::uint32_t z_bits = 0;
+    std::memcpy(&z_bits, &p.z_m, sizeof z_bits);
+    keys.push_back(std::uint64_t{z_bits} << 32 | static_cast<std::uint64_t>(p.orientation) << 24 | static_cast<std::uint64_t>(p.x) << 12 |
+                   static_cast<std::uint64_t>(p.y));
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  out.resize(std::min(keys.size(), options.max_candidates));
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto z_bits = static_cast<std::uint32_t>(keys[k] >> 32);
+    float z = 0;
+    std::memcpy(&z, &z_bits, sizeof z);
+    out[k] = {object, static_cast<int>(keys[k] >> 24 & 0xff), static_cast<int>(keys[k] >> 12 & 0xfff), static_cast<int>(keys[k] & 0xfff), z};
+  }
 }
 
 }  // namespace
@@ -176,7 +192,7 @@ void generate_candidates(const PackingModel& model, const PackingState& state, s
   std::vector<CandidateCache::OrientationLevels> none;
   CandidateScratch scratch;
   collect_candidates(model, state, object, z_of, none, scratch, out, options);
-  sort_and_cut(out, options);
+  sort_and_cut(out, options, scratch.keys);
 }
 
 void CandidateCache::reset() {
@@ -207,7 +223,7 @@ void CandidateCache::generate(const PackingModel& model, const PackingState& sta
   }
   out.clear();
   collect_candidates(model, state, buffered.object, z_of, entry->orientations, scratch_, out, options);
-  sort_and_cut(out, options);
+  sort_and_cut(out, options, scratch_.keys);
 }
 
 }  // namespace opapack::packing

@@ -43,6 +43,7 @@ struct CandidateScratch {
   std::vector<std::array<std::size_t, 2>> dp_stack;
   std::vector<char> changed;                      ///< per level: whether it must be traced again
   std::vector<std::int8_t> grid;                  ///< one level set's window, framed, for tracing
+  std::vector<std::uint64_t> keys;                ///< the candidates' sort keys
 };
 
 /// generate_candidates for the buffered objects of one episode, step after step: an
