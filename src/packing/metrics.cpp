@@ -27,10 +27,20 @@ SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std:
   std::vector<int> rank(n);
   for (std::size_t r = 0; r < n; ++r) rank[static_cast<std::size_t>(order[r])] = static_cast<int>(r);
 
+  std::vector<std::pair<int, double>> contacts;  // (supporter, contact cells)
+  std::vector<std::size_t> below;               // lower objects whose cells overlap the top one's, by index
   for (std::size_t r = 0; r < n; ++r) {
     const int b = order[r];
     const GridFootprint& top_object = objects[static_cast<std::size_t>(b)];
-    std::vector<std::pair<int, double>> contacts;  // (supporter, contact cells)
+    contacts.clear();
+    below.clear();
+    for (std::size_t a = 0; a < n; ++a) {
+      const GridFootprint& o = objects[a];
+      if (rank[a] > static_cast<int>(r) && o.x < top_object.x + top_object.nx && top_object.x < o.x + o.nx && o.y < top_object.y + top_object.ny &&
+          top_object.y < o.y + o.ny) {
+        below.push_back(a);
+      }
+    }
     auto add = [&](int supporter) {
       for (auto& c : contacts) {
         if (c.first == supporter) {
@@ -46,12 +56,11 @@ SupportGraph support_graph(const std::vector<GridFootprint>& objects, const std:
         const float bottom = top_object.bottom(i, j);
         const int cx = top_object.x + i, cy = top_object.y + j;
         if (bottom <= tol) add(-1);
-        for (std::size_t a = 0; a < n; ++a) {
-          if (rank[a] <= static_cast<int>(r)) continue;
-          const GridFootprint& below = objects[a];
-          const int ai = cx - below.x, aj = cy - below.y;
-          if (ai < 0 || aj < 0 || ai >= below.nx || aj >= below.ny || !below.maps->covers(ai, aj)) continue;
-          if (std::abs(bottom - below.top(ai, aj)) <= tol) add(static_cast<int>(a));
+        for (const std::size_t a : below) {
+          const GridFootprint& lower = objects[a];
+          const int ai = cx - lower.x, aj = cy - lower.y;
+          if (ai < 0 || aj < 0 || ai >= lower.nx || aj >= lower.ny || !lower.maps->covers(ai, aj)) continue;
+          if (std::abs(bottom - lower.top(ai, aj)) <= tol) add(static_cast<int>(a));
         }
       }
     }
