@@ -159,9 +159,9 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
 
 // Sorts one object's candidates by (z, orientation, x, y), drops repeats and keeps the lowest
 // max_candidates. They differ in those four only, so each is sorted as one 64-bit key: z's bits
-// (z >= 0, whose bits order as the floats do), then the orientation (< kMaxOrientations = 32) and
-// x and y (grids of at most 1024 cells a side), which sorts several times faster than comparing
-// the fields.
+// (z >= 0, whose bits order as the floats do), then the orientation in 8 bits and x and y in 12
+// bits each, which sorts several times faster than comparing the fields.
+static_assert(kMaxOrientations <= 256 && kMaxGridCells <= 4096, "candidate sort keys: orientation or cell fields too narrow");
 void sort_and_cut(std::vector<Placement>& out, const CandidateOptions& options, std::vector<std::uint64_t>& keys) {
   if (out.empty()) return;
   const std::size_t object = out.front().object;

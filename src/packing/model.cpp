@@ -32,8 +32,9 @@ void ContainerConfig::validate() const {
   if (cell_m > width_m || cell_m > length_m) {
     throw_usage("container cell size " + std::to_string(cell_m) + " m is larger than the container");
   }
-  if (nx() > 1024 || ny() > 1024) {
-    throw_usage("container grid " + std::to_string(nx()) + " x " + std::to_string(ny()) + " cells exceeds 1024 x 1024");
+  if (nx() > kMaxGridCells || ny() > kMaxGridCells) {
+    throw_usage("container grid " + std::to_string(nx()) + " x " + std::to_string(ny()) + " cells exceeds " + std::to_string(kMaxGridCells) + " x " +
+                std::to_string(kMaxGridCells));
   }
 }
 

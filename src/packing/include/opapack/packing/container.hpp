@@ -9,6 +9,9 @@
 
 namespace opapack::packing {
 
+/// The most cells a container grid may have along x or along y.
+inline constexpr int kMaxGridCells = 1024;
+
 struct ContainerConfig {
   double width_m = 0.32;   ///< inner size along x
   double length_m = 0.32;  ///< inner size along y
@@ -24,7 +27,7 @@ struct ContainerConfig {
   double z_step() const { return z_step_m > 0 ? z_step_m : cell_m; }
   double volume_m3() const { return width_m * length_m * height_m; }
   /// @throws Error(kUsage) naming the field and value when a size is not positive and finite,
-  /// the cell is larger than the container, or the grid exceeds 1024 x 1024 cells.
+  /// the cell is larger than the container, or the grid exceeds kMaxGridCells a side.
   void validate() const;
 };
 
