@@ -1,8 +1,8 @@
 // The four heuristics of the method table. Each searches every orientation and every grid
 // offset of every buffered object, on offset maps kept incrementally across steps
 // (BufferOffsetMaps), so a step costs |offsets that see a changed cell| x |footprint| per
-// orientation instead of |offsets| x |footprint|. decide() is rank() for one choice. All scratch is allocated in
-// reset(), none in decide().
+// orientation instead of |offsets| x |footprint|. decide() is rank() for one choice. All
+// scratch is allocated in reset(), none in decide().
 #include <algorithm>
 #include <limits>
 
