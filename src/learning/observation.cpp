@@ -63,7 +63,9 @@ void dilate(const float* in, int nx, int ny, int r, float* rows, float* out) {
   for (int x = 0; x < nx; ++x) {
     float* line = out + cell_index(x, 0, ny);
     std::copy(rows + cell_index(x, 0, ny), rows + cell_index(x + 1, 0, ny), line);
-    for (int u = std::max(0, x - r); u <= std::min(nx - 1, x + r); ++u) max_into(line, rows + cell_index(u, 0, ny), ny);
+    for (int u = std::max(0, x - r); u <= std::min(nx - 1, x + r); ++u) {
+      if (u != x) max_into(line, rows + cell_index(u, 0, ny), ny);  // row x is the copy itself
+    }
   }
 }
 
