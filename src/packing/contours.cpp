@@ -1,6 +1,8 @@
 #include "opapack/packing/contours.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "opapack/core/error.hpp"
 
@@ -54,6 +56,21 @@ void follow(std::int8_t* grid, int cols, int start, BorderPoint point, std::vect
   }
 }
 
+// The first column in [col, end) whose cell differs from `value`, or `end`: eight cells at a
+// time, because most of a row is a run of one mark (the scan acts only where marks change).
+int skip_run(const std::int8_t* line, int col, int end, std::int8_t value) {
+  const std::uint64_t pattern = 0x0101010101010101ULL * static_cast<std::uint8_t>(value);
+  for (; col + 8 <= end; col += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, line + col, sizeof word);
+    if (const std::uint64_t differs = word ^ pattern; differs != 0) {
+      return col + (std::endian::native == std::endian::little ? std::countr_zero(differs) : std::countl_zero(differs)) / 8;
+    }
+  }
+  while (col < end && line[col] == value) ++col;
+  return col;
+}
+
 }  // namespace
 
 void trace_outer_borders(std::int8_t* grid, int rows, int cols, OuterBorders& out) {
@@ -63,9 +80,8 @@ void trace_outer_borders(std::int8_t* grid, int rows, int cols, OuterBorders& ou
     std::int8_t* line = grid + static_cast<std::ptrdiff_t>(row) * cols;
     int previous = 0;
     int last_border = 0;  // column of the last border cell met on this row (0: the frame)
-    for (int col = 1; col < cols - 1; ++col) {
+    for (int col = skip_run(line, 1, cols - 1, 0); col < cols - 1; col = skip_run(line, col + 1, cols - 1, static_cast<std::int8_t>(previous))) {
       const int cell = line[col];
-      if (cell == previous) continue;
       if (previous == 0 && cell == 1) {
         // An outer border starts here. It is outside every other component unless the last
         // border met on the row is a left side (positive mark): then this lies in a hole.
@@ -91,24 +107,32 @@ void simplify_closed_border(const BorderPoint* curve, std::size_t count, double 
   out.clear();
   if (count == 0) return;
   const double eps2 = tolerance * tolerance;
-  const auto after = [count](std::size_t k) { return k + 1 == count ? 0 : k + 1; };
+  // Integer distances (exact, as the doubles they replace were) over the curve's indices in
+  // order, which wrap past count - 1 in at most one place: two straight loops instead.
+  const auto squared_distance = [](BorderPoint a, BorderPoint b) {
+    const long dc = a.col - b.col, dr = a.row - b.row;
+    return dc * dc + dr * dr;
+  };
   // 1. Two far-apart points: the farthest from curve[0], then the farthest from that, twice.
   std::size_t start = 0, farthest = 0;
   bool within = false;
   for (int iteration = 0; iteration < 3; ++iteration) {
     start = (start + farthest) % count;
     const BorderPoint s = curve[start];
-    double max_dist = 0;
-    std::size_t k = after(start);
-    for (std::size_t j = 1; j < count; ++j, k = after(k)) {
-      const double dx = curve[k].col - s.col, dy = curve[k].row - s.row;
-      const double dist = dx * dx + dy * dy;
-      if (dist > max_dist) {
+    long max_dist = 0;
+    for (std::size_t k = start + 1; k < count; ++k) {
+      if (const long dist = squared_distance(curve[k], s); dist > max_dist) {
         max_dist = dist;
-        farthest = j;
+        farthest = k - start;
       }
     }
-    within = max_dist <= eps2;
+    for (std::size_t k = 0; k < start; ++k) {
+      if (const long dist = squared_distance(curve[k], s); dist > max_dist) {
+        max_dist = dist;
+        farthest = k + count - start;
+      }
+    }
+    within = static_cast<double>(max_dist) <= eps2;
   }
   // 2. Split the curve there and refine each part, last pushed first.
   stack.clear();
@@ -123,28 +147,33 @@ void simplify_closed_border(const BorderPoint* curve, std::size_t count, double 
     auto [first, last] = stack.back();
     stack.pop_back();
     const BorderPoint s = curve[first], e = curve[last];
-    std::size_t k = after(first);
-    bool keep = true;
-    std::size_t split = 0;
-    if (k != last) {
-      const double dx = e.col - s.col, dy = e.row - s.row;
-      if (dx == 0 && dy == 0) throw_internal("contour simplification: a part of the curve starts and ends at one point");
-      double max_dist = 0;
-      for (; k != last; k = after(k)) {
-        const double dist = std::fabs((curve[k].row - s.row) * dx - (curve[k].col - s.col) * dy);
-        if (dist > max_dist) {
-          max_dist = dist;
-          split = k;
+    if ((first + 1 == count ? 0 : first + 1) != last) {
+      const long dc = e.col - s.col, dr = e.row - s.row;
+      if (dc == 0 && dr == 0) throw_internal("contour simplification: a part of the curve starts and ends at one point");
+      long max_dist = 0;
+      std::size_t split = 0;
+      const auto farthest_in = [&](std::size_t from, std::size_t to) {
+        for (std::size_t k = from; k < to; ++k) {
+          const long dist = std::labs((curve[k].row - s.row) * dc - (curve[k].col - s.col) * dr);
+          if (dist > max_dist) {
+            max_dist = dist;
+            split = k;
+          }
         }
+      };
+      if (first < last) {
+        farthest_in(first + 1, last);
+      } else {
+        farthest_in(first + 1, count);
+        farthest_in(0, last);
       }
-      keep = max_dist * max_dist <= eps2 * (dx * dx + dy * dy);
+      if (static_cast<double>(max_dist) * static_cast<double>(max_dist) > eps2 * static_cast<double>(dc * dc + dr * dr)) {
+        stack.push_back({split, last});
+        stack.push_back({first, split});
+        continue;
+      }
     }
-    if (keep) {
-      out.push_back(s);
-    } else {
-      stack.push_back({split, last});
-      stack.push_back({first, split});
-    }
+    out.push_back(s);
   }
   // 3. Drop vertices on nearly straight, diagonal runs, going round once from the last vertex.
   const std::size_t n = out.size();
