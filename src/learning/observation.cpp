@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
@@ -121,6 +123,94 @@ bool avoidance_map(std::uint32_t partners, const std::vector<float>& maps, std::
   return std::any_of(out, out + cells, [](float v) { return v > 0.0f; });
 }
 
+/// What the summary keeps of an object's fitting offsets: the lowest height and heightmap
+/// increase, and among the offsets clear of must-avoid tops the lowest increase, with counts.
+/// Four lanes of each (a vector register on every x86-64 and ARM64 CPU, where wider selects are
+/// done lane by lane), because every step reads every fitting offset of every buffered object;
+/// lane by lane the operations are the scalar ones, and minima and counts do not depend on the
+/// order, so the result is a scalar loop's.
+class OffsetTally {
+ public:
+  /// The terms of one orientation: offsets fit under `limit`, rise the heightmap by
+  /// heightmap_increase (cells, sum_top) and are clear unless window > max(z * inv_h - close, 0).
+  struct Terms {
+    float limit, cells, sum_top, inv_h, close;
+  };
+
+  /// Folds offsets [0, n) of one row (heights, covered sums and, unless null, clearance window
+  /// values) in; returns whether any of them fits.
+  bool add_row(const float* z, const float* covered, const float* window, int n, const Terms& t) {
+    Mask any{};
+    int k = 0;
+    for (; k + kLanes <= n; k += kLanes) {
+      Lanes zk, ck, wk{};
+      std::memcpy(&zk, z + k, sizeof zk);
+      std::memcpy(&ck, covered + k, sizeof ck);
+      if (window != nullptr) std::memcpy(&wk, window + k, sizeof wk);
+      const Mask fits = zk <= t.limit;
+      const Lanes increase = t.cells * zk + t.sum_top - ck;
+      best_z_ = select(fits & (zk < best_z_), zk, best_z_);
+      best_increase_ = select(fits & (increase < best_increase_), increase, best_increase_);
+      fitting_ -= fits;  // a true lane is -1
+      Lanes raised = zk * t.inv_h - t.close;
+      raised = select(raised < 0.0f, Lanes{}, raised);
+      const Mask clear = fits & ~(wk > raised);
+      best_clear_ = select(clear & (increase < best_clear_), increase, best_clear_);
+      clear_ -= clear;
+      any |= fits;
+    }
+    bool fits_any = false;
+    for (int lane = 0; lane < kLanes; ++lane) fits_any |= any[lane] != 0;
+    for (; k < n; ++k) {
+      if (z[k] > t.limit) continue;
+      fits_any = true;
+      ++tail_.fitting;
+      const float increase = t.cells * z[k] + t.sum_top - covered[k];
+      tail_.best_z = std::min(tail_.best_z, z[k]);
+      tail_.best_increase = std::min(tail_.best_increase, increase);
+      if (window != nullptr && window[k] > std::max(z[k] * t.inv_h - t.close, 0.0f)) continue;
+      ++tail_.clear;
+      tail_.best_clear_increase = std::min(tail_.best_clear_increase, increase);
+    }
+    return fits_any;
+  }
+
+  struct Result {
+    float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z, best_clear_increase = best_z;
+    std::size_t fitting = 0, clear = 0;
+  };
+  Result result() const {
+    Result r = tail_;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      r.best_z = std::min(r.best_z, best_z_[lane]);
+      r.best_increase = std::min(r.best_increase, best_increase_[lane]);
+      r.best_clear_increase = std::min(r.best_clear_increase, best_clear_[lane]);
+      r.fitting += static_cast<std::size_t>(fitting_[lane]);
+      r.clear += static_cast<std::size_t>(clear_[lane]);
+    }
+    return r;
+  }
+
+ private:
+  static constexpr int kLanes = 4;
+  using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+  using Mask = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))));
+  /// a where `mask` is set, else b, lane by lane (masks are all ones or zero), in three bit operations.
+  static Lanes select(const Mask& mask, const Lanes& a, const Lanes& b) {
+    Mask ai, bi;
+    std::memcpy(&ai, &a, sizeof ai);
+    std::memcpy(&bi, &b, sizeof bi);
+    const Mask chosen = (mask & ai) | (~mask & bi);
+    Lanes out;
+    std::memcpy(&out, &chosen, sizeof out);
+    return out;
+  }
+  static constexpr float kInf = std::numeric_limits<float>::infinity();
+  Lanes best_z_ = kInf - Lanes{}, best_increase_ = best_z_, best_clear_ = best_z_;
+  Mask fitting_{}, clear_{};
+  Result tail_;
+};
+
 }  // namespace
 
 ObjectTable build_object_table(const packing::PackingModel& model, int points) {
@@ -221,35 +311,29 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
     out.object_rows[slot] = row;
     const std::uint32_t partners = partner_mask(table_, row);
 
-    float best_z = std::numeric_limits<float>::infinity(), best_increase = best_z, best_clear_increase = best_z;
+    OffsetTally tally;
     int fitting_orientations = 0;
-    std::size_t fitting_offsets = 0, clear_offsets = 0;
     for (std::size_t o = 0; o < object.orientations.size(); ++o) {
       const auto& maps = object.orientations[o].maps;
-      const float limit = packing::z_limit(config.height_m, maps);
       const packing::FootprintCells& footprint = object.footprints[o];
+      const packing::CellRect& fitting = offsets_.fitting_range(slot, o);
+      if (fitting.empty()) continue;
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
-      const packing::CellRect& fitting = offsets_.fitting_range(slot, o);
-      const float* window =
-          options_.clearance_summary && !fitting.empty() ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
+      const float* window = options_.clearance_summary ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
+      // heightmap_increase's terms, so that each offset's increase is that function's float
+      const OffsetTally::Terms terms{packing::z_limit(config.height_m, maps), static_cast<float>(footprint.cells.size()),
+                                     footprint.sum_top, inv_h, close};
       bool fits = false;
       for (int x = fitting.x0; x < fitting.x1; ++x) {
-        for (int y = fitting.y0; y < fitting.y1; ++y) {
-          const std::size_t k = cell_index(x, y, ny);
-          if (z[k] > limit) continue;
-          fits = true;
-          ++fitting_offsets;
-          const float increase = packing::heightmap_increase(footprint, z[k], covered[k]);
-          best_z = std::min(best_z, z[k]);
-          best_increase = std::min(best_increase, increase);
-          if (window != nullptr && window[k] > std::max(z[k] * inv_h - close, 0.0f)) continue;
-          ++clear_offsets;
-          best_clear_increase = std::min(best_clear_increase, increase);
-        }
+        const std::size_t k = cell_index(x, fitting.y0, ny);
+        fits |= tally.add_row(z + k, covered + k, window != nullptr ? window + k : nullptr, fitting.y1 - fitting.y0, terms);
       }
       fitting_orientations += fits ? 1 : 0;
     }
+    const OffsetTally::Result offsets = tally.result();
+    const float best_z = offsets.best_z, best_increase = offsets.best_increase, best_clear_increase = offsets.best_clear_increase;
+    const std::size_t fitting_offsets = offsets.fitting, clear_offsets = offsets.clear;
     float* s = out.summary.data() + slot * kSummary;
     const double volume_ratio = object.volume_m3 * 10.0 / config.volume_m3();
     s[4] = static_cast<float>(volume_ratio);
