@@ -123,10 +123,12 @@ void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& stat
   cells_ = model.config().cells();
   const std::size_t per_entry = static_cast<std::size_t>(kMaxOrientations) * cells_;
   entries_.resize(state.buffer().size() + 1);  // the buffer never grows past its first fill
+  // Sized, not cleared: a fresh entry evaluates each orientation's whole offset range, and
+  // nothing reads outside it (clearing took 6 MB of writes per episode).
   for (auto& entry : entries_) {
     entry.in_use = false;
-    entry.z.assign(per_entry, 0.0f);
-    if (with_covered_sum_) entry.covered_sum.assign(per_entry, 0.0f);
+    entry.z.resize(per_entry);
+    if (with_covered_sum_) entry.covered_sum.resize(per_entry);
   }
   slot_entry_.assign(state.buffer().size(), 0);
   seen_hc_ = state.heightmap();
