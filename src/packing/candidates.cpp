@@ -88,11 +88,11 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     if (!incremental) {
       before.level.assign(cells, -1);
       before.z.resize(cells);
-      before.corners.clear();
+      before.levels = 0;
       before.windows.clear();
       before.members.clear();
     }
-    changed.assign(before.corners.size(), 0);
+    changed.assign(before.levels, 0);
     const auto enter = [&](int lv, int x, int y) {
       const auto l = static_cast<std::size_t>(lv);
       if (l >= changed.size()) changed.resize(l + 1, 0);
@@ -124,8 +124,15 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
       }
     }
     before.traced = true;
-    if (before.corners.size() < changed.size()) before.corners.resize(changed.size());
-    for (std::size_t lv = 0; lv < before.corners.size(); ++lv) {
+    // Levels taken anew keep their corner lists' memory from earlier objects.
+    for (; before.levels < changed.size(); ++before.levels) {
+      if (before.levels < before.corners.size()) {
+        before.corners[before.levels].clear();
+      } else {
+        before.corners.emplace_back();
+      }
+    }
+    for (std::size_t lv = 0; lv < before.levels; ++lv) {
       auto& corners = before.corners[lv];
       const bool retrace = lv < changed.size() && changed[lv];
       if (retrace) corners.clear();

@@ -66,6 +66,7 @@ class CandidateCache {
     bool traced = false;
     std::vector<float> z;
     std::vector<int> level;
+    std::size_t levels = 0;  ///< levels in use: the first of `corners` (the rest keep their memory)
     std::vector<CellRect> windows;
     std::vector<int> members;  ///< offsets at each level
     std::vector<std::vector<std::array<int, 2>>> corners;
