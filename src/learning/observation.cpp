@@ -132,15 +132,19 @@ bool avoidance_map(std::uint32_t partners, const std::vector<float>& maps, std::
 class OffsetTally {
  public:
   /// The terms of one orientation: offsets fit under `limit`, rise the heightmap by
-  /// heightmap_increase (cells, sum_top) and are clear unless window > max(z * inv_h - close, 0).
+  /// packing::heightmap_increase(*footprint, ...) and are clear unless
+  /// window > max(z * inv_h - close, 0).
   struct Terms {
-    float limit, cells, sum_top, inv_h, close;
+    const packing::FootprintCells* footprint;
+    float limit, inv_h, close;
   };
 
   /// Folds offsets [0, n) of one row (heights, covered sums and, unless null, clearance window
   /// values) in; returns whether any of them fits.
   bool add_row(const float* z, const float* covered, const float* window, int n, const Terms& t) {
     Mask any{};
+    // heightmap_increase's terms, lane by lane in its order, so each lane's float is its result
+    const float cells = static_cast<float>(t.footprint->cells.size()), sum_top = t.footprint->sum_top;
     int k = 0;
     for (; k + kLanes <= n; k += kLanes) {
       Lanes zk, ck, wk{};
@@ -148,7 +152,7 @@ class OffsetTally {
       std::memcpy(&ck, covered + k, sizeof ck);
       if (window != nullptr) std::memcpy(&wk, window + k, sizeof wk);
       const Mask fits = zk <= t.limit;
-      const Lanes increase = t.cells * zk + t.sum_top - ck;
+      const Lanes increase = cells * zk + sum_top - ck;
       best_z_ = select(fits & (zk < best_z_), zk, best_z_);
       best_increase_ = select(fits & (increase < best_increase_), increase, best_increase_);
       fitting_ -= fits;  // a true lane is -1
@@ -165,7 +169,7 @@ class OffsetTally {
       if (z[k] > t.limit) continue;
       fits_any = true;
       ++tail_.fitting;
-      const float increase = t.cells * z[k] + t.sum_top - covered[k];
+      const float increase = packing::heightmap_increase(*t.footprint, z[k], covered[k]);
       tail_.best_z = std::min(tail_.best_z, z[k]);
       tail_.best_increase = std::min(tail_.best_increase, increase);
       if (window != nullptr && window[k] > std::max(z[k] * t.inv_h - t.close, 0.0f)) continue;
@@ -321,9 +325,7 @@ void Observer::observe(const packing::PackingState& state, BufferObservation& ou
       const float* z = offsets_.z(slot, o);
       const float* covered = offsets_.covered_sum(slot, o);
       const float* window = options_.clearance_summary ? clearance_window(partners, maps.nx, maps.ny, out.maps) : nullptr;
-      // heightmap_increase's terms, so that each offset's increase is that function's float
-      const OffsetTally::Terms terms{packing::z_limit(config.height_m, maps), static_cast<float>(footprint.cells.size()),
-                                     footprint.sum_top, inv_h, close};
+      const OffsetTally::Terms terms{&footprint, packing::z_limit(config.height_m, maps), inv_h, close};
       bool fits = false;
       for (int x = fitting.x0; x < fitting.x1; ++x) {
         const std::size_t k = cell_index(x, fitting.y0, ny);

@@ -134,7 +134,7 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     }
     for (std::size_t lv = 0; lv < before.levels; ++lv) {
       auto& corners = before.corners[lv];
-      const bool retrace = lv < changed.size() && changed[lv];
+      const bool retrace = changed[lv] != 0;  // changed holds every level in use
       if (retrace) corners.clear();
       if (retrace && before.members[lv] == 0) {
         before.windows[lv] = CellRect{nx, ny, 0, 0};  // every offset left: a window that starts afresh
