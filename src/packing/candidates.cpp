@@ -92,19 +92,25 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
       before.windows.clear();
       before.members.clear();
     }
-    changed.assign(before.levels, 0);
-    const auto enter = [&](int lv, int x, int y) {
-      const auto l = static_cast<std::size_t>(lv);
-      if (l >= changed.size()) changed.resize(l + 1, 0);
-      if (l >= before.windows.size()) {
-        before.windows.resize(l + 1, CellRect{nx, ny, 0, 0});
-        before.members.resize(l + 1, 0);
-      }
-      changed[l] = 1;
-      ++before.members[l];
-      CellRect& w = before.windows[l];
-      w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
+    // The level of a height: floor(z / step + 1e-6), where the cast is the floor for the
+    // non-negative (the library floor is a call on baseline x86-64). No height under the lid is
+    // above the lid's level, so the per-level arrays are sized once, before the scan.
+    const auto level_of = [step, limit](float height) {
+      if (height > limit) return -1;
+      const double v = static_cast<double>(height) / step + 1e-6;
+      return v >= 0 ? static_cast<int>(v) : static_cast<int>(std::floor(v));
     };
+    const int top = level_of(limit);
+    const auto level_slots = static_cast<std::size_t>(std::max(0, top + 1));
+    if (before.windows.size() < level_slots) {
+      before.windows.resize(level_slots, CellRect{nx, ny, 0, 0});
+      before.members.resize(level_slots, 0);
+    }
+    changed.assign(std::max(before.levels, level_slots), 0);
+    std::size_t used = before.levels;  // one past the highest level entered
+    CellRect* windows = before.windows.data();
+    int* members = before.members.data();
+    char* level_changed = changed.data();
     const auto row_bytes = static_cast<std::size_t>(range.y1 - range.y0) * sizeof(float);
     for (int x = range.x0; x < range.x1; ++x) {
       if (incremental && std::memcmp(z + index(x, range.y0), before.z.data() + index(x, range.y0), row_bytes) == 0) continue;
@@ -112,17 +118,24 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         const std::size_t k = index(x, y);
         if (incremental && z[k] == before.z[k]) continue;
         before.z[k] = z[k];
-        const int is = z[k] > limit ? -1 : static_cast<int>(std::floor(static_cast<double>(z[k]) / step + 1e-6));
+        const int is = level_of(z[k]);
         const int was = incremental ? before.level[k] : -1;
         if (is == was) continue;
         before.level[k] = is;
         if (was >= 0) {
-          changed[static_cast<std::size_t>(was)] = 1;
-          --before.members[static_cast<std::size_t>(was)];
+          level_changed[was] = 1;
+          --members[was];
         }
-        if (is >= 0) enter(is, x, y);
+        if (is >= 0) {
+          level_changed[is] = 1;
+          ++members[is];
+          used = std::max(used, static_cast<std::size_t>(is) + 1);
+          CellRect& w = windows[is];
+          w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
+        }
       }
     }
+    changed.resize(used);
     before.traced = true;
     // Levels taken anew keep their corner lists' memory from earlier objects.
     for (; before.levels < changed.size(); ++before.levels) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <string>
 
 #include "opapack/catalog/orientation_cache.hpp"
@@ -29,6 +30,11 @@ void ContainerConfig::validate() const {
   check_size("height", height_m);
   check_size("cell size", cell_m);
   if (z_step_m < 0 || !std::isfinite(z_step_m)) throw_usage("container z step " + std::to_string(z_step_m) + " m must be >= 0");
+  if (height_m / z_step() > kMaxLevels) {
+    std::ostringstream message;  // shortest form: a fine step is 1e-07, not 0.000000
+    message << "container z step " << z_step() << " m gives more than " << kMaxLevels << " level sets in a height of " << height_m << " m";
+    throw_usage(message.str());
+  }
   if (cell_m > width_m || cell_m > length_m) {
     throw_usage("container cell size " + std::to_string(cell_m) + " m is larger than the container");
   }

@@ -994,6 +994,16 @@ TEST(Container, ValidationNamesTheValue) {
   c = ContainerConfig{};
   c.cell_m = 0.5;
   EXPECT_THROW(c.validate(), Error);
+  c = ContainerConfig{};
+  c.z_step_m = c.height_m / kMaxLevels;  // the finest step allowed
+  EXPECT_NO_THROW(c.validate());
+  c.z_step_m = 1e-7;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("container z step 1e-07 m gives more than 4096 level sets in a height of 0.3 m"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -11,6 +11,9 @@ namespace opapack::packing {
 
 /// The most cells a container grid may have along x or along y.
 inline constexpr int kMaxGridCells = 1024;
+/// The most candidate level sets a container's height may hold (height / z step): the candidate
+/// generator keeps a window and a corner list per level and orientation.
+inline constexpr int kMaxLevels = 4096;
 
 struct ContainerConfig {
   double width_m = 0.32;   ///< inner size along x
@@ -27,7 +30,8 @@ struct ContainerConfig {
   double z_step() const { return z_step_m > 0 ? z_step_m : cell_m; }
   double volume_m3() const { return width_m * length_m * height_m; }
   /// @throws Error(kUsage) naming the field and value when a size is not positive and finite,
-  /// the cell is larger than the container, or the grid exceeds kMaxGridCells a side.
+  /// the cell is larger than the container, the grid exceeds kMaxGridCells a side, or the
+  /// height holds more than kMaxLevels z steps.
   void validate() const;
 };
 
