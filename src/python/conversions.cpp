@@ -88,17 +88,17 @@ void Keywords::fail(const char* key, const std::string& message) const {
 
 std::uint64_t Keywords::whole(const char* key, std::uint64_t min, std::uint64_t max) const {
   const py::object value = get(key);
-  const std::string range = fmt::format("is not a whole number in {}..{}", min, max);
-  if (py::isinstance<py::bool_>(value) || PyIndex_Check(value.ptr()) == 0) fail(key, range);
+  const auto out_of_range = [&] { fail(key, fmt::format("is not a whole number in {}..{}", min, max)); };
+  if (py::isinstance<py::bool_>(value) || PyIndex_Check(value.ptr()) == 0) out_of_range();
   const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
   if (!index) throw py::error_already_set();
-  if (PyObject_RichCompareBool(index.ptr(), py::int_(0).ptr(), Py_LT) == 1) fail(key, range);
+  if (PyObject_RichCompareBool(index.ptr(), py::int_(0).ptr(), Py_LT) == 1) out_of_range();
   const unsigned long long whole = PyLong_AsUnsignedLongLong(index.ptr());
   if (PyErr_Occurred() != nullptr) {
     PyErr_Clear();
-    fail(key, range);
+    out_of_range();
   }
-  if (whole < min || whole > max) fail(key, range);
+  if (whole < min || whole > max) out_of_range();
   return whole;
 }
 

@@ -32,6 +32,7 @@ struct PyEnv {
   std::size_t next_sequence = 0;  ///< eval's sequence index the next reset() without a seed packs
   std::optional<std::size_t> sequence_index;  ///< of the episode under way; none for a sequence the caller gave
   std::mutex mutex;  ///< one call at a time works on the environment while the GIL is released
+  std::vector<py::object> id_strings;  ///< per catalog index, made on first use (info() lists the buffer's ids at every step)
 };
 
 struct PyPlanner {
@@ -42,9 +43,15 @@ struct PyPlanner {
   std::mutex mutex;
 };
 
+// For arrays that the caller fills whole.
+template <typename T>
+py::array_t<T> uninitialized(std::initializer_list<py::ssize_t> shape) {
+  return py::array_t<T>{std::vector<py::ssize_t>(shape)};
+}
+
 template <typename T>
 py::array_t<T> zeros(std::initializer_list<py::ssize_t> shape) {
-  py::array_t<T> a{std::vector<py::ssize_t>(shape)};
+  py::array_t<T> a = uninitialized<T>(shape);
   std::memset(a.mutable_data(), 0, static_cast<std::size_t>(a.nbytes()));
   return a;
 }
@@ -62,19 +69,24 @@ py::dict observation(const PyEnv& e) {
   const auto& table = env.table();
   const py::ssize_t points = table.points;
 
-  auto hc = zeros<float>({nx, ny});
+  auto hc = uninitialized<float>({nx, ny});
   std::memcpy(hc.mutable_data(), env.state().heightmap().data(), cells * sizeof(float));
-  auto hg = zeros<float>({nx, ny});
-  for (std::size_t c = 0; c < cells; ++c) hg.mutable_data()[c] = obs.maps[cells + c] * h;
-  auto hd = zeros<float>({k, nx, ny});
+  auto hg = uninitialized<float>({nx, ny});
+  float* const hg_data = hg.mutable_data();
+  for (std::size_t c = 0; c < cells; ++c) hg_data[c] = obs.maps[cells + c] * h;
+  auto hd = uninitialized<float>({k, nx, ny});
+  float* const hd_data = hd.mutable_data();
+  const std::size_t filled_slots = std::min(obs.count, static_cast<std::size_t>(k));
+  std::memset(hd_data + filled_slots * cells, 0, (static_cast<std::size_t>(k) - filled_slots) * cells * sizeof(float));
   auto props = zeros<float>({k, kPropertyCount});
   auto mask = zeros<std::uint8_t>({k});
   auto fits = zeros<std::uint8_t>({k});
   auto summary = zeros<float>({k, learning::kSummary});
   auto shape = zeros<float>({k, points, 3});
   const auto& buffer = env.state().buffer();
-  for (std::size_t slot = 0; slot < obs.count && slot < static_cast<std::size_t>(k); ++slot) {
-    for (std::size_t c = 0; c < cells; ++c) hd.mutable_data()[slot * cells + c] = env.avoidance()[slot * cells + c] * h;
+  const float* const avoidance = env.avoidance().data();
+  for (std::size_t slot = 0; slot < filled_slots; ++slot) {
+    for (std::size_t c = 0; c < cells; ++c) hd_data[slot * cells + c] = avoidance[slot * cells + c] * h;
     const auto& p = e.catalog->objects()[buffer[slot].object].properties;
     const float values[kPropertyCount] = {float(p.soft),      float(p.sharp),  float(p.fragile),
                                           static_cast<float>(p.density_level), float(p.medicine), float(p.edible),
@@ -103,21 +115,26 @@ py::dict candidates(const Environment& env) {
   const auto& set = env.candidates();
   const auto n = static_cast<py::ssize_t>(set.size());
   const double cell = env.model().config().cell_m;
-  auto slot = zeros<std::int64_t>({n});
-  auto orientation = zeros<std::int64_t>({n});
-  auto cells = zeros<std::int64_t>({n, 2});
-  auto z = zeros<float>({n});
-  auto position = zeros<float>({n, 3});
+  auto slot = uninitialized<std::int64_t>({n});
+  auto orientation = uninitialized<std::int64_t>({n});
+  auto cells = uninitialized<std::int64_t>({n, 2});
+  auto z = uninitialized<float>({n});
+  auto position = uninitialized<float>({n, 3});
+  std::int64_t* const slot_data = slot.mutable_data();
+  std::int64_t* const orientation_data = orientation.mutable_data();
+  std::int64_t* const cell_data = cells.mutable_data();
+  float* const z_data = z.mutable_data();
+  float* const position_data = position.mutable_data();
   for (std::size_t i = 0; i < set.size(); ++i) {
     const auto& p = set.placements[i];
-    slot.mutable_data()[i] = static_cast<std::int64_t>(set.slots[i]);
-    orientation.mutable_data()[i] = p.orientation;
-    cells.mutable_data()[2 * i] = p.x;
-    cells.mutable_data()[2 * i + 1] = p.y;
-    z.mutable_data()[i] = p.z_m;
-    position.mutable_data()[3 * i] = static_cast<float>(p.x * cell);
-    position.mutable_data()[3 * i + 1] = static_cast<float>(p.y * cell);
-    position.mutable_data()[3 * i + 2] = p.z_m;
+    slot_data[i] = static_cast<std::int64_t>(set.slots[i]);
+    orientation_data[i] = p.orientation;
+    cell_data[2 * i] = p.x;
+    cell_data[2 * i + 1] = p.y;
+    z_data[i] = p.z_m;
+    position_data[3 * i] = static_cast<float>(p.x * cell);
+    position_data[3 * i + 1] = static_cast<float>(p.y * cell);
+    position_data[3 * i + 2] = p.z_m;
   }
   py::dict out;
   out["slot"] = slot;
@@ -150,10 +167,15 @@ py::dict candidate_features(PyEnv& e) {
   return out;
 }
 
-py::dict info(const PyEnv& e) {
+py::dict info(PyEnv& e) {
   const Environment& env = *e.env;
   py::list buffer;
-  for (const auto& entry : env.state().buffer()) buffer.append(id_of(e, entry.object));
+  for (const auto& entry : env.state().buffer()) {
+    if (e.id_strings.empty()) e.id_strings.resize(e.catalog->objects().size());
+    py::object& id = e.id_strings[entry.object];
+    if (!id) id = py::str(id_of(e, entry.object));
+    buffer.append(id);
+  }
   py::dict out;
   out["candidates"] = candidates(env);
   out["buffer"] = buffer;
@@ -203,7 +225,15 @@ py::tuple step(PyEnv& e, const py::handle& action) {
   constexpr auto kMax = std::numeric_limits<std::uint64_t>::max();
   learning::EnvironmentStep result;
   if (!py::isinstance<py::bool_>(action) && PyIndex_Check(action.ptr()) != 0) {
-    const std::size_t index = Keywords("Env.step", py::dict(py::arg("action") = action), {"action"}).whole("action", 0, kMax);
+    // A plain int is read directly; anything else (and any failure) takes the checked path, which names the bad value.
+    std::size_t index = 0;
+    const unsigned long long plain = PyLong_CheckExact(action.ptr()) ? PyLong_AsUnsignedLongLong(action.ptr()) : static_cast<unsigned long long>(-1);
+    if (plain != static_cast<unsigned long long>(-1)) {
+      index = plain;
+    } else {
+      PyErr_Clear();
+      index = Keywords("Env.step", py::dict(py::arg("action") = action), {"action"}).whole("action", 0, kMax);
+    }
     const py::gil_scoped_release release;
     const std::lock_guard lock(e.mutex);
     result = e.env->step(index);
