@@ -117,6 +117,14 @@ OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, c
   }
 }
 
+namespace {
+
+CellRect grown(const CellRect& rect, int x, int y) {
+  return {std::min(rect.x0, x), std::min(rect.y0, y), std::max(rect.x1, x + 1), std::max(rect.y1, y + 1)};
+}
+
+}  // namespace
+
 void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& state) {
   nx_ = model.config().nx();
   ny_ = model.config().ny();
@@ -132,6 +140,12 @@ void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& stat
   }
   slot_entry_.assign(state.buffer().size(), 0);
   seen_hc_ = state.heightmap();
+  occupied_ = {nx_, ny_, 0, 0};
+  for (int x = 0; x < nx_; ++x) {
+    for (int y = 0; y < ny_; ++y) {
+      if (seen_hc_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y)] != 0.0f) occupied_ = grown(occupied_, x, y);
+    }
+  }
 }
 
 void BufferOffsetMaps::update(const PackingModel& model, const PackingState& state) {
@@ -146,9 +160,10 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
       const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y);
       if (hc[k] == seen_hc_[k]) continue;
       monotone = monotone && hc[k] > seen_hc_[k];
-      changed = {std::min(changed.x0, x), std::min(changed.y0, y), std::max(changed.x1, x + 1), std::max(changed.y1, y + 1)};
+      changed = grown(changed, x, y);
     }
   }
+  if (!changed.empty()) occupied_ = grown(grown(occupied_, changed.x0, changed.y0), changed.x1 - 1, changed.y1 - 1);
   for (auto& entry : entries_) {
     entry.in_use = entry.in_use && std::any_of(buffer.begin(), buffer.end(),
                                                [&](const BufferEntry& e) { return e.serial == entry.serial; });
@@ -176,6 +191,15 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
 }
 
 namespace {
+
+// What evaluate_offsets gives for an offset whose covered cells are all 0: its folds from 0
+// (in any order: a max is exact), so the filled offsets equal evaluated ones to the bit. The
+// covered sum there is +0.
+float empty_floor_height(const FootprintCells& footprint) {
+  float height = 0.0f;
+  for (const FootprintCell& c : footprint.cells) height = std::max(height, 0.0f - c.bottom);
+  return height;
+}
 
 // Whether every offset of row x (or column y) within `rect` is above `limit`.
 bool row_above(const float* z, int ny, int x, const CellRect& rect, float limit) {
@@ -216,7 +240,15 @@ void BufferOffsetMaps::refresh(const ObjectModel& object, double lid_m, Entry& e
     float* z = entry.z.data() + o * cells_;
     float* covered = with_covered_sum_ ? entry.covered_sum.data() + o * cells_ : nullptr;
     if (fresh) {
-      evaluate_offsets(hc, ny_, object.footprints[o], all, z, covered);
+      // Offsets that see no occupied cell are the same at every one (most of them, early in an
+      // episode, and all of them at its start): they are filled, the others evaluated.
+      const float flat = empty_floor_height(object.footprints[o]);
+      for (int x = all.x0; x < all.x1; ++x) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(x) * ny_;
+        std::fill(z + row + all.y0, z + row + all.y1, flat);
+        if (covered != nullptr) std::fill(covered + row + all.y0, covered + row + all.y1, 0.0f);
+      }
+      if (!occupied_.empty()) evaluate_offsets(hc, ny_, object.footprints[o], affected_offsets(nx_, ny_, maps, occupied_), z, covered);
       live = all;
     } else {
       // Only the offsets that see a changed cell are evaluated again. While cells only rise,

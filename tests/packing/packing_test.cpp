@@ -365,7 +365,8 @@ TEST(Candidates, AfterAPlacementTheNookIsACandidate) {
 
 // Across an episode, the kept offset maps of every buffered orientation equal a fresh evaluation
 // wherever the orientation fits under the lid, and stay above the lid where it does not; also
-// after cells drop, as a settled scene's do.
+// after cells drop, as a settled scene's do (some to the floor), and after a reset on a scene
+// that is not empty, as a planner's for a given scene.
 RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (std::uint64_t seed)) {
   const PackingModel& model = builtin_model();
   const int ny = model.config().ny();
@@ -377,8 +378,10 @@ RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (st
   offsets.reset(model, state);
   const int steps = 1 + static_cast<int>(rng.uniform_index(25));
   const bool drops = rng.uniform_index(2) == 0;
+  const int restart = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(steps)));
   std::vector<float> z(state.heightmap().size()), sum(z.size());
   for (int s = 0; s < steps && !state.buffer().empty(); ++s) {
+    if (s == restart && s > 0) offsets.reset(model, state);
     offsets.update(model, state);
     for (std::size_t slot = 0; slot < state.buffer().size(); ++slot) {
       const ObjectModel& om = model.object(state.buffer()[slot].object);
@@ -410,8 +413,9 @@ RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (st
       std::vector<float> settled = state.heightmap();
       const int x0 = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(model.config().nx())));
       const int y0 = static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(ny)));
+      const float factor = rng.uniform_index(2) == 0 ? 0.3f : 0.0f;
       for (int x = x0; x < std::min(model.config().nx(), x0 + 8); ++x) {
-        for (int y = y0; y < std::min(ny, y0 + 8); ++y) settled[static_cast<std::size_t>(x * ny + y)] *= 0.3f;
+        for (int y = y0; y < std::min(ny, y0 + 8); ++y) settled[static_cast<std::size_t>(x * ny + y)] *= factor;
       }
       state.set_heightmap(std::move(settled));
     }

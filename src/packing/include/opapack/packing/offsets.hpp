@@ -86,6 +86,7 @@ class BufferOffsetMaps {
   std::vector<Entry> entries_;
   std::vector<std::size_t> slot_entry_;  ///< buffer slot -> entry, after update()
   std::vector<float> seen_hc_;
+  CellRect occupied_;  ///< holds every cell of seen_hc_ that is not 0 (it may be larger)
 };
 
 }  // namespace opapack::packing
