@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "opapack/packing/contours.hpp"
 #include "opapack/packing/offsets.hpp"
@@ -114,11 +115,30 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
     const auto row_bytes = static_cast<std::size_t>(range.y1 - range.y0) * sizeof(float);
     for (int x = range.x0; x < range.x1; ++x) {
       if (incremental && std::memcmp(z + index(x, range.y0), before.z.data() + index(x, range.y0), row_bytes) == 0) continue;
+      // Offsets that enter one level one after another along the row (most of them: a level
+      // set is made of runs) are counted and added to its window once, as a run.
+      int run_level = -1, run_first = 0, run_last = 0, run_count = 0;
+      const auto end_run = [&] {
+        if (run_count == 0) return;
+        const auto l = static_cast<std::size_t>(run_level);
+        level_changed[l] = 1;
+        members[l] += run_count;
+        used = std::max(used, l + 1);
+        CellRect& w = windows[l];
+        w = {std::min(w.x0, x), std::min(w.y0, run_first), std::max(w.x1, x + 1), std::max(w.y1, run_last + 1)};
+        run_count = 0;
+      };
+      float last_z = std::numeric_limits<float>::quiet_NaN();  // neighbours often share a height: its level is kept
+      int last_level = -1;
       for (int y = range.y0; y < range.y1; ++y) {
         const std::size_t k = index(x, y);
         if (incremental && z[k] == before.z[k]) continue;
         before.z[k] = z[k];
-        const int is = level_of(z[k]);
+        if (z[k] != last_z) {
+          last_z = z[k];
+          last_level = level_of(last_z);
+        }
+        const int is = last_level;
         const int was = incremental ? before.level[k] : -1;
         if (is == was) continue;
         before.level[k] = is;
@@ -126,14 +146,16 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
           level_changed[was] = 1;
           --members[was];
         }
-        if (is >= 0) {
-          level_changed[is] = 1;
-          ++members[is];
-          used = std::max(used, static_cast<std::size_t>(is) + 1);
-          CellRect& w = windows[is];
-          w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
+        if (is < 0) continue;
+        if (is != run_level || run_count == 0) {
+          end_run();
+          run_level = is;
+          run_first = y;
         }
+        run_last = y;
+        ++run_count;
       }
+      end_run();
     }
     changed.resize(used);
     before.traced = true;
