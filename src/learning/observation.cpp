@@ -1,6 +1,7 @@
 #include "opapack/learning/observation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -250,10 +251,29 @@ ObjectTable build_object_table(const packing::PackingModel& model, int points) {
 
 void avoidance_maps(const BufferObservation& observation, const ObjectTable& table, std::vector<float>& out) {
   const std::size_t cells = observation.maps.size() / kMaps;
-  out.assign(observation.slots * cells, 0.0f);
-  for (std::size_t slot = 0; slot < observation.count; ++slot) {
-    const int row = observation.object_rows[slot];
-    if (row >= 0) avoidance_map(partner_mask(table, row), observation.maps, cells, out.data() + slot * cells);
+  out.resize(observation.slots * cells);
+  std::array<std::uint32_t, 64> made_masks{};  // slots whose map is made, by partner mask: a buffer often holds several of one class
+  std::array<std::size_t, 64> made_slots{};
+  std::size_t made = 0;
+  for (std::size_t slot = 0; slot < observation.slots; ++slot) {
+    float* const map = out.data() + slot * cells;
+    const int row = slot < observation.count ? observation.object_rows[slot] : -1;
+    if (row < 0) {
+      std::fill(map, map + cells, 0.0f);
+      continue;
+    }
+    const std::uint32_t partners = partner_mask(table, row);
+    const auto same = std::find(made_masks.begin(), made_masks.begin() + static_cast<std::ptrdiff_t>(made), partners);
+    if (same != made_masks.begin() + static_cast<std::ptrdiff_t>(made)) {
+      const float* const source = out.data() + made_slots[static_cast<std::size_t>(same - made_masks.begin())] * cells;
+      std::copy(source, source + cells, map);
+      continue;
+    }
+    avoidance_map(partners, observation.maps, cells, map);
+    if (made < made_masks.size()) {
+      made_masks[made] = partners;
+      made_slots[made++] = slot;
+    }
   }
 }
 

@@ -1,11 +1,14 @@
 // learning::Environment: steps, rewards, the flat candidate set and its errors, on boxes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
 #include "opapack/learning/environment.hpp"
+#include "opapack/packing/property_maps.hpp"
+#include "opapack/packing/metrics.hpp"
 #include "test_support.hpp"
 
 namespace opapack::learning {
@@ -105,6 +108,50 @@ TEST(Environment, TheSameSequenceAndActionsGiveTheSameEpisodeToTheByte) {
   EXPECT_EQ(rewards[0], rewards[1]);
   EXPECT_EQ(maps[0], maps[1]);
   EXPECT_GE(rewards[0].size(), 3u);
+}
+
+// Each slot's H_D^b is packing's reference map for its object, also where several buffered
+// objects share a class (the environment makes one map per class and copies it).
+TEST(Environment, EverySlotsAvoidanceMapIsThePackingReference) {
+  catalog::Catalog catalog;
+  const auto with = [](std::initializer_list<properties::Flag> flags) {
+    properties::Properties p;
+    for (const auto f : flags) p.set(f, true);
+    return p;
+  };
+  catalog.add(test::box_object("knife", {0.03, 0.02, 0.02}, with({properties::Flag::kSharp})));
+  catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, with({properties::Flag::kSoft})));
+  catalog.add(test::box_object("bread", {0.04, 0.03, 0.03}, with({properties::Flag::kEdible})));
+  catalog.add(test::box_object("bleach", {0.02, 0.02, 0.05}, with({properties::Flag::kHouseholdChemical})));
+  catalog.add(test::box_object("block", {0.03, 0.03, 0.03}));
+  packing::ContainerConfig c;
+  c.width_m = c.length_m = c.height_m = 0.12;
+  const auto model = std::make_shared<const packing::PackingModel>(catalog, c, std::vector<std::size_t>{}, 1);
+  EnvironmentOptions options;
+  options.buffer_size = 6;
+  Environment env(model, std::make_unique<packing::NoPhysics>(), options);
+  env.reset({0, 3, 1, 1, 2, 2, 4, 3, 0, 1, 2, 2, 1, 3, 4, 0});
+  Rng rng(3);
+  const std::size_t cells = c.cells();
+  int checked_shared = 0;
+  for (int step = 0; step < 8 && !env.terminated(); ++step) {
+    env.step(rng.uniform_index(env.candidates().size()));
+    const auto& state = env.state();
+    const auto footprints = packing::scene_footprints(*model, state.placed());
+    ASSERT_EQ(env.avoidance().size(), options.buffer_size * cells);
+    for (std::size_t slot = 0; slot < options.buffer_size; ++slot) {
+      const float* map = env.avoidance().data() + slot * cells;
+      if (slot >= state.buffer().size()) {
+        EXPECT_TRUE(std::all_of(map, map + cells, [](float v) { return v == 0.0f; })) << "empty slot " << slot;
+        continue;
+      }
+      const std::size_t object = state.buffer()[slot].object;
+      const auto reference = packing::avoidance_heightmap(*model, state.placed(), footprints, object);
+      for (std::size_t k = 0; k < cells; ++k) ASSERT_NEAR(map[k], static_cast<double>(reference[k]) / c.height_m, 1e-6) << "slot " << slot << " cell " << k;
+      for (std::size_t other = 0; other < slot; ++other) checked_shared += state.buffer()[other].object == object ? 1 : 0;
+    }
+  }
+  EXPECT_GT(checked_shared, 0);  // some steps had two buffered objects of one class
 }
 
 void expect_usage_error(const std::function<void()>& f, const std::string& needle) {
