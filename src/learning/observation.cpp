@@ -95,13 +95,12 @@ void sliding_max(const float* in, int count, int len, int stride, int w, float* 
 }
 
 /// out[x, y] = max of `in` over the fx x fy window from (x, y), for x <= nx - fx, y <= ny - fy.
-/// Along y within each row, then along x over whole rows. `a`, `b` and `rows` hold nx x ny
-/// floats each.
+/// Along y, then along x over whole rows. `a`, `b` and `rows` hold nx x ny floats each.
 void window_max(const float* in, int nx, int ny, int fx, int fy, float* a, float* b, float* rows, float* out) {
-  for (int x = 0; x < nx; ++x) {
-    const std::size_t row = cell_index(x, 0, ny);
-    sliding_max(in + row, ny, 1, 1, fy, a + row, b + row, rows + row);
-  }
+  // Along y, the grid is taken as one row of nx x ny values: a window from y <= ny - fy stays in
+  // its own row, and the windows that cross into the next row are never read. So each doubling
+  // is one long vectorised pass, instead of one call per value.
+  sliding_max(in, nx * ny, 1, 1, fy, a, b, rows);
   sliding_max(rows, nx, ny - fy + 1, ny, fx, a, b, out);
 }
 
