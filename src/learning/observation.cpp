@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include "opapack/core/error.hpp"
 #include "opapack/core/rng.hpp"
@@ -251,27 +252,24 @@ ObjectTable build_object_table(const packing::PackingModel& model, int points) {
 void avoidance_maps(const BufferObservation& observation, const ObjectTable& table, std::vector<float>& out) {
   const std::size_t cells = observation.maps.size() / kMaps;
   out.resize(observation.slots * cells);
-  std::array<std::uint32_t, 64> made_masks{};  // slots whose map is made, by partner mask: a buffer often holds several of one class
-  std::array<std::size_t, 64> made_slots{};
-  std::size_t made = 0;
+  const auto mask_of = [&](std::size_t slot) {
+    const int row = slot < observation.count ? observation.object_rows[slot] : -1;
+    return row < 0 ? std::optional<std::uint32_t>() : std::optional<std::uint32_t>(partner_mask(table, row));
+  };
   for (std::size_t slot = 0; slot < observation.slots; ++slot) {
     float* const map = out.data() + slot * cells;
-    const int row = slot < observation.count ? observation.object_rows[slot] : -1;
-    if (row < 0) {
+    const std::optional<std::uint32_t> partners = mask_of(slot);
+    if (!partners) {
       std::fill(map, map + cells, 0.0f);
       continue;
     }
-    const std::uint32_t partners = partner_mask(table, row);
-    const auto same = std::find(made_masks.begin(), made_masks.begin() + static_cast<std::ptrdiff_t>(made), partners);
-    if (same != made_masks.begin() + static_cast<std::ptrdiff_t>(made)) {
-      const float* const source = out.data() + made_slots[static_cast<std::size_t>(same - made_masks.begin())] * cells;
-      std::copy(source, source + cells, map);
-      continue;
-    }
-    avoidance_map(partners, observation.maps, cells, map);
-    if (made < made_masks.size()) {
-      made_masks[made] = partners;
-      made_slots[made++] = slot;
+    // A buffer often holds several objects of one class: an earlier slot's map is copied.
+    std::size_t earlier = 0;
+    while (earlier < slot && mask_of(earlier) != partners) ++earlier;
+    if (earlier < slot) {
+      std::copy(out.data() + earlier * cells, out.data() + (earlier + 1) * cells, map);
+    } else {
+      avoidance_map(*partners, observation.maps, cells, map);
     }
   }
 }

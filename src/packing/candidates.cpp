@@ -124,8 +124,7 @@ void collect_candidates(const PackingModel& model, const PackingState& state, st
         level_changed[l] = 1;
         members[l] += run_count;
         used = std::max(used, l + 1);
-        CellRect& w = windows[l];
-        w = {std::min(w.x0, x), std::min(w.y0, run_first), std::max(w.x1, x + 1), std::max(w.y1, run_last + 1)};
+        windows[l] = bounding_union(windows[l], {x, run_first, x + 1, run_last + 1});
         run_count = 0;
       };
       float last_z = std::numeric_limits<float>::quiet_NaN();  // neighbours often share a height: its level is kept

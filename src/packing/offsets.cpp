@@ -117,14 +117,6 @@ OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, c
   }
 }
 
-namespace {
-
-CellRect grown(const CellRect& rect, int x, int y) {
-  return {std::min(rect.x0, x), std::min(rect.y0, y), std::max(rect.x1, x + 1), std::max(rect.y1, y + 1)};
-}
-
-}  // namespace
-
 void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& state) {
   nx_ = model.config().nx();
   ny_ = model.config().ny();
@@ -143,7 +135,7 @@ void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& stat
   occupied_ = {nx_, ny_, 0, 0};
   for (int x = 0; x < nx_; ++x) {
     for (int y = 0; y < ny_; ++y) {
-      if (seen_hc_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y)] != 0.0f) occupied_ = grown(occupied_, x, y);
+      if (seen_hc_[static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y)] != 0.0f) occupied_ = bounding_union(occupied_, {x, y, x + 1, y + 1});
     }
   }
 }
@@ -160,10 +152,10 @@ void BufferOffsetMaps::update(const PackingModel& model, const PackingState& sta
       const std::size_t k = static_cast<std::size_t>(x) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(y);
       if (hc[k] == seen_hc_[k]) continue;
       monotone = monotone && hc[k] > seen_hc_[k];
-      changed = grown(changed, x, y);
+      changed = bounding_union(changed, {x, y, x + 1, y + 1});
     }
   }
-  if (!changed.empty()) occupied_ = grown(grown(occupied_, changed.x0, changed.y0), changed.x1 - 1, changed.y1 - 1);
+  occupied_ = bounding_union(occupied_, changed);
   for (auto& entry : entries_) {
     entry.in_use = entry.in_use && std::any_of(buffer.begin(), buffer.end(),
                                                [&](const BufferEntry& e) { return e.serial == entry.serial; });

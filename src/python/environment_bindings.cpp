@@ -32,7 +32,7 @@ struct PyEnv {
   std::size_t next_sequence = 0;  ///< eval's sequence index the next reset() without a seed packs
   std::optional<std::size_t> sequence_index;  ///< of the episode under way; none for a sequence the caller gave
   std::mutex mutex;  ///< one call at a time works on the environment while the GIL is released
-  std::vector<py::object> id_strings;  ///< per catalog index, made on first use (info() lists the buffer's ids at every step)
+  std::vector<py::object> id_strings;  ///< per catalog index (sized with the catalog), made on first use: info() lists the buffer's ids at every step
 };
 
 struct PyPlanner {
@@ -171,7 +171,6 @@ py::dict info(PyEnv& e) {
   const Environment& env = *e.env;
   py::list buffer;
   for (const auto& entry : env.state().buffer()) {
-    if (e.id_strings.empty()) e.id_strings.resize(e.catalog->objects().size());
     py::object& id = e.id_strings[entry.object];
     if (!id) id = py::str(id_of(e, entry.object));
     buffer.append(id);
@@ -225,15 +224,15 @@ py::tuple step(PyEnv& e, const py::handle& action) {
   constexpr auto kMax = std::numeric_limits<std::uint64_t>::max();
   learning::EnvironmentStep result;
   if (!py::isinstance<py::bool_>(action) && PyIndex_Check(action.ptr()) != 0) {
-    // A plain int is read directly; anything else (and any failure) takes the checked path, which names the bad value.
+    // A plain int that fits is read directly; anything else takes the checked path, which names the bad value.
     std::size_t index = 0;
-    const unsigned long long plain = PyLong_CheckExact(action.ptr()) ? PyLong_AsUnsignedLongLong(action.ptr()) : static_cast<unsigned long long>(-1);
-    if (plain != static_cast<unsigned long long>(-1)) {
-      index = plain;
-    } else {
-      PyErr_Clear();
-      index = Keywords("Env.step", py::dict(py::arg("action") = action), {"action"}).whole("action", 0, kMax);
+    bool read = false;
+    if (PyLong_CheckExact(action.ptr())) {
+      index = PyLong_AsUnsignedLongLong(action.ptr());
+      read = PyErr_Occurred() == nullptr;
+      if (!read) PyErr_Clear();
     }
+    if (!read) index = Keywords("Env.step", py::dict(py::arg("action") = action), {"action"}).whole("action", 0, kMax);
     const py::gil_scoped_release release;
     const std::lock_guard lock(e.mutex);
     result = e.env->step(index);
@@ -310,6 +309,7 @@ std::unique_ptr<PyEnv> make_env(const py::kwargs& kwargs) {
   auto e = std::make_unique<PyEnv>();
   apply_run_keywords(k, e->run);
   e->catalog = catalog_argument(k.has("catalog") ? k.get("catalog") : py::none(), "Env");
+  e->id_strings.resize(e->catalog->objects().size());
   learning::EnvironmentOptions options;
   options.buffer_size = e->run.episode.buffer_size;
   options.metrics = e->run.metrics;

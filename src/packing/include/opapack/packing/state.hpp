@@ -3,6 +3,7 @@
 /// The mutable state of one episode: the container heightmap, the placed objects, the buffer
 /// and the position in the sequence. Small and copyable; owned by one episode.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -44,6 +45,12 @@ struct CellRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
+
+/// The smallest rectangle that holds `a` and `b`. An empty rectangle that starts at the grid's
+/// far corner, {nx, ny, 0, 0}, holds nothing and adds nothing: rectangles grow from it.
+inline CellRect bounding_union(const CellRect& a, const CellRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
 
 /// An object waiting in the buffer. `serial` is unique within an episode, so policies can keep
 /// per-object caches across steps.
