@@ -114,15 +114,10 @@ TEST(Environment, TheSameSequenceAndActionsGiveTheSameEpisodeToTheByte) {
 // objects share a class (the environment makes one map per class and copies it).
 TEST(Environment, EverySlotsAvoidanceMapIsThePackingReference) {
   catalog::Catalog catalog;
-  const auto with = [](std::initializer_list<properties::Flag> flags) {
-    properties::Properties p;
-    for (const auto f : flags) p.set(f, true);
-    return p;
-  };
-  catalog.add(test::box_object("knife", {0.03, 0.02, 0.02}, with({properties::Flag::kSharp})));
-  catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, with({properties::Flag::kSoft})));
-  catalog.add(test::box_object("bread", {0.04, 0.03, 0.03}, with({properties::Flag::kEdible})));
-  catalog.add(test::box_object("bleach", {0.02, 0.02, 0.05}, with({properties::Flag::kHouseholdChemical})));
+  catalog.add(test::box_object("knife", {0.03, 0.02, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, test::with_flags({properties::Flag::kSoft})));
+  catalog.add(test::box_object("bread", {0.04, 0.03, 0.03}, test::with_flags({properties::Flag::kEdible})));
+  catalog.add(test::box_object("bleach", {0.02, 0.02, 0.05}, test::with_flags({properties::Flag::kHouseholdChemical})));
   catalog.add(test::box_object("block", {0.03, 0.03, 0.03}));
   packing::ContainerConfig c;
   c.width_m = c.length_m = c.height_m = 0.12;

@@ -199,13 +199,6 @@ TEST(OpaNet, InitFromRejectsALargerOrDifferentlyShapedNet) {
 
 // --- Scenes of boxes ---------------------------------------------------------------------
 
-properties::Properties with(std::initializer_list<properties::Flag> flags, int density = 2) {
-  properties::Properties p;
-  for (auto f : flags) p.set(f, true);
-  p.density_level = density;
-  return p;
-}
-
 struct Scene {
   catalog::Catalog catalog;
   std::unique_ptr<packing::PackingModel> model;
@@ -252,9 +245,9 @@ TEST(Reward, CompactnessTermIsThetaTimesTheVolumeShare) {
 
 TEST(Reward, WeightOnAFragileObjectCostsLambdaTimesTheNormalisedWeight) {
   Scene s;
-  s.catalog.add(test::box_object("glass", {0.04, 0.04, 0.02}, with({properties::Flag::kFragile}, 3)));
+  s.catalog.add(test::box_object("glass", {0.04, 0.04, 0.02}, test::with_flags({properties::Flag::kFragile}, 3)));
   s.catalog.add(test::box_object("plate", {0.04, 0.04, 0.01}));  // not fragile, between
-  s.catalog.add(test::box_object("steel", {0.04, 0.04, 0.02}, with({}, 5)));
+  s.catalog.add(test::box_object("steel", {0.04, 0.04, 0.02}, test::with_flags({}, 5)));
   s.finish();
   s.place(0, 0, 0);
   s.place(1, 0, 0);
@@ -273,9 +266,9 @@ TEST(Reward, WeightOnAFragileObjectCostsLambdaTimesTheNormalisedWeight) {
 
 TEST(Reward, AvoidanceTermNeedsAnAvoidedObjectWithinDClose) {
   Scene s;
-  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
-  s.catalog.add(test::box_object("towel_far", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("towel_far", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSoft})));
   s.catalog.add(test::box_object("cup", {0.03, 0.03, 0.02}));
   s.finish();
   const RewardConfig reward;
@@ -296,8 +289,8 @@ TEST(Reward, AvoidanceTermNeedsAnAvoidedObjectWithinDClose) {
 
 TEST(Reward, AStepThatPushesTwoPackedObjectsTogetherIsCharged) {
   Scene s;
-  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSoft})));
   s.catalog.add(test::box_object("cup", {0.03, 0.03, 0.02}));
   s.finish();
   const RewardConfig reward;
@@ -324,9 +317,9 @@ TEST(Reward, AStepThatPushesTwoPackedObjectsTogetherIsCharged) {
 
 TEST(Observation, PropertyMapsAndCandidateFeaturesSeeTheScene) {
   Scene s;
-  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("egg", {0.05, 0.05, 0.03}, with({properties::Flag::kFragile})));
-  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("knife", {0.03, 0.03, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("egg", {0.05, 0.05, 0.03}, test::with_flags({properties::Flag::kFragile})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.03, 0.01}, test::with_flags({properties::Flag::kSoft})));
   s.finish();
   const ObjectTable table = build_object_table(*s.model, 8);
   Observer observer(*s.model, table);
@@ -401,12 +394,12 @@ TEST(Observation, AnObjectThatRollsAwayIsSeenWhereItCameToRest) {
   ball.category = "ball";
   ball.subset = "kitchen";
   ball.source = "test";
-  ball.properties = with({properties::Flag::kFragile, properties::Flag::kEdible});
+  ball.properties = test::with_flags({properties::Flag::kFragile, properties::Flag::kEdible});
   ball.convex_parts.push_back(catalog::shapes::ellipsoid(0.02, 0.02, 0.02, Vector3d::Zero(), 10, 20));
   ball.mesh = ball.convex_parts.front();
   catalog::finalize_object(ball);
   catalog.add(ball);
-  catalog.add(test::box_object("bleach", {0.03, 0.03, 0.03}, with({properties::Flag::kHouseholdChemical})));
+  catalog.add(test::box_object("bleach", {0.03, 0.03, 0.03}, test::with_flags({properties::Flag::kHouseholdChemical})));
   packing::ContainerConfig container;
   container.width_m = container.length_m = 0.30;
   container.height_m = 0.20;
@@ -455,11 +448,11 @@ TEST(Observation, AnObjectThatRollsAwayIsSeenWhereItCameToRest) {
 
 TEST(Observation, ClearanceSummaryMatchesABruteForceOverEveryOffset) {
   Scene s;
-  s.catalog.add(test::box_object("knife", {0.03, 0.01, 0.02}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("scissors", {0.02, 0.02, 0.04}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("plate", {0.04, 0.03, 0.01}, with({})));
-  s.catalog.add(test::box_object("towel", {0.03, 0.02, 0.01}, with({properties::Flag::kSoft})));
-  s.catalog.add(test::box_object("sponge", {0.02, 0.01, 0.02}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("knife", {0.03, 0.01, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("scissors", {0.02, 0.02, 0.04}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("plate", {0.04, 0.03, 0.01}, test::with_flags({})));
+  s.catalog.add(test::box_object("towel", {0.03, 0.02, 0.01}, test::with_flags({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("sponge", {0.02, 0.01, 0.02}, test::with_flags({properties::Flag::kSoft})));
   s.finish(0.09, 0.08);
   const ObjectTable table = build_object_table(*s.model, 8);
   Observer observer(*s.model, table);
@@ -528,8 +521,8 @@ TEST(Observation, ClearanceSummaryIsZeroWhenEverySpotIsNearAnAvoidedObject) {
   Scene s;
   // A 4 x 4 cm box with a knife along one side: every spot left for the towel is 0.5 cm from it
   // or on it.
-  s.catalog.add(test::box_object("knife", {0.04, 0.025, 0.02}, with({properties::Flag::kSharp})));
-  s.catalog.add(test::box_object("towel", {0.02, 0.02, 0.01}, with({properties::Flag::kSoft})));
+  s.catalog.add(test::box_object("knife", {0.04, 0.025, 0.02}, test::with_flags({properties::Flag::kSharp})));
+  s.catalog.add(test::box_object("towel", {0.02, 0.02, 0.01}, test::with_flags({properties::Flag::kSoft})));
   s.finish(0.04, 0.04);
   const ObjectTable table = build_object_table(*s.model, 8);
   Observer observer(*s.model, table);
@@ -1043,8 +1036,8 @@ TEST(Inference, RankingStartsWithTheDecisionAndFollowsObjectThenPlacementValues)
   catalog::Catalog catalog;
   catalog.add(test::box_object("cube", {0.04, 0.04, 0.04}));
   catalog.add(test::box_object("plank", {0.09, 0.03, 0.02}));
-  catalog.add(test::box_object("bleach", {0.03, 0.05, 0.06}, with({properties::Flag::kHouseholdChemical})));
-  catalog.add(test::box_object("bread", {0.06, 0.05, 0.04}, with({properties::Flag::kEdible, properties::Flag::kSoft})));
+  catalog.add(test::box_object("bleach", {0.03, 0.05, 0.06}, test::with_flags({properties::Flag::kHouseholdChemical})));
+  catalog.add(test::box_object("bread", {0.06, 0.05, 0.04}, test::with_flags({properties::Flag::kEdible, properties::Flag::kSoft})));
   packing::ContainerConfig container;
   container.width_m = container.length_m = 0.16;
   container.height_m = 0.12;

@@ -2,15 +2,10 @@
 
 #include "opapack/core/error.hpp"
 #include "opapack/properties/properties.hpp"
+#include "test_support.hpp"
 
 namespace opapack::properties {
 namespace {
-
-Properties with(std::initializer_list<Flag> flags) {
-  Properties p;
-  for (Flag f : flags) p.set(f, true);
-  return p;
-}
 
 TEST(Properties, MeanDensitiesPerLevel) {
   const double expected[] = {0, 425, 1100, 2800, 4200, 7800};
@@ -41,10 +36,10 @@ TEST(Properties, MaterialTableMatchesTheGuide) {
 }
 
 TEST(Properties, FourAvoidanceRulesSymmetric) {
-  const Properties knife = with({Flag::kSharp}), bread = with({Flag::kSoft, Flag::kFragile, Flag::kEdible});
-  const Properties pills = with({Flag::kMedicine}), bleach = with({Flag::kHouseholdChemical});
-  const Properties lighter = with({Flag::kIgnition}), spray = with({Flag::kFlammable});
-  const Properties candle = with({Flag::kIgnition, Flag::kFlammable, Flag::kSoft});
+  const Properties knife = test::with_flags({Flag::kSharp}), bread = test::with_flags({Flag::kSoft, Flag::kFragile, Flag::kEdible});
+  const Properties pills = test::with_flags({Flag::kMedicine}), bleach = test::with_flags({Flag::kHouseholdChemical});
+  const Properties lighter = test::with_flags({Flag::kIgnition}), spray = test::with_flags({Flag::kFlammable});
+  const Properties candle = test::with_flags({Flag::kIgnition, Flag::kFlammable, Flag::kSoft});
   EXPECT_EQ(avoidance_mask(knife, bread), 1u);
   EXPECT_EQ(avoidance_mask(bread, knife), 1u);
   EXPECT_EQ(avoidance_mask(pills, bread), 2u);

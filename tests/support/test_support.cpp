@@ -44,6 +44,13 @@ geometry::TriangleMesh box_mesh(const Eigen::Vector3d& size, const Eigen::Vector
   return catalog::shapes::box(size.x(), size.y(), size.z(), origin);
 }
 
+properties::Properties with_flags(std::initializer_list<properties::Flag> flags, int density_level) {
+  properties::Properties p;
+  for (const properties::Flag f : flags) p.set(f, true);
+  p.density_level = density_level;
+  return p;
+}
+
 catalog::CatalogObject box_object(const std::string& id, const Eigen::Vector3d& size, const properties::Properties& p,
                                   const std::string& subset) {
   catalog::CatalogObject o;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include "opapack/catalog/object.hpp"
@@ -28,6 +29,9 @@ std::string read_file(const std::filesystem::path& path);
 
 /// An axis-aligned box mesh [origin, origin + size], outward faces.
 geometry::TriangleMesh box_mesh(const Eigen::Vector3d& size, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero());
+
+/// Properties with `flags` set and the given density level (the default's), for test objects.
+properties::Properties with_flags(std::initializer_list<properties::Flag> flags, int density_level = 2);
 
 /// A finished catalog object made of boxes (each a convex part), for packing tests.
 catalog::CatalogObject box_object(const std::string& id, const Eigen::Vector3d& size, const properties::Properties& p = {},

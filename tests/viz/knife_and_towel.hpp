@@ -8,22 +8,15 @@
 
 namespace opapack::viz {
 
-inline properties::Properties with(properties::Flag flag) {
-  properties::Properties p;
-  p.set(flag, true);
-  p.density_level = 2;
-  return p;
-}
-
 struct KnifeAndTowel {
   catalog::Catalog catalog;
   std::unique_ptr<packing::PackingModel> model;
   std::unique_ptr<packing::EpisodeResult> episode_;
   const packing::EpisodeResult& episode() const { return *episode_; }
   KnifeAndTowel() {
-    catalog.add(test::box_object("knife", {0.04, 0.04, 0.02}, with(properties::Flag::kSharp)));
+    catalog.add(test::box_object("knife", {0.04, 0.04, 0.02}, test::with_flags({properties::Flag::kSharp})));
     // Its name tries to end the viewer page's script element (ids may not hold such characters).
-    auto towel = test::box_object("towel", {0.04, 0.04, 0.01}, with(properties::Flag::kSoft));
+    auto towel = test::box_object("towel", {0.04, 0.04, 0.01}, test::with_flags({properties::Flag::kSoft}));
     towel.name = "towel </script> cloth";
     catalog.add(std::move(towel));
     packing::ContainerConfig c;
