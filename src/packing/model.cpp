@@ -57,6 +57,26 @@ ContainerConfig container_from_json(const nlohmann::json& j) {
   return c;
 }
 
+FootprintCells footprint_cells(const geometry::HeightMaps& maps, int grid_ny) {
+  FootprintCells f;
+  f.nx = maps.nx;
+  f.ny = maps.ny;
+  f.grid_ny = grid_ny;
+  f.row_start.reserve(static_cast<std::size_t>(maps.nx) + 1);
+  for (int i = 0; i < maps.nx; ++i) {
+    f.row_start.push_back(static_cast<int>(f.cells.size()));
+    for (int j = 0; j < maps.ny; ++j) {
+      if (!maps.covers(i, j)) continue;
+      const float bottom = maps.bottom[maps.index(i, j)];
+      f.cells.push_back({i, j, bottom, maps.top[maps.index(i, j)]});
+      f.grid_cells.push_back({i * grid_ny + j, -bottom});
+      f.sum_top += f.cells.back().top;
+    }
+  }
+  f.row_start.push_back(static_cast<int>(f.cells.size()));
+  return f;
+}
+
 PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfig& config,
                            const std::vector<std::size_t>& catalog_indices, std::size_t workers,
                            const std::filesystem::path& cache_dir, PackingRules rules)
@@ -81,18 +101,7 @@ PackingModel::PackingModel(const catalog::Catalog& catalog, const ContainerConfi
     m.object = &catalog.objects()[indices_[k]];
     m.orientations = std::move(orientations[k]);
     if (m.orientations.size() > static_cast<std::size_t>(kMaxOrientations)) m.orientations.resize(kMaxOrientations);
-    for (const auto& o : m.orientations) {
-      FootprintCells f;
-      f.ny = o.maps.ny;
-      for (int i = 0; i < o.maps.nx; ++i) {
-        for (int j = 0; j < o.maps.ny; ++j) {
-          if (!o.maps.covers(i, j)) continue;
-          f.cells.push_back({i, j, o.maps.bottom[o.maps.index(i, j)], o.maps.top[o.maps.index(i, j)]});
-          f.sum_top += f.cells.back().top;
-        }
-      }
-      m.footprints.push_back(std::move(f));
-    }
+    for (const auto& o : m.orientations) m.footprints.push_back(footprint_cells(o.maps, config_.ny()));
     for (const auto& part : m.object->convex_parts) {
       m.part_shapes.emplace_back(geometry::convex_hull(part.vertices, m.object->source));
     }

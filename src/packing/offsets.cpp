@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 #include "opapack/core/error.hpp"
 
@@ -33,9 +37,8 @@ float z_limit(double lid_m, const geometry::HeightMaps& maps) {
 
 namespace {
 
-// evaluate_offsets does offsets kLanes at a time, each block's heights and sums held in vector
-// registers while every covered cell is folded in, in the footprint's cell order (so each sum
-// adds its terms in the same order as one offset at a time would).
+// The loops do offsets kLanes at a time, each block's heights and sums held in vector
+// registers while every covered cell is folded in.
 constexpr int kLanes = 8;
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 
@@ -55,66 +58,136 @@ using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
   std::copy(lanes + from, lanes + to, out + from);
 }
 
-// Rows [x, x + Rows) of evaluate_offsets, in blocks from offsets.y0. A block may start left of
-// offsets.y0 or end right of offsets.y1, within offsets [0, y_end) whose cells lie in their own
-// row; only its lanes inside `offsets` are stored. Rows go together because each block's max and
-// sum wait on the previous cell's: one block alone waits on the latency of the adds (perf), and
-// four fill the pipeline.
-template <std::size_t Rows>
-[[gnu::always_inline]] inline void evaluate_rows(const float* hc, int ny, const std::vector<FootprintCell>& cells, const CellRect& offsets,
-                                                 int y_end, int x, float* z, float* covered_sum) {
+// Each block of offsets [y, y + kLanes) along a row, from offsets.y0: a block may start left
+// of offsets.y0 or end right of offsets.y1, within offsets [0, y_end) whose cells lie in their
+// own row; only its lanes inside `offsets` are stored (lanes [from, to)).
+template <typename Block>
+[[gnu::always_inline]] inline void for_each_block(const CellRect& offsets, int y_end, Block&& block) {
   for (int next = offsets.y0; next < offsets.y1; next += kLanes) {
-    const int y = std::min(next, y_end - kLanes), from = next - y, to = std::min(kLanes, offsets.y1 - y);
-    Lanes height[Rows]{}, sum[Rows]{};
-    for (const FootprintCell& c : cells) {
-      const float* src = hc + static_cast<std::ptrdiff_t>(x + c.i) * ny + y + c.j;
-      for (std::size_t r = 0; r < Rows; ++r) {
-        Lanes h;
-        load(src + static_cast<std::ptrdiff_t>(r) * ny, h);
-        const Lanes raised = h - c.bottom;
-        height[r] = height[r] < raised ? raised : height[r];  // std::max, lane by lane
-        sum[r] += h;
-      }
-    }
-    for (std::size_t r = 0; r < Rows; ++r) {
-      const std::ptrdiff_t row = (x + static_cast<std::ptrdiff_t>(r)) * ny + y;
-      store(height[r], from, to, z + row);
-      if (covered_sum) store(sum[r], from, to, covered_sum + row);
-    }
+    const int y = std::min(next, y_end - kLanes);
+    block(y, next - y, std::min(kLanes, offsets.y1 - y));
   }
 }
+
+// Rows [x, x + Rows) of the offsets. Cells [max_first, max_last) of the footprint are folded
+// into the placement heights (from 0, or from the heights already in z when kRaise); with
+// kSum, every cell is folded into the covered sums (from 0, in the cells' order, so each sum adds
+// its terms as one offset at a time would). Rows go together because each block's fold waits on
+// the previous cell's: one block alone waits on the latency (perf), and four fill the pipeline.
+template <std::size_t Rows, bool kRaise, bool kSum>
+[[gnu::always_inline]] inline void fold_rows(const float* hc, int ny, const FootprintCells& footprint, const GridCell* max_first,
+                                             const GridCell* max_last, const CellRect& offsets, int y_end, int x, float* z, float* covered_sum) {
+  const GridCell* const begin = footprint.grid_cells.data();
+  const GridCell* const end = begin + footprint.grid_cells.size();
+  for_each_block(offsets, y_end, [&](int y, int from, int to) {
+    const std::ptrdiff_t corner = static_cast<std::ptrdiff_t>(x) * ny + y;
+    const float* rows[Rows];  // one base per row: each load is then base + the cell's offset
+    Lanes height[Rows]{}, sum[Rows]{};
+    for (std::size_t r = 0; r < Rows; ++r) {
+      rows[r] = hc + corner + static_cast<std::ptrdiff_t>(r) * ny;
+      if constexpr (kRaise) load(z + corner + static_cast<std::ptrdiff_t>(r) * ny, height[r]);
+    }
+    const auto add = [&](const GridCell* first, const GridCell* last) {
+      for (const GridCell* c = first; c != last; ++c) {
+        for (std::size_t r = 0; r < Rows; ++r) {
+          Lanes h;
+          load(rows[r] + c->offset, h);
+          sum[r] += h;
+        }
+      }
+    };
+    if constexpr (kSum) add(begin, max_first);
+    for (const GridCell* c = max_first; c != max_last; ++c) {
+      for (std::size_t r = 0; r < Rows; ++r) {
+        Lanes h;
+        load(rows[r] + c->offset, h);
+        const Lanes raised = h + c->negated_bottom;
+        height[r] = height[r] < raised ? raised : height[r];  // std::max, lane by lane
+        if constexpr (kSum) sum[r] += h;
+      }
+    }
+    if constexpr (kSum) add(max_last, end);
+    for (std::size_t r = 0; r < Rows; ++r) {
+      const std::ptrdiff_t row = corner + static_cast<std::ptrdiff_t>(r) * ny;
+      store(height[r], from, to, z + row);
+      if constexpr (kSum) store(sum[r], from, to, covered_sum + row);
+    }
+  });
+}
+
+// The footprint cells that offset rows [x, x + rows) see in grid rows [row0, row1).
+std::pair<const GridCell*, const GridCell*> cells_seeing_rows(const FootprintCells& footprint, int x, int rows, int row0, int row1) {
+  const int first_row = std::clamp(row0 - x - rows + 1, 0, footprint.nx), last_row = std::clamp(row1 - x, 0, footprint.nx);
+  const GridCell* cells = footprint.grid_cells.data();
+  if (first_row >= last_row) return {cells, cells};
+  return {cells + footprint.row_start[static_cast<std::size_t>(first_row)], cells + footprint.row_start[static_cast<std::size_t>(last_row)]};
+}
+
+// One fold over `offsets` (see fold_rows): the heights fold in the cells that offset rows see in
+// grid rows [row0, row1) (all rows: every cell).
+template <bool kRaise, bool kSum>
+[[gnu::always_inline]] inline void fold(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+                                        int row0, int row1, float* z, float* covered_sum) {
+  const int y_end = ny - footprint.ny + 1;
+  if (y_end < kLanes) {  // a footprint nearly as wide as the box: one offset at a time
+    for (int x = offsets.x0; x < offsets.x1; ++x) {
+      const auto [first, last] = cells_seeing_rows(footprint, x, 1, row0, row1);
+      for (int y = offsets.y0; y < offsets.y1; ++y) {
+        const std::size_t k = static_cast<std::size_t>(x * ny + y);
+        const float* corner = hc.data() + k;
+        float height = kRaise ? z[k] : 0.0f;
+        for (const GridCell* c = first; c != last; ++c) height = std::max(height, corner[c->offset] + c->negated_bottom);
+        z[k] = height;
+        if constexpr (kSum) {
+          float sum = 0.0f;
+          for (const GridCell& c : footprint.grid_cells) sum += corner[c.offset];
+          covered_sum[k] = sum;
+        }
+      }
+    }
+    return;
+  }
+  // Inlined, so that it takes the caller's clone's instruction set.
+  const auto group = [&](auto rows, int x) __attribute__((always_inline)) {
+    constexpr std::size_t kRows = decltype(rows)::value;
+    const auto [first, last] = cells_seeing_rows(footprint, x, static_cast<int>(kRows), row0, row1);
+    if (first != last || !kRaise || kSum) fold_rows<kRows, kRaise, kSum>(hc.data(), ny, footprint, first, last, offsets, y_end, x, z, covered_sum);
+  };
+  int x = offsets.x0;
+  for (; x + 4 <= offsets.x1; x += 4) group(std::integral_constant<std::size_t, 4>{}, x);
+  switch (offsets.x1 - x) {
+    case 3: return group(std::integral_constant<std::size_t, 3>{}, x);
+    case 2: return group(std::integral_constant<std::size_t, 2>{}, x);
+    case 1: return group(std::integral_constant<std::size_t, 1>{}, x);
+    default: return;
+  }
+}
+
+void check_grid(const FootprintCells& footprint, int ny) {
+  if (footprint.grid_ny != ny) {
+    throw_internal("offset loops: a footprint indexed for rows of " + std::to_string(footprint.grid_ny) + " cells on a grid of rows of " +
+                   std::to_string(ny));
+  }
+}
+
+constexpr int kAllRows = std::numeric_limits<int>::max();
 
 }  // namespace
 
 OPAPACK_WIDE_LOOPS void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                                          float* z, float* covered_sum) {
   if (offsets.empty()) return;
-  const auto& cells = footprint.cells;
-  const int y_end = ny - footprint.ny + 1;
-  if (y_end < kLanes) {  // a footprint nearly as wide as the box: one offset at a time
-    for (int x = offsets.x0; x < offsets.x1; ++x) {
-      for (int y = offsets.y0; y < offsets.y1; ++y) {
-        float height = 0.0f, sum = 0.0f;
-        for (const FootprintCell& c : cells) {
-          const float h = hc[static_cast<std::size_t>((x + c.i) * ny + y + c.j)];
-          height = std::max(height, h - c.bottom);
-          sum += h;
-        }
-        const std::size_t k = static_cast<std::size_t>(x * ny + y);
-        z[k] = height;
-        if (covered_sum) covered_sum[k] = sum;
-      }
-    }
-    return;
-  }
-  int x = offsets.x0;
-  for (; x + 4 <= offsets.x1; x += 4) evaluate_rows<4>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
-  switch (offsets.x1 - x) {
-    case 3: return evaluate_rows<3>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
-    case 2: return evaluate_rows<2>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
-    case 1: return evaluate_rows<1>(hc.data(), ny, cells, offsets, y_end, x, z, covered_sum);
-    default: return;
-  }
+  check_grid(footprint, ny);
+  if (covered_sum != nullptr) return fold<false, true>(hc, ny, footprint, offsets, 0, kAllRows, z, covered_sum);
+  fold<false, false>(hc, ny, footprint, offsets, 0, kAllRows, z, nullptr);
+}
+
+OPAPACK_WIDE_LOOPS void raise_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+                                      const CellRect& changed, float* z, float* covered_sum) {
+  if (offsets.empty() || changed.empty()) return;
+  check_grid(footprint, ny);
+  if (covered_sum != nullptr) return fold<true, true>(hc, ny, footprint, offsets, changed.x0, changed.x1, z, covered_sum);
+  fold<true, false>(hc, ny, footprint, offsets, changed.x0, changed.x1, z, nullptr);
 }
 
 void BufferOffsetMaps::reset(const PackingModel& model, const PackingState& state) {
@@ -189,7 +262,7 @@ namespace {
 // covered sum there is +0.
 float empty_floor_height(const FootprintCells& footprint) {
   float height = 0.0f;
-  for (const FootprintCell& c : footprint.cells) height = std::max(height, 0.0f - c.bottom);
+  for (const GridCell& c : footprint.grid_cells) height = std::max(height, 0.0f + c.negated_bottom);
   return height;
 }
 
@@ -244,16 +317,17 @@ void BufferOffsetMaps::refresh(const ObjectModel& object, double lid_m, Entry& e
       live = all;
     } else {
       // Only the offsets that see a changed cell are evaluated again. While cells only rise,
-      // that is within `live`; a settled scene can also lower cells, and then the left-out
-      // offsets that see them may fit again.
+      // that is within `live`, and only the changed rows can raise a height; a settled scene
+      // can also lower cells, and then the left-out offsets that see them may fit again.
       CellRect affected = affected_offsets(nx_, ny_, maps, changed);
       if (monotone) {
         affected = {std::max(affected.x0, live.x0), std::max(affected.y0, live.y0), std::min(affected.x1, live.x1),
                     std::min(affected.y1, live.y1)};
+        raise_offsets(hc, ny_, object.footprints[o], affected, changed, z, covered);
       } else {
         live = all;
+        evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
       }
-      evaluate_offsets(hc, ny_, object.footprints[o], affected, z, covered);
     }
     // While cells only rise, an offset above the lid stays there: the rows and columns at the
     // border that hold only such offsets are left out of later rises. Outside `live`, z may be

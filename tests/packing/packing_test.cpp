@@ -367,6 +367,43 @@ TEST(Candidates, AfterAPlacementTheNookIsACandidate) {
 // wherever the orientation fits under the lid, and stay above the lid where it does not; also
 // after cells drop, as a settled scene's do (some to the floor), and after a reset on a scene
 // that is not empty, as a planner's for a given scene.
+// Cells of a random rectangle rise: raising the old heights over random offsets gives what a
+// fresh evaluation of the new heightmap gives, heights and sums to the bit, and leaves the other
+// offsets alone.
+RC_GTEST_PROP(Offsets, RaisingEqualsAFreshEvaluation, (std::uint64_t seed)) {
+  Rng rng(seed);
+  const PackingModel& model = builtin_model();
+  const int nx = model.config().nx(), ny = model.config().ny();
+  std::vector<float> hc(model.config().cells());
+  for (auto& h : hc) h = rng.uniform_index(3) == 0 ? 0.0f : static_cast<float>(rng.uniform(0, 0.2));
+  const ObjectModel& om = model.object(rng.uniform_index(model.indices().size()));
+  const std::size_t o = rng.uniform_index(om.orientations.size());
+  const CellRect range = offset_range(nx, ny, om.orientations[o].maps);
+  RC_PRE(!range.empty());
+  const float untouched = -1.0f;
+  std::vector<float> z(hc.size(), untouched), sum(hc.size(), untouched);
+  evaluate_offsets(hc, ny, om.footprints[o], range, z.data(), sum.data());
+  const auto pick = [&](int n) { return static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(n))); };
+  const int cx = pick(nx), cy = pick(ny);
+  const CellRect changed{cx, cy, std::min(nx, cx + 1 + pick(12)), std::min(ny, cy + 1 + pick(12))};
+  for (int x = changed.x0; x < changed.x1; ++x) {
+    for (int y = changed.y0; y < changed.y1; ++y) hc[static_cast<std::size_t>(x * ny + y)] += static_cast<float>(rng.uniform(0.001, 0.1));
+  }
+  std::vector<float> fresh_z(hc.size()), fresh_sum(hc.size());
+  evaluate_offsets(hc, ny, om.footprints[o], range, fresh_z.data(), fresh_sum.data());
+  const CellRect offsets{range.x0 + pick(range.x1 - range.x0), range.y0, range.x1, range.y1 - pick(range.y1 - range.y0)};
+  const std::vector<float> before_z = z, before_sum = sum;
+  raise_offsets(hc, ny, om.footprints[o], offsets, changed, z.data(), sum.data());
+  for (int x = 0; x < nx; ++x) {
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t k = static_cast<std::size_t>(x * ny + y);
+      const bool inside = x >= offsets.x0 && x < offsets.x1 && y >= offsets.y0 && y < offsets.y1;
+      RC_ASSERT(z[k] == (inside ? fresh_z[k] : before_z[k]));
+      RC_ASSERT(sum[k] == (inside ? fresh_sum[k] : before_sum[k]));
+    }
+  }
+}
+
 RC_GTEST_PROP(BufferOffsetMaps, EqualAFreshEvaluationWhereAnOrientationFits, (std::uint64_t seed)) {
   const PackingModel& model = builtin_model();
   const int ny = model.config().ny();

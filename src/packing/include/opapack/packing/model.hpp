@@ -26,12 +26,27 @@ struct FootprintCell {
   float top = 0;
 };
 
+/// A covered cell as the offset loops read it: its index in the container grid relative to the
+/// offset's own cell (i * grid_ny + j) and its bottom negated (h + -bottom is h - bottom to the bit).
+struct GridCell {
+  std::int32_t offset = 0;
+  float negated_bottom = 0;
+};
+
 /// An orientation's covered cells, row by row (increasing i, then j).
 struct FootprintCells {
   std::vector<FootprintCell> cells;
-  float sum_top = 0;  ///< sum of top over the covered cells, metres
-  int ny = 0;         ///< the footprint's extent in j, cells: every covered cell has j < ny
+  std::vector<GridCell> grid_cells;  ///< cells[k] in the container grid, for rows of grid_ny cells
+  /// Footprint row i's cells are cells[row_start[i]] to cells[row_start[i + 1] - 1]; nx + 1 entries.
+  std::vector<int> row_start;
+  float sum_top = 0;   ///< sum of top over the covered cells, metres
+  int nx = 0, ny = 0;  ///< the footprint's extent, cells: every covered cell has i < nx and j < ny
+  int grid_ny = 0;     ///< the container grid's row length that grid_cells index
 };
+
+/// The covered cells of `maps` (those it covers), with their bottoms and tops, indexed for a
+/// container grid of rows of `grid_ny` cells.
+FootprintCells footprint_cells(const geometry::HeightMaps& maps, int grid_ny);
 
 struct ObjectModel {
   std::size_t catalog_index = 0;

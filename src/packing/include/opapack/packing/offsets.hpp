@@ -33,14 +33,23 @@ inline float heightmap_increase(const FootprintCells& footprint, float z, float 
   return static_cast<float>(footprint.cells.size()) * z + footprint.sum_top - covered_sum;
 }
 
-/// Fills z[x * ny + y] with the raw placement height max(hc - bottom) for every offset in
-/// `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells, from
+/// Fills z[x * ny + y] with the raw placement height max(0, max(hc - bottom)) for every offset
+/// in `offsets`, and, when `covered_sum` is not null, the sum of hc over the covered cells, from
 /// which heightmap_increase() gives the hm score (every covered cell ends at z + top >= hc); each
 /// sum adds its cells in the footprint's cell order, so any rectangle of offsets gives the same
 /// values as the whole offset_range(). Offsets outside `offsets` are left as they are.
 /// Allocates nothing.
+/// @throws Error(kInternal) when `footprint` was indexed for rows other than `ny` cells long.
 void evaluate_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
                       float* z, float* covered_sum);
+
+/// The same values as evaluate_offsets() on `hc`, to the bit, when z already holds the heights
+/// for the heightmap before a change whose cells all lie in `changed` and all rose: only the
+/// footprint rows that can see a changed row are folded into the old heights (a max over the
+/// other cells is the old one). The covered sums are added whole. Allocates nothing.
+/// @throws Error(kInternal) when `footprint` was indexed for rows other than `ny` cells long.
+void raise_offsets(const std::vector<float>& hc, int ny, const FootprintCells& footprint, const CellRect& offsets,
+                   const CellRect& changed, float* z, float* covered_sum);
 
 /// The offset maps of every buffered object (placement height z and, optionally, the covered-height
 /// sum, per orientation, nx x ny each), kept across the decisions of one episode: after a
