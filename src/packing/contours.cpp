@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "opapack/core/error.hpp"
+#include "wide_loops.hpp"
 
 namespace opapack::packing {
 namespace {
@@ -102,33 +103,36 @@ void trace_outer_borders(std::int8_t* grid, int rows, int cols, OuterBorders& ou
   }
 }
 
-void simplify_closed_border(const BorderPoint* curve, std::size_t count, double tolerance, std::vector<BorderPoint>& out,
+OPAPACK_WIDE_LOOPS void simplify_closed_border(const BorderPoint* curve, std::size_t count, double tolerance, std::vector<BorderPoint>& out,
                             std::vector<std::array<std::size_t, 2>>& stack) {
   out.clear();
   if (count == 0) return;
   const double eps2 = tolerance * tolerance;
   // Integer distances (exact, as the doubles they replace were) over the curve's indices in
   // order, which wrap past count - 1 in at most one place: two straight loops instead.
-  const auto squared_distance = [](BorderPoint a, BorderPoint b) {
-    const long dc = a.col - b.col, dr = a.row - b.row;
-    return dc * dc + dr * dr;
-  };
   // 1. Two far-apart points: the farthest from curve[0], then the farthest from that, twice.
+  // The first farthest in the order start + 1 .. count - 1, 0 .. start - 1 is found as the
+  // largest distance over all (a loop without branches, which vectorises), then its first
+  // occurrence in that order. Coordinates are grid cells, so the squared distances fit an int.
   std::size_t start = 0, farthest = 0;
   bool within = false;
   for (int iteration = 0; iteration < 3; ++iteration) {
     start = (start + farthest) % count;
     const BorderPoint s = curve[start];
-    long max_dist = 0;
-    for (std::size_t k = start + 1; k < count; ++k) {
-      if (const long dist = squared_distance(curve[k], s); dist > max_dist) {
-        max_dist = dist;
+    const auto distance = [s](const BorderPoint& p) {
+      const int dc = p.col - s.col, dr = p.row - s.row;
+      return dc * dc + dr * dr;
+    };
+    int max_dist = 0;
+    for (std::size_t k = 0; k < count; ++k) max_dist = std::max(max_dist, distance(curve[k]));
+    if (max_dist > 0) {  // else no point is farther than 0 and `farthest` stays
+      std::size_t k = start + 1;
+      while (k < count && distance(curve[k]) != max_dist) ++k;
+      if (k < count) {
         farthest = k - start;
-      }
-    }
-    for (std::size_t k = 0; k < start; ++k) {
-      if (const long dist = squared_distance(curve[k], s); dist > max_dist) {
-        max_dist = dist;
+      } else {
+        for (k = 0; distance(curve[k]) != max_dist; ++k) {
+        }
         farthest = k + count - start;
       }
     }

@@ -8,16 +8,10 @@
 #include <utility>
 
 #include "opapack/core/error.hpp"
+#include "wide_loops.hpp"
 
-// The offset loops are most of an environment step's work: on x86-64, AVX2 clones double their
-// width where the CPU has it. A subtraction, a max and a sum in a fixed order round alike at
-// every width, so every clone gives the same floats. (Clang and the sanitizers build the one
-// portable version.)
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define OPAPACK_WIDE_LOOPS __attribute__((target_clones("avx2", "default")))
-#else
-#define OPAPACK_WIDE_LOOPS
-#endif
+// The offset loops are most of an environment step's work: AVX2 doubles their width where the
+// CPU has it. An addition, a max and a sum in a fixed order round alike at every width.
 
 namespace opapack::packing {
 
