@@ -75,7 +75,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
                         "timepiece", "clock", "watch", "smartwatch", "headphone", "earphone", "loudspeaker", "speaker",
                         "controller", "remote control", "balloon", "pastry", "cookie", "macaroon", "macaron", "noodle",
                         "pasta", "figurine", "mirror", "ampoule", "meter", "monitor", "reader", "power bank", "crayon",
-                        "chalk", "ornament", "bauble", "wafer", "meringue", "lantern"}},
+                        "chalk", "ornament", "bauble", "wafer", "meringue", "lantern", "source of illumination"}},
       {Flag::kMedicine, {"medicine", "drug", "pill", "tablet", "capsule", "caplet", "vitamin", "ointment", "antiseptic", "drop",
                          "bandage", "plaster", "first", "thermometer", "paracetamol", "ibuprofen", "aspirin", "sanitiser",
                          "sanitizer", "lozenge", "antacid", "medicament", "medication", "cough syrup", "remedy",
@@ -113,7 +113,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
                           "kerosene", "paraffin", "cigarette", "cigar", "tobacco", "incense", "firelighter", "sparkler",
                           "varnish", "nail polish", "nail varnish", "lacquer", "eau de toilette", "toilet water", "cologne",
                           "essential oil", "extract", "butane", "lighter gas", "diffuser", "isopropyl alcohol",
-                          "rubbing alcohol", "methylated spirit", "white spirit", "kindling", "tinder", "firewood"}},
+                          "rubbing alcohol", "methylated spirit", "white spirit", "kindling", "tinder", "firewood", "stain"}},
   };
   return table;
 }
@@ -141,7 +141,7 @@ const std::map<Flag, std::set<std::string>>& vetoes() {
       {Flag::kHouseholdChemical, {"shampoo", "toothpaste", "conditioner", "lotion", "mouthwash", "hand", "body", "sanitiser",
                                   "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe",
                                   "nail polish", "nail varnish", "hair", "baby", "face", "lip", "micellar", "essential", "sesame", "vegetable", "fish",
-                                  "rabbit", "hydrocortisone", "antifungal", "gel", "makeup", "make-up", "facial", "cosmetic"}},
+                                  "rabbit", "hydrocortisone", "antifungal", "gel", "makeup", "make-up", "facial", "cosmetic", "bar"}},
       {Flag::kFlammable, {"water", "spray-free", "glass cleaner", "cleaner", "disinfectant", "olive-free", "engine", "motor",
                           "fish", "ammonia", "antifreeze", "washing-up", "ink", "baby", "massage"}},
       {Flag::kSoft, {"can", "tin", "jar", "bottle", "cake mix", "dried", "boxed", "tube", "carton", "golf", "cricket", "bowling",
@@ -432,6 +432,19 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
 
 // The object's head concept: the longest phrase ending in the head noun that WordNet knows
 // ("alarm clock", "tea towel"), and its most plausible sense.
+// The food senses of the other words of a plant's synsets, or none.
+std::vector<NounSense> food_named_by_a_synonym(const std::vector<NounSense>& senses) {
+  for (const auto& sense : senses) {
+    if (!is_kind_of(sense, {"plant"})) continue;
+    for (const auto& synonym : sense.synonyms) {
+      auto foods = WordNet::instance().senses(synonym);
+      std::erase_if(foods, [](const NounSense& s) { return domain_of(s) != Domain::kFood; });
+      if (!foods.empty()) return foods;
+    }
+  }
+  return {};
+}
+
 Concept head_concept(const ParsedName& parsed) {
   Concept c;
   c.phrase = parsed.head;
@@ -482,6 +495,11 @@ Concept head_concept(const ParsedName& parsed) {
     const auto no_object = [](const NounSense& sense) {
       return is_kind_of(sense, {"organism", "abstraction", "psychological feature", "event", "act"});
     };
+    // WordNet files some produce only as the plant under one of its names and keeps the food for
+    // another ("pak choi" is the plant; its synonym "bok choy" is also the vegetable): the food wins.
+    if (!senses.empty() && std::all_of(senses.begin(), senses.end(), no_object)) {
+      if (auto food = food_named_by_a_synonym(senses); !food.empty()) senses = std::move(food);
+    }
     if (len >= 2 && std::all_of(senses.begin(), senses.end(), no_object)) senses.clear();
     if (!senses.empty()) {
       c.phrase = phrase;
@@ -589,6 +607,7 @@ const std::vector<std::tuple<std::string, std::string, std::string>>& concept_ma
       {"publication", "paper", "paper"},    {"paper", "paper", "paper"},         {"candle", "wax", "wax"},
       {"tobacco", "paper", "paper"},        {"brush", "plastic", "synthetic"},   {"power tool", "plastic", "steel"}, {"tool", "steel", "steel"},
       {"glass", "glass", "air"},            {"stove", "steel", "air"},           {"lantern", "plastic", "air"},
+      {"electric lamp", "glass", "air"},    {"source of illumination", "plastic", "plastic"},
       {"vessel", "plastic", "air"},         {"container", "plastic", "air"},     {"receptacle", "plastic", "air"},
   };
   return table;
@@ -1171,7 +1190,7 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                       "rub", "kit", "test", "strip", "monitor", "meter", "tape", "swab", "sachet",
                                                       "supplement", "gummy", "gummies", "syrup", "lozenge", "suspension", "solution",
                                                       "ointment", "inhaler", "pen", "syringe", "bandage", "plaster", "dressing",
-                                                      "mixture", "patch", "wash", "liquid", "relief", "powder"};
+                                                      "mixture", "patch", "wash", "liquid", "relief", "powder", "salt", "spirit"};
   static const std::set<std::string> chemical_forms = {"liquid", "spray", "powder", "tablet", "pod", "paste", "gel", "shampoo",
                                                        "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
                                                        "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish",
@@ -1190,6 +1209,10 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   std::string medical_purpose = first_modifier(medical_modifiers());
   for (std::size_t i = 0; i < r.modifiers.size() && medical_purpose.empty(); ++i) {
     if (names_an_ailment(r.modifiers[i])) medical_purpose = r.modifiers[i];
+  }
+  // Or the first word of the compound read in WordNet ("surgical spirit" is its own entry).
+  if (const auto gap = r.concept_of.phrase.find(' '); medical_purpose.empty() && gap != std::string::npos) {
+    if (const std::string first = r.concept_of.phrase.substr(0, gap); medical_modifiers().count(first)) medical_purpose = first;
   }
   if (!medical_purpose.empty() && medical_forms.count(parsed.head) && !p.medicine) {
     p.medicine = true, because[Flag::kMedicine] = parsed.head + " for " + medical_purpose;
@@ -1229,18 +1252,21 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   // chemical ("nasal spray").
   if (p.medicine && p.edible) p.edible = false, because[Flag::kEdible] = "medicine, not food";
   if (p.medicine && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "medicine";
-  // A household chemical is not for eating ("surgical spirit" is alcohol, but not a drink).
+  // A household chemical is not for eating ("methylated spirit" is alcohol, but not a drink).
   if (p.household_chemical && p.edible) p.edible = false, because[Flag::kEdible] = "a household chemical";
   // What lights a fire is no cleaning chemical ("box of fire lighters").
   if (p.ignition && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "it lights fires";
   // Something soft that is mostly air is light: an inflated ball, a plush toy, a woollen hat.
   if (p.soft && inner == "air" && p.density_level > 1) p.density_level = 1, density_why = "soft and mostly air";
 
-  // 5. No cue at all but a close example: its labels (never one a veto ruled out).
+  // 5. No cue at all but a close example: its labels (never one a veto ruled out, and never the
+  // example's fragility when a sturdy material is named: a "melamine dinner plate" is not the
+  // example "porcelain dinner plate").
   int cued = 0;
   for (auto flag : properties::kAllFlags) cued += p.get(flag) ? 1 : 0;
   if (cued == 0 && nearest != nullptr && best >= 0.5) {
     for (auto flag : properties::kAllFlags) {
+      if (flag == Flag::kFragile && sturdy_material) continue;
       if (nearest->labels.properties.get(flag) && !vetoed.count(flag)) {
         p.set(flag, true), because[flag] = "like the example '" + nearest->labels.name + "'";
       }

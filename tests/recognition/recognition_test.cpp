@@ -349,7 +349,7 @@ TEST_F(Recognise, CompoundsAndProductFormsNameTheProduct) {
   EXPECT_TRUE(gel.flammable);
   EXPECT_TRUE(labels("glue stick").household_chemical);
   // A chemical is never food, though it is alcohol.
-  const auto spirit = labels("bottle of surgical spirit");
+  const auto spirit = labels("bottle of methylated spirit");
   EXPECT_TRUE(spirit.household_chemical);
   EXPECT_TRUE(spirit.flammable);
   EXPECT_FALSE(spirit.edible);
@@ -548,6 +548,37 @@ TEST_F(Recognise, FeedOilsPlastersAndGlossesOfHypernyms) {
   EXPECT_EQ(labels("box of steel wool pads").density_level, 5) << why("box of steel wool pads");
   EXPECT_EQ(labels("bottle of eau de parfum").outer_material, "glass") << why("bottle of eau de parfum");
   EXPECT_EQ(labels("bottle of pale ale").outer_material, "glass") << why("bottle of pale ale");  // a kind of beer
+}
+
+// A plant WordNet files only under one name is the food another of its names means; an example's
+// fragility does not pass to a named sturdy material; wood stains burn; a medical word that
+// starts a compound or qualifies salts makes a medicine; a bar of soap is no cleaning chemical;
+// lamps, torches and fairy lights are plastic sources of light, and they break.
+TEST_F(Recognise, SynonymFoodsSturdyMaterialsStainsSaltsSoapAndLights) {
+  for (const char* name : {"bunch of pak choi", "bag of pak choi"}) {
+    EXPECT_TRUE(labels(name).edible) << why(name);
+    EXPECT_TRUE(labels(name).soft) << why(name);
+  }
+  for (const char* name : {"melamine dinner plate", "enamel dinner plate"}) EXPECT_FALSE(labels(name).fragile) << why(name);
+  EXPECT_TRUE(labels("porcelain dinner plate").fragile);
+  EXPECT_TRUE(labels("can of decking stain").flammable) << why("can of decking stain");
+  EXPECT_TRUE(labels("can of decking stain").household_chemical);
+  const auto spirit = labels("bottle of surgical spirit");
+  EXPECT_TRUE(spirit.medicine) << why("bottle of surgical spirit");
+  EXPECT_FALSE(spirit.household_chemical);
+  EXPECT_TRUE(spirit.flammable);
+  const auto salts = labels("sachets of rehydration salts");
+  EXPECT_TRUE(salts.medicine) << why("sachets of rehydration salts");
+  EXPECT_FALSE(salts.edible);
+  EXPECT_FALSE(labels("bar of lavender soap").household_chemical) << why("bar of lavender soap");
+  EXPECT_TRUE(labels("bottle of dish soap").household_chemical);
+  for (const char* name : {"camping torch", "desk lamp", "string of fairy lights"}) {
+    EXPECT_EQ(labels(name).outer_material, "plastic") << why(name);
+    EXPECT_TRUE(labels(name).fragile) << why(name);
+  }
+  EXPECT_EQ(labels("box of fairy lights").inner_material, "plastic") << why("box of fairy lights");
+  EXPECT_EQ(labels("box of light bulbs").inner_material, "glass") << why("box of light bulbs");
+  EXPECT_TRUE(labels("box of cream horns").edible) << why("box of cream horns");  // the lexicon's pastry
 }
 
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
