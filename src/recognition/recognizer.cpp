@@ -137,7 +137,7 @@ const std::map<Flag, std::set<std::string>>& vetoes() {
                        "remover", "fluid", "sanitiser", "sanitizer", "mouthwash", "toothpaste", "penetrating", "lamp", "motor",
                        "engine", "rubber", "toy", "squeaky", "plush", "micellar", "essential", "tomato seed", "seeds",
                        "lubricant", "massage", "baby oil", "candle", "polish", "wax", "soap", "shampoo", "wipes", "brake",
-                       "antifreeze", "compost", "pellets", "slug", "killer", "perfume", "fragrance", "hair", "beard", "bath"}},
+                       "antifreeze", "compost", "pellets", "slug", "killer", "perfume", "fragrance", "hair", "beard", "bath", "washing"}},
       {Flag::kHouseholdChemical, {"shampoo", "toothpaste", "conditioner", "lotion", "mouthwash", "hand", "body", "sanitiser",
                                   "perfume", "brush", "roller", "tray", "olive", "sunflower", "cooking", "dishwasher-safe",
                                   "nail polish", "nail varnish", "hair", "baby", "face", "lip", "micellar", "essential", "sesame", "vegetable", "fish",
@@ -1178,8 +1178,13 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
     if (flag == Flag::kSoft && value && parsed.container != "bag" && (any_in(concepts, crisp) || crisp.count(r.concept_of.compound_left))) {
       value = false, why = "crisp, not soft";
     }
-    // Food in a box does not give under a hand: the box takes the pressure ("box of eclairs").
-    if (flag == Flag::kSoft && value && parsed.container == "box" && r.is_food) value = false, why = "food in a box";
+    // What is in a box or another cardboard pack does not give under a hand: the cardboard takes
+    // the pressure ("box of eclairs", "box of tealight candles", "box of elastic bandages"). A box
+    // of tissues is a thin dispenser that gives with them.
+    if (flag == Flag::kSoft && value && (parsed.container == "box" || (!parsed.container.empty() && outer == "cardboard")) &&
+        matched != "tissue") {
+      value = false, why = "in a " + (parsed.container == "box" ? std::string("box") : "cardboard " + parsed.container);
+    }
     p.set(flag, value);
     because[flag] = why;
     if (value) cue_matched[flag] = matched;
@@ -1198,9 +1203,17 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                        "restorer", "filler"};
   static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
                                                  "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
+  // The first word of `set` among the modifiers, then among the first words of the compound read
+  // in WordNet ("surgical spirit" and "washing soda" are entries of their own).
   const auto first_modifier = [&r](const std::set<std::string>& set) {
     for (const auto& w : r.modifiers) {
       if (set.count(w) != 0) return w;
+    }
+    std::istringstream compound(r.concept_of.phrase);
+    std::string w, last;
+    while (compound >> w) {
+      if (!last.empty() && set.count(last) != 0) return last;
+      last = w;
     }
     return std::string();
   };
@@ -1209,10 +1222,6 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   std::string medical_purpose = first_modifier(medical_modifiers());
   for (std::size_t i = 0; i < r.modifiers.size() && medical_purpose.empty(); ++i) {
     if (names_an_ailment(r.modifiers[i])) medical_purpose = r.modifiers[i];
-  }
-  // Or the first word of the compound read in WordNet ("surgical spirit" is its own entry).
-  if (const auto gap = r.concept_of.phrase.find(' '); medical_purpose.empty() && gap != std::string::npos) {
-    if (const std::string first = r.concept_of.phrase.substr(0, gap); medical_modifiers().count(first)) medical_purpose = first;
   }
   if (!medical_purpose.empty() && medical_forms.count(parsed.head) && !p.medicine) {
     p.medicine = true, because[Flag::kMedicine] = parsed.head + " for " + medical_purpose;
@@ -1224,7 +1233,10 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
       chemical_forms.count(parsed.head)) {
     p.medicine = false, because[Flag::kMedicine] = "a " + cleaning_purpose + " " + parsed.head + ", not a medicine";
   }
-  if (!cleaning_purpose.empty() && chemical_forms.count(parsed.head) && !p.household_chemical) {
+  // A cleaning product in a chemical's form, or a chemical for cleaning ("washing soda": sodium
+  // carbonate, a salt; not "toilet roll", a tissue).
+  const bool cleaning_substance = any_in(concepts, {"chemical", "compound"}) && !p.edible && !p.medicine;
+  if (!cleaning_purpose.empty() && (chemical_forms.count(parsed.head) || cleaning_substance) && !p.household_chemical) {
     p.household_chemical = true, because[Flag::kHouseholdChemical] = "a " + cleaning_purpose + " " + parsed.head;
   }
   const bool is_tool = any_in(concepts, {"tool", "power tool", "edge tool"});

@@ -581,6 +581,21 @@ TEST_F(Recognise, SynonymFoodsSturdyMaterialsStainsSaltsSoapAndLights) {
   EXPECT_TRUE(labels("box of cream horns").edible) << why("box of cream horns");  // the lexicon's pastry
 }
 
+// A box or another cardboard pack takes a hand's pressure, whatever it holds; a plastic pack or a
+// bag does not. A purpose word may start the compound WordNet reads: "washing soda" is a
+// cleaning chemical, not a drink, and "toilet roll" is still no chemical.
+TEST_F(Recognise, BoxesShieldSoftnessAndCompoundsCarryPurposes) {
+  for (const char* name : {"box of scented candles", "box of elastic bandages", "box of iced doughnuts"}) {
+    EXPECT_FALSE(labels(name).soft) << why(name);
+  }
+  for (const char* name : {"pack of tealight candles", "bag of bread rolls"}) EXPECT_TRUE(labels(name).soft) << why(name);
+  const auto soda = labels("box of washing soda");
+  EXPECT_TRUE(soda.household_chemical) << why("box of washing soda");
+  EXPECT_FALSE(soda.edible);
+  EXPECT_TRUE(labels("tub of bicarbonate of soda").edible);
+  EXPECT_FALSE(labels("pack of toilet rolls").household_chemical) << why("pack of toilet rolls");
+}
+
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
 // modifier.
 TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
