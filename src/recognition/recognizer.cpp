@@ -102,7 +102,8 @@ const std::map<Flag, std::set<std::string>>& cues() {
                                   "turpentine", "petrol", "gasoline", "diesel", "kerosene", "paraffin", "antifreeze",
                                   "ammonia", "weedkiller", "killer", "unblocker", "resin", "paste", "polish", "wax polish",
                                   "butane", "lighter fluid", "lighter gas", "methylated spirit", "white spirit", "wipe",
-                                  "isopropyl alcohol", "rubbing alcohol", "pellet", "stain"}},
+                                  "isopropyl alcohol", "rubbing alcohol", "pellet", "stain", "fertilizer", "fertiliser",
+                                  "plant food", "creosote", "wood preservative", "gas"}},
       {Flag::kIgnition, {"lighter", "match", "candle", "tealight", "cigarette", "cigar", "firework", "blowtorch", "sparkler",
                          "firelighter", "fire starter", "stove", "pyrotechnic"}},
       {Flag::kFlammable, {"alcohol", "wine", "beer", "vodka", "whisky", "liquor", "aerosol", "hairspray", "deodorant", "perfume",
@@ -113,7 +114,8 @@ const std::map<Flag, std::set<std::string>>& cues() {
                           "kerosene", "paraffin", "cigarette", "cigar", "tobacco", "incense", "firelighter", "sparkler",
                           "varnish", "nail polish", "nail varnish", "lacquer", "eau de toilette", "toilet water", "cologne",
                           "essential oil", "extract", "butane", "lighter gas", "diffuser", "isopropyl alcohol",
-                          "rubbing alcohol", "methylated spirit", "white spirit", "kindling", "tinder", "firewood", "stain"}},
+                          "rubbing alcohol", "methylated spirit", "white spirit", "kindling", "tinder", "firewood", "stain",
+                          "creosote", "wood preservative"}},
   };
   return table;
 }
@@ -125,7 +127,7 @@ const std::set<std::string>& name_only_cues() {
                                               "oil", "spirit", "extract", "wrap", "squash", "match", "chip", "bit", "pin", "plane",
                                               "cap", "hat", "mat", "pod", "paste", "stain", "wipe", "pellet", "killer", "fuel",
                                               "bread", "cake", "drop", "tablet", "sachet", "suspension", "cream", "fluid", "wool",
-                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn"};
+                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn", "gas"};
   return words;
 }
 
@@ -430,8 +432,6 @@ void choose_sense(Concept& c, const std::vector<NounSense>& senses, const Parsed
   c.senses = static_cast<int>(senses.size());
 }
 
-// The object's head concept: the longest phrase ending in the head noun that WordNet knows
-// ("alarm clock", "tea towel"), and its most plausible sense.
 // The food senses of the other words of a plant's synsets, or none.
 std::vector<NounSense> food_named_by_a_synonym(const std::vector<NounSense>& senses) {
   for (const auto& sense : senses) {
@@ -445,6 +445,8 @@ std::vector<NounSense> food_named_by_a_synonym(const std::vector<NounSense>& sen
   return {};
 }
 
+// The object's head concept: the longest phrase ending in the head noun that WordNet knows
+// ("alarm clock", "tea towel"), and its most plausible sense.
 Concept head_concept(const ParsedName& parsed) {
   Concept c;
   c.phrase = parsed.head;
@@ -691,6 +693,7 @@ struct Reading {
   /// left out: a bread knife is no bread.
   Words concepts;
   std::size_t own_names = 0;
+  std::size_t written_names = 0;  ///< the first concepts, the ones the name itself says (no synonyms)
   Words modifiers;    ///< every word before the head noun, material words included
   bool is_food = false, is_beverage = false;
   /// A word WordNet does not know ("Duplo building brick"): a product line, which need not be
@@ -783,8 +786,9 @@ Reading read_name(const std::string& name) {
     // A soft toy first: it is fibre around air, not a plastic toy.
     if (any_in(parsed.tokens, {"soft", "plush", "stuffed", "cuddly", "teddy"})) r.concepts.push_back("soft toy");
     r.concepts.push_back("toy");
-    r.own_names = r.concepts.size();
+    r.own_names = r.written_names = r.concepts.size();
   } else {
+    r.written_names = r.concepts.size();
     r.concepts.insert(r.concepts.end(), r.concept_of.chain.begin(), r.concept_of.chain.end());
     r.own_names = r.concepts.size() - std::min(r.concept_of.chain.size(), r.concept_of.hypernym_count);
     r.hypernyms.assign(r.concept_of.chain.end() - static_cast<std::ptrdiff_t>(r.concept_of.hypernym_count), r.concept_of.chain.end());
@@ -843,7 +847,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   static const std::set<std::string> glass_bottled = {"wine", "vodka", "whisky", "beer", "sauce", "syrup", "vinegar", "perfume",
                                                       "gin", "rum", "liquor", "champagne", "prosecco", "sake", "port", "brandy",
                                                       "tequila", "absinthe", "kombucha", "tonic", "aftershave", "toilette",
-                                                      "ink", "extract", "essential"};
+                                                      "ink", "extract", "essential", "liqueur"};
   Materials m;
   m.named_outside = !parsed.materials.empty() && (parsed.container.empty() || parsed.material_on_container);
   const auto usual = head_materials().find(parsed.head);
@@ -853,6 +857,8 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   } else if (parsed.container == "bottle" && (glass_bottled.count(parsed.head) || names_one_of(r.concept_of, glass_bottled) ||
                                                // Essential oils ("eucalyptus oil") come in glass, as perfumes do.
                                                any_in(r.hypernyms, {"liquor", "wine", "beer", "essential oil"}) ||
+                                               // Any alcoholic drink ("irish cream liqueur").
+                                               (any_in(r.hypernyms, {"alcohol"}) && any_in(r.hypernyms, {"beverage"})) ||
                                                any_in({r.concept_of.phrase}, {"nail polish", "nail varnish", "nail enamel"}) ||
                                                (any_in(parsed.subject, glass_bottled) &&
                                                 cues().at(Flag::kHouseholdChemical).count(parsed.head) == 0))) {
@@ -1100,7 +1106,10 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
       if (r.head_shape_only && !shape_cue && concepts[i] == parsed.head) continue;
       const std::string one = singular(concepts[i]);
       const std::string hit = cue->second.count(concepts[i]) ? concepts[i] : cue->second.count(one) ? one : "";
-      if (!hit.empty() && (i < r.own_names || !name_only_cues().count(hit))) matched = hit, own = i < r.own_names;
+      // A cue with other meanings counts as a word of the name, not as a synonym of another sense
+      // (a writing pad's synonym "tablet" is no pill).
+      const bool spoken = i < r.written_names || concepts[i] == parsed.head;
+      if (!hit.empty() && (spoken || !name_only_cues().count(hit))) matched = hit, own = i < r.own_names;
     }
     bool value = !matched.empty();
     std::string why = value ? (own ? "named '" + matched + "'" : "a kind of '" + matched + "'") : "";
@@ -1195,7 +1204,7 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                       "rub", "kit", "test", "strip", "monitor", "meter", "tape", "swab", "sachet",
                                                       "supplement", "gummy", "gummies", "syrup", "lozenge", "suspension", "solution",
                                                       "ointment", "inhaler", "pen", "syringe", "bandage", "plaster", "dressing",
-                                                      "mixture", "patch", "wash", "liquid", "relief", "powder", "salt", "spirit"};
+                                                      "mixture", "patch", "wash", "liquid", "relief", "powder", "salt", "spirit", "pad"};
   static const std::set<std::string> chemical_forms = {"liquid", "spray", "powder", "tablet", "pod", "paste", "gel", "shampoo",
                                                        "conditioner", "polish", "wipe", "pellet", "oil", "fluid", "killer", "cleaner",
                                                        "remover", "resin", "unblocker", "foam", "granule", "stain", "varnish",
@@ -1269,7 +1278,11 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
   // What lights a fire is no cleaning chemical ("box of fire lighters").
   if (p.ignition && p.household_chemical) p.household_chemical = false, because[Flag::kHouseholdChemical] = "it lights fires";
   // Something soft that is mostly air is light: an inflated ball, a plush toy, a woollen hat.
-  if (p.soft && inner == "air" && p.density_level > 1) p.density_level = 1, density_why = "soft and mostly air";
+  // So are knitted and woollen things, loose fibre ("ball of knitting wool", "knitted cardigan").
+  const bool loose_fibre = inner == "synthetic" && any_in(parsed.tokens, {"wool", "woollen", "woolen", "knitted", "knit", "fleece"});
+  if (p.soft && (inner == "air" || loose_fibre) && p.density_level > 1) {
+    p.density_level = 1, density_why = loose_fibre ? "loose fibre, mostly air" : "soft and mostly air";
+  }
 
   // 5. No cue at all but a close example: its labels (never one a veto ruled out, and never the
   // example's fragility when a sturdy material is named: a "melamine dinner plate" is not the

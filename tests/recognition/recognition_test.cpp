@@ -596,6 +596,25 @@ TEST_F(Recognise, BoxesShieldSoftnessAndCompoundsCarryPurposes) {
   EXPECT_FALSE(labels("pack of toilet rolls").household_chemical) << why("pack of toilet rolls");
 }
 
+// A cue with other meanings counts only as a word of the name: a pad's synonym "tablet" makes no
+// pill. Every alcoholic drink is bottled in glass; fertilisers, wood preservatives and camping
+// gas are household chemicals; knitted and woollen things are loose fibre, density level 1.
+TEST_F(Recognise, WrittenCuesLiqueursGardenChemicalsAndLooseFibre) {
+  EXPECT_FALSE(labels("pack of puppy training pads").medicine) << why("pack of puppy training pads");
+  EXPECT_TRUE(labels("pack of sterile eye pads").medicine) << why("pack of sterile eye pads");  // a medical purpose
+  for (const char* name : {"bottle of coffee liqueur", "bottle of almond liqueur"}) {
+    EXPECT_EQ(labels(name).outer_material, "glass") << why(name);
+    EXPECT_TRUE(labels(name).fragile);
+  }
+  EXPECT_EQ(labels("bottle of isopropyl alcohol").outer_material, "plastic");  // alcohol, but no drink
+  for (const char* name : {"box of lawn fertiliser", "tin of creosote", "can of camping gas"}) {
+    EXPECT_TRUE(labels(name).household_chemical) << why(name);
+  }
+  EXPECT_TRUE(labels("tin of creosote").flammable);
+  EXPECT_EQ(labels("knitted scarf").density_level, 1) << why("knitted scarf");
+  EXPECT_EQ(labels("ball of knitting wool").density_level, 1) << why("ball of knitting wool");
+}
+
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
 // modifier.
 TEST_F(Recognise, ConjoinedThingsHaveBothThingsProperties) {
