@@ -127,7 +127,7 @@ const std::set<std::string>& name_only_cues() {
                                               "oil", "spirit", "extract", "wrap", "squash", "match", "chip", "bit", "pin", "plane",
                                               "cap", "hat", "mat", "pod", "paste", "stain", "wipe", "pellet", "killer", "fuel",
                                               "bread", "cake", "drop", "tablet", "sachet", "suspension", "cream", "fluid", "wool",
-                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn", "gas"};
+                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn", "gas", "plaster"};
   return words;
 }
 
@@ -468,6 +468,8 @@ Concept head_concept(const ParsedName& parsed) {
       }
     }
   }
+  const auto head_token = std::find(parsed.tokens.rbegin(), parsed.tokens.rend(), n >= 1 ? parsed.subject.back() : std::string());
+  const bool of_before_head = head_token != parsed.tokens.rend() && std::next(head_token) != parsed.tokens.rend() && *std::next(head_token) == "of";
   for (std::size_t len = std::min<std::size_t>(3, n); len >= 1 && senses.empty(); --len) {
     std::string phrase;
     for (std::size_t i = n - len; i < n; ++i) phrase += (phrase.empty() ? "" : " ") + (i + 1 == n ? parsed.head : parsed.subject[i]);
@@ -481,6 +483,12 @@ Concept head_concept(const ParsedName& parsed) {
           break;
         }
       }
+    }
+    // WordNet keeps some "X of Y" names whole ("milk of magnesia", "cream of tartar"), which the
+    // parser reads as Y qualified by X.
+    if (senses.empty() && len == 2 && of_before_head) {
+      const std::string whole = phrase.substr(0, phrase.rfind(' ')) + " of " + parsed.head;
+      if (auto of_senses = senses_of(whole); !of_senses.empty()) senses = std::move(of_senses), phrase = whole;
     }
     if (senses.empty() && len == 1 && parsed.plural_head) {
       // Plural-only entries ("secateurs", "pliers").
@@ -1091,7 +1099,22 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                        "corn", "eggplant", "aubergine", "cabbage", "pumpkin", "turnip",
                                                        "carrot", "sweet potato", "yam", "beet", "parsnip", "courgette", "zucchini",
                                                        "leek", "celery", "celeriac", "swede", "radish", "ginger", "kohlrabi"};
-  const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "kitten", "puppy"});
+  // Food named after a plant or an animal feeds it ("rose food", "guinea pig food"); after a
+  // person, it feeds people ("baby food"). What it is fed to, or empty.
+  std::string fed_to;
+  if (any_in({parsed.head, r.concept_of.phrase}, {"food", "feed"})) {
+    for (const auto& eater : r.modifiers) {
+      const auto of_eater = senses_of(eater);
+      const auto is = [&of_eater](std::size_t i, const char* k) { return i < of_eater.size() && is_kind_of(of_eater[i], {k}); };
+      // Its commonest senses, the first unless that is a person ("plant": a factory, then flora).
+      if (!is(0, "person") && ((is(0, "organism")) || (is(1, "organism") && !is(1, "person")))) {
+        fed_to = eater;
+        break;
+      }
+    }
+  }
+  // Pet food and plant food are sturdy: kibble and granules neither bruise nor break.
+  const bool pet = any_in(words, {"dog", "cat", "pet", "bird", "rabbit", "goldfish", "hamster", "kitten", "puppy"}) || !fed_to.empty();
   for (auto flag : properties::kAllFlags) {
     const auto cue = cues().find(flag);
     const auto veto = vetoes().find(flag);
@@ -1130,27 +1153,14 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
       const Words own_names(concepts.begin(), concepts.begin() + static_cast<std::ptrdiff_t>(std::min(r.own_names, concepts.size())));
       const bool sturdy = any_in(own_names, sturdy_produce) || any_in(concepts, {"root vegetable", "squash"});
       if (value && (!om.fragile || outer == "fruits") && (sturdy || pet)) {
-        value = false, vetoed.insert(flag), why = pet ? "pet food" : "sturdy produce";
+        value = false, vetoed.insert(flag), why = !pet ? "sturdy produce" : fed_to.empty() ? "pet food" : "food for a " + fed_to;
       }
       // Dried fruit is leathery: it neither bruises nor breaks.
       if (value && (outer == "fruits" || inner == "fruits") && any_in(r.modifiers, {"dried", "dehydrated", "freeze-dried"})) {
         value = false, why = "dried";
       }
     }
-    // Food named after a plant or an animal feeds it ("rose food", "fish food"); after a person,
-    // it feeds people ("baby food").
-    if (flag == Flag::kEdible && value && any_in({parsed.head, r.concept_of.phrase}, {"food", "feed"})) {
-      for (const auto& eater : r.modifiers) {
-        const auto of_eater = senses_of(eater);
-        const auto is = [&of_eater](std::size_t i, const char* k) { return i < of_eater.size() && is_kind_of(of_eater[i], {k}); };
-        // Its commonest senses, the first unless that is a person ("plant": a factory, then flora).
-        const bool fed = !is(0, "person") && ((is(0, "organism")) || (is(1, "organism") && !is(1, "person")));
-        if (fed) {
-          value = false, vetoed.insert(flag), why = "food for a " + eater;
-          break;
-        }
-      }
-    }
+    if (flag == Flag::kEdible && value && !fed_to.empty()) value = false, vetoed.insert(flag), why = "food for a " + fed_to;
     // Feed is what animals and plants are given ("lawn feed", "chicken feed": WordNet's "food for
     // domestic livestock"), and an essential oil is a fragrance or a remedy, not a cooking oil.
     if (flag == Flag::kEdible && value && (parsed.head == "feed" || any_in(concepts, {"essential oil"}))) {

@@ -598,8 +598,9 @@ TEST_F(Recognise, BoxesShieldSoftnessAndCompoundsCarryPurposes) {
 
 // A cue with other meanings counts only as a word of the name: a pad's synonym "tablet" makes no
 // pill. Every alcoholic drink is bottled in glass; fertilisers, wood preservatives and camping
-// gas are household chemicals; knitted and woollen things are loose fibre, density level 1.
-TEST_F(Recognise, WrittenCuesLiqueursGardenChemicalsAndLooseFibre) {
+// gas are household chemicals; knitted and woollen things are loose fibre, density level 1; an
+// "X of Y" name WordNet holds whole is read whole; food for animals and plants does not break.
+TEST_F(Recognise, WrittenCuesLiqueursGardenChemicalsLooseFibreAndWholeOfNames) {
   EXPECT_FALSE(labels("pack of puppy training pads").medicine) << why("pack of puppy training pads");
   EXPECT_TRUE(labels("pack of sterile eye pads").medicine) << why("pack of sterile eye pads");  // a medical purpose
   for (const char* name : {"bottle of coffee liqueur", "bottle of almond liqueur"}) {
@@ -613,6 +614,13 @@ TEST_F(Recognise, WrittenCuesLiqueursGardenChemicalsAndLooseFibre) {
   EXPECT_TRUE(labels("tin of creosote").flammable);
   EXPECT_EQ(labels("knitted scarf").density_level, 1) << why("knitted scarf");
   EXPECT_EQ(labels("ball of knitting wool").density_level, 1) << why("ball of knitting wool");
+  // WordNet keeps some "X of Y" names whole.
+  for (const char* name : {"bottle of milk of magnesia", "bottle of tincture of iodine"}) EXPECT_TRUE(labels(name).medicine) << why(name);
+  EXPECT_NE(why("tub of cream of tartar").find("'cream of tartar' sense"), std::string::npos) << why("tub of cream of tartar");
+  EXPECT_FALSE(labels("bag of plaster of paris").medicine) << why("bag of plaster of paris");  // no sticking plaster
+  // Food for an animal or a plant is sturdy; baby food is people's, in breakable glass.
+  for (const char* name : {"bag of guinea pig food", "bottle of rose food"}) EXPECT_FALSE(labels(name).fragile) << why(name);
+  EXPECT_TRUE(labels("jar of baby food").fragile);
 }
 
 // Two things joined by "and" are both in the object; a word joined to a longer name is a shared
