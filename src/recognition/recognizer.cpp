@@ -58,7 +58,7 @@ const std::map<Flag, std::set<std::string>>& cues() {
       {Flag::kSharp, {"knife", "fork", "scissors", "shears", "razor", "blade", "saw", "hacksaw", "chisel", "awl", "bradawl",
                       "screwdriver", "drill", "bit", "hammer", "mallet", "nail", "screw", "pin", "needle", "tack", "skewer",
                       "grater", "peeler", "cutter", "compass", "pencil", "tweezers", "clipper", "clippers", "staple", "edge tool",
-                      "cutting implement", "secateurs", "pruning shears", "corkscrew", "can opener", "syringe", "peg", "tent peg",
+                      "cutting implement", "secateurs", "pruning shears", "corkscrew", "can opener", "syringe", "tent peg",
                       "toothpick", "slicer", "mandoline", "multi-tool", "plane", "letter opener", "pitchfork", "garden fork",
                       "spike", "knitting needle", "dart"}},
       {Flag::kSoft, {"fruit", "vegetable", "produce", "edible fruit", "bread", "baked goods", "bun", "cake", "pastry",
@@ -127,7 +127,7 @@ const std::set<std::string>& name_only_cues() {
                                               "oil", "spirit", "extract", "wrap", "squash", "match", "chip", "bit", "pin", "plane",
                                               "cap", "hat", "mat", "pod", "paste", "stain", "wipe", "pellet", "killer", "fuel",
                                               "bread", "cake", "drop", "tablet", "sachet", "suspension", "cream", "fluid", "wool",
-                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn", "gas", "plaster"};
+                                              "meter", "monitor", "reader", "watch", "speaker", "controller", "pie", "corn", "gas", "plaster", "screen"};
   return words;
 }
 
@@ -208,6 +208,20 @@ const std::map<std::string, std::pair<std::string, std::string>>& head_materials
       {"tissue", {"cardboard", "paper"}}, {"kit", {"plastic", "synthetic"}}, {"container", {"plastic", "air"}},
       {"tape", {"plastic", "paper"}},   {"measure", {"plastic", "steel"}},  {"gum", {"paper", "biscuit"}},
       {"mirror", {"glass", "glass"}},
+      // Everyday things whose kind says nothing of their material (a flask is a "bottle", a sieve a
+      // "filter", an ashtray a "receptacle").
+      {"flask", {"steel", "air"}},      {"thermos", {"steel", "air"}},     {"colander", {"steel", "air"}},
+      {"sieve", {"steel", "air"}},      {"strainer", {"steel", "air"}},    {"whisk", {"steel", "steel"}},
+      {"ladle", {"steel", "steel"}},    {"tongs", {"steel", "steel"}},     {"funnel", {"plastic", "air"}},
+      {"corkscrew", {"steel", "steel"}}, {"nutcracker", {"steel", "steel"}}, {"ramekin", {"ceramic", "air"}},
+      {"saucer", {"ceramic", "ceramic"}}, {"decanter", {"glass", "air"}},  {"carafe", {"glass", "air"}},
+      {"goblet", {"glass", "air"}},     {"ashtray", {"glass", "glass"}},   {"chopstick", {"wood", "wood"}},
+      {"skewer", {"steel", "steel"}},   {"spanner", {"steel", "steel"}},   {"crowbar", {"steel", "steel"}},
+      {"padlock", {"steel", "steel"}},  {"key", {"steel", "steel"}},       {"ruler", {"plastic", "plastic"}},
+      {"sharpener", {"plastic", "steel"}}, {"comb", {"plastic", "plastic"}}, {"hairbrush", {"plastic", "plastic"}},
+      {"tweezers", {"steel", "steel"}}, {"clippers", {"steel", "steel"}},  {"dumbbell", {"steel", "steel"}},
+      {"kettlebell", {"steel", "steel"}}, {"frisbee", {"plastic", "plastic"}}, {"bat", {"wood", "wood"}},
+      {"skateboard", {"wood", "wood"}}, {"helmet", {"plastic", "air"}},    {"bucket", {"plastic", "air"}},
   };
   return table;
 }
@@ -883,7 +897,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
   } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : glossed_material(r.concept_of)) {
     m.outer = *glossed, m.outer_why = "its gloss names " + *glossed, m.glossed = true;
-  } else if (nearest != nullptr && similarity_to_nearest >= 0.2) {
+  } else if (nearest != nullptr && similarity_to_nearest >= 0.3) {
     m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'", m.guessed = true;
   } else {
     m.outer = "plastic", m.outer_why = "default", m.guessed = true;

@@ -581,6 +581,23 @@ TEST_F(Recognise, SynonymFoodsSturdyMaterialsStainsSaltsSoapAndLights) {
   EXPECT_TRUE(labels("box of cream horns").edible) << why("box of cream horns");  // the lexicon's pastry
 }
 
+// Plain object names: a synonym does not carry a cue word ("sieve, screen" is no screen), a clothes
+// peg is no tent peg, everyday things have their usual materials where their kind says nothing,
+// and an example lends its material only when it is close in words, not only in kind.
+TEST_F(Recognise, PlainObjectNamesTheirUsualMaterialsAndNoSynonymCues) {
+  for (const char* name : {"sieve", "cushion cover"}) EXPECT_FALSE(labels(name).fragile) << why(name);
+  EXPECT_TRUE(labels("tv screen").fragile);
+  EXPECT_FALSE(labels("clothes pegs").sharp) << why("clothes pegs");
+  EXPECT_TRUE(labels("bag of tent pegs").sharp);
+  EXPECT_EQ(labels("vacuum flask").density_level, 5) << why("vacuum flask");
+  const auto ashtray = labels("ashtray");
+  EXPECT_EQ(ashtray.outer_material, "glass") << why("ashtray");
+  EXPECT_TRUE(ashtray.fragile);
+  EXPECT_EQ(labels("cricket bat").density_level, 1) << why("cricket bat");
+  EXPECT_NE(labels("cushion cover").outer_material, "steel") << why("cushion cover");
+  EXPECT_EQ(labels("circular saw").density_level, 2) << why("circular saw");  // a power tool keeps its kind's
+}
+
 // A box or another cardboard pack takes a hand's pressure, whatever it holds; a plastic pack or a
 // bag does not. A purpose word may start the compound WordNet reads: "washing soda" is a
 // cleaning chemical, not a drink, and "toilet roll" is still no chemical.
