@@ -222,6 +222,7 @@ const std::map<std::string, std::pair<std::string, std::string>>& head_materials
       {"tweezers", {"steel", "steel"}}, {"clippers", {"steel", "steel"}},  {"dumbbell", {"steel", "steel"}},
       {"kettlebell", {"steel", "steel"}}, {"frisbee", {"plastic", "plastic"}}, {"bat", {"wood", "wood"}},
       {"skateboard", {"wood", "wood"}}, {"helmet", {"plastic", "air"}},    {"bucket", {"plastic", "air"}},
+      {"jar", {"glass", "air"}},        {"candlestick", {"steel", "steel"}}, {"spatula", {"plastic", "plastic"}},
   };
   return table;
 }

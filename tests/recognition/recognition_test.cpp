@@ -596,6 +596,9 @@ TEST_F(Recognise, PlainObjectNamesTheirUsualMaterialsAndNoSynonymCues) {
   EXPECT_EQ(labels("cricket bat").density_level, 1) << why("cricket bat");
   EXPECT_NE(labels("cushion cover").outer_material, "steel") << why("cushion cover");
   EXPECT_EQ(labels("circular saw").density_level, 2) << why("circular saw");  // a power tool keeps its kind's
+  const auto jar = labels("empty jam jar");
+  EXPECT_EQ(jar.outer_material, "glass") << why("empty jam jar");  // a jar's own, not a vessel's plastic
+  EXPECT_TRUE(jar.fragile);
 }
 
 // A box or another cardboard pack takes a hand's pressure, whatever it holds; a plastic pack or a
