@@ -873,7 +873,10 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
                                                       "ink", "extract", "essential", "liqueur"};
   Materials m;
   m.named_outside = !parsed.materials.empty() && (parsed.container.empty() || parsed.material_on_container);
-  const auto usual = head_materials().find(parsed.head);
+  // The head as written, else the entry WordNet read it as ("thermos", whose written head the
+  // parser takes for the plural of "thermo").
+  auto usual = head_materials().find(parsed.head);
+  if (usual == head_materials().end()) usual = head_materials().find(r.concept_of.phrase);
   const bool head_known = usual != head_materials().end();
   if (m.named_outside) {
     m.outer = parsed.materials.front(), m.outer_why = "named";
@@ -893,7 +896,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   } else if (!parsed.container.empty() && container_materials().count(parsed.container)) {
     m.outer = container_materials().at(parsed.container), m.outer_why = "a " + parsed.container;
   } else if (head_known) {
-    m.outer = usual->second.first, m.outer_why = "usual for a " + parsed.head;
+    m.outer = usual->second.first, m.outer_why = "usual for a " + usual->first;
   } else if (!r.kind.empty()) {
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
   } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : glossed_material(r.concept_of)) {

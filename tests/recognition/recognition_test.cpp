@@ -590,6 +590,7 @@ TEST_F(Recognise, PlainObjectNamesTheirUsualMaterialsAndNoSynonymCues) {
   EXPECT_FALSE(labels("clothes pegs").sharp) << why("clothes pegs");
   EXPECT_TRUE(labels("bag of tent pegs").sharp);
   EXPECT_EQ(labels("vacuum flask").density_level, 5) << why("vacuum flask");
+  EXPECT_EQ(labels("thermos").density_level, 5) << why("thermos");  // by the entry WordNet read, not "thermo"
   const auto ashtray = labels("ashtray");
   EXPECT_EQ(ashtray.outer_material, "glass") << why("ashtray");
   EXPECT_TRUE(ashtray.fragile);
