@@ -864,6 +864,10 @@ struct Materials {
   bool guessed = false;        ///< the name left a material open (a default, an example's, an unknown filling)
 };
 
+// How close an example must be to lend its materials: some shared word, not a shared kind alone
+// (a "cushion cover" is no "tin of wall paint", though both are coverings).
+constexpr double kExampleMaterialSimilarity = 0.3;
+
 // Step 1: the outer and inner materials.
 Materials choose_materials(const Reading& r, const LabelledExample* nearest, double similarity_to_nearest) {
   const ParsedName& parsed = r.parsed;
@@ -901,7 +905,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
     m.outer = r.kind_outer, m.outer_why = "a kind of " + r.kind;
   } else if (const auto glossed = r.product_form || r.names_a_brand ? std::nullopt : glossed_material(r.concept_of)) {
     m.outer = *glossed, m.outer_why = "its gloss names " + *glossed, m.glossed = true;
-  } else if (nearest != nullptr && similarity_to_nearest >= 0.3) {
+  } else if (nearest != nullptr && similarity_to_nearest >= kExampleMaterialSimilarity) {
     m.outer = nearest->properties.outer_material, m.outer_why = "like the example '" + nearest->name + "'", m.guessed = true;
   } else {
     m.outer = "plastic", m.outer_why = "default", m.guessed = true;
@@ -945,7 +949,7 @@ Materials choose_materials(const Reading& r, const LabelledExample* nearest, dou
   }
   if (m.inner.empty()) {
     m.inner = m.outer == "fruits" || m.outer == "bread" ? m.outer
-              : nearest != nullptr && similarity_to_nearest >= 0.3 ? nearest->properties.inner_material
+              : nearest != nullptr && similarity_to_nearest >= kExampleMaterialSimilarity ? nearest->properties.inner_material
                                                                     : m.outer;
   }
   return m;
@@ -1240,17 +1244,19 @@ Recognition OfflineRecognizer::recognize_thing(const ObjectDescription& object) 
                                                        "restorer", "filler"};
   static const std::set<std::string> cosmetic = {"nail", "hair", "body", "hand", "baby", "face", "lip", "micellar", "shaving",
                                                  "dry", "essential", "massage", "cooking", "sunflower", "olive", "sesame", "fish"};
-  // The first word of `set` among the modifiers, then among the first words of the compound read
-  // in WordNet ("surgical spirit" and "washing soda" are entries of their own).
-  const auto first_modifier = [&r](const std::set<std::string>& set) {
-    for (const auto& w : r.modifiers) {
-      if (set.count(w) != 0) return w;
-    }
+  // The first word of `set` among the modifiers, then among the words before the last of the
+  // compound read in WordNet ("surgical spirit" and "washing soda" are entries of their own).
+  Words compound_modifiers;
+  {
     std::istringstream compound(r.concept_of.phrase);
-    std::string w, last;
-    while (compound >> w) {
-      if (!last.empty() && set.count(last) != 0) return last;
-      last = w;
+    for (std::string w; compound >> w;) compound_modifiers.push_back(w);
+    if (!compound_modifiers.empty()) compound_modifiers.pop_back();
+  }
+  const auto first_modifier = [&r, &compound_modifiers](const std::set<std::string>& set) {
+    for (const Words* list : std::initializer_list<const Words*>{&r.modifiers, &compound_modifiers}) {
+      for (const auto& w : *list) {
+        if (set.count(w) != 0) return w;
+      }
     }
     return std::string();
   };
